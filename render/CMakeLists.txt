@@ -1,0 +1,1 @@
+# render/ — off-screen drawing (added with issue 4)

@@ -1,0 +1,1 @@
+# rl/ — the learner (added with issue 3)

@@ -1,0 +1,24 @@
+// sim/action.h — what one UAV does in one step (SPEC 2 "Actions").
+#pragma once
+#include <cstdint>
+
+namespace skyisle::sim {
+
+// Discrete heads use 0 for "off/none", so a zero-initialised action is idle-safe.
+struct UavAction {
+  float roll_rate = 0.0f;   // [-1, 1] roll-rate command (paper 3.2 r_phi)
+  float thrust = 0.0f;      // [-1, 1] thrust command (paper 3.2 F); 0 holds speed
+  int16_t radar = 0;        // 0 off, 1..K radar on at frequency point k
+  int16_t jammer = 0;       // fighters: 0 off, 1..K spot-jam frequency k, K+1 barrage
+  int16_t attack = 0;       // fighters: 0 none, 1..N attack enemy slot (n-1)
+};
+
+// Sizes of the heads for a scenario (the trainer builds its actor outputs on this).
+struct ActionLayout {
+  int continuous = 2;       // roll_rate, thrust
+  int radar_choices = 11;   // K + 1
+  int jammer_choices = 12;  // K + 2 (fighters only)
+  int attack_choices = 8;   // N_enemy + 1 (fighters only)
+};
+
+}  // namespace skyisle::sim

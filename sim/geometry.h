@@ -1,0 +1,39 @@
+// sim/geometry.h — island outlines and polygon checks, before anything reaches Box2D.
+// Box2D 2.4's b2PolygonShape::Set silently keeps 8 points, merges close points and
+// substitutes a box for degenerate input (SPEC 1), so every polygon is validated
+// here and split into convex pieces of at most 8 vertices.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "sim/scenario.h"
+
+namespace skyisle::sim {
+
+using Polygon = std::vector<Vec2>;
+
+// Outline of an island in map coordinates, CCW. Primitives are sampled
+// (ellipse: 32 vertices, rectangle: 4 corners with 3 points per edge when
+// quasi > 0, triangle: isosceles with apex along +y before rotation), rotated,
+// then each vertex is pushed radially by a factor in [1 - quasi, 1 + quasi]
+// drawn from an Rng seeded by quasi_seed (paper 4.3 quasi shapes). Polygon
+// islands return their vertices (quasi jitter applied likewise when > 0).
+Polygon island_outline(const Island& island);
+
+double signed_area(const Polygon& p);           // > 0 for CCW
+bool is_simple(const Polygon& p, std::string* why = nullptr);  // no self-intersection
+// Empty string when the polygon is usable (>= 3 points, simple, CCW, area > eps,
+// no repeated consecutive points closer than Box2D's linear slop at our scale).
+std::string polygon_problem(const Polygon& p);
+
+// Convex decomposition (ear clipping + Hertel-Mehlhorn merge), every piece CCW
+// with 3..8 vertices. Precondition: polygon_problem(p) is empty.
+std::vector<Polygon> convex_pieces(const Polygon& p);
+
+bool point_in_polygon(const Polygon& p, Vec2 q);
+bool segments_intersect(Vec2 a, Vec2 b, Vec2 c, Vec2 d);
+// Axis-aligned bounds.
+struct Aabb { Vec2 lo, hi; };
+Aabb bounds(const Polygon& p);
+
+}  // namespace skyisle::sim

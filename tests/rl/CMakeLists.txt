@@ -1,0 +1,1 @@
+# tests for rl/ (added with the module)
