@@ -1,0 +1,119 @@
+// rl/mlp.h — a multilayer perceptron over ONE flat parameter buffer (llm.c habit):
+// in -> h1 -> ... -> hk -> out, ReLU on hidden layers, linear output (SPEC 4:
+// actors obs->64->64->actions, critics (all obs+actions)->64->64->1).
+//
+// Parameter layout (PyTorch nn.Linear order, so a checkpoint maps 1:1 onto
+// torch state_dicts): for each layer l, first its weight W_l as [out_l][in_l]
+// row-major (element (o,i) at W_l + o*in_l + i), then its bias b_l as [out_l].
+// grads() has exactly the same layout. Activations are row-major [B][features].
+//
+// Init (public MADDPG code: tf.contrib.layers.fully_connected defaults):
+// Glorot/Xavier uniform W ~ U(-a, a), a = sqrt(6 / (in + out)); biases zero.
+//
+// No allocation after construction: forward/backward work in a workspace sized
+// for max_batch; calling them with batch > max_batch throws std::invalid_argument.
+// Not thread-safe per object (workspace); distinct Mlp objects are independent.
+#pragma once
+#include <cstddef>
+#include <string>
+#include <vector>
+#include <new>
+
+#include "sim/random.h"
+
+namespace skyisle::rl {
+
+// 64-byte aligned storage (added by trainer): Eigen's kernels peel loops by the
+// data's alignment, so with plain std::vector the float summation order (and the
+// result bits) depended on where malloc put each buffer — two identical networks
+// gave different updates, and a resumed process diverged from an uninterrupted one.
+template <typename T>
+struct Aligned64Allocator {
+  using value_type = T;
+  Aligned64Allocator() = default;
+  template <typename U>
+  Aligned64Allocator(const Aligned64Allocator<U>&) {}
+  T* allocate(size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t(64))); }
+  void deallocate(T* p, size_t) { ::operator delete(p, std::align_val_t(64)); }
+  template <typename U>
+  bool operator==(const Aligned64Allocator<U>&) const { return true; }
+};
+using AlignedFloats = std::vector<float, Aligned64Allocator<float>>;
+
+struct MlpShape {
+  int in = 0;
+  std::vector<int> hidden = {64, 64};
+  int out = 0;
+};
+
+// One tensor of the flat buffer (for checkpoints and per-tensor clipping).
+struct MlpTensor {
+  std::string name;           // "layer0.weight", "layer0.bias", ...
+  size_t offset = 0;          // in floats from params()
+  std::vector<int> shape;     // {out, in} for weights, {out} for biases
+  size_t size = 0;
+};
+
+class Mlp {
+ public:
+  Mlp() = default;
+  Mlp(const MlpShape& shape, int max_batch);
+
+  const MlpShape& shape() const { return shape_; }
+  int in() const { return shape_.in; }
+  int out() const { return shape_.out; }
+  int num_layers() const { return int(dims_.size()) - 1; }
+  int max_batch() const { return max_batch_; }
+  size_t num_params() const { return params_.size(); }
+  const std::vector<MlpTensor>& tensors() const { return tensors_; }
+
+  float* params() { return params_.data(); }
+  const float* params() const { return params_.data(); }
+  float* grads() { return grads_.data(); }
+  const float* grads() const { return grads_.data(); }
+
+  // Glorot uniform weights, zero biases (see header comment).
+  void init(sim::Rng& rng);
+  void zero_grad();
+
+  // x: [batch][in] row-major (copied into the workspace, so the caller may reuse
+  // it). Returns the output [batch][out] row-major, valid until the next forward.
+  const float* forward(const float* x, int batch);
+
+  // dout: [batch][out] = dLoss/dOutput for the batch of the LAST forward (same
+  // batch size). Accumulates dLoss/dParams into grads() (+=) when
+  // accumulate_param_grads, and returns dLoss/dInput [batch][in] (workspace,
+  // valid until the next forward/backward). The actor update uses
+  // accumulate_param_grads=false on the critic to get dQ/d(actions) only.
+  // need_input_grad=false skips the first layer's input gradient (returns nullptr);
+  // the critic update does not need it, and it is 1/3 of a wide critic's backward.
+  const float* backward(const float* dout, int batch, bool accumulate_param_grads = true,
+                        bool need_input_grad = true);
+
+  // dL/dInput restricted to input columns [begin, begin+count), as [batch][count]
+  // row-major (workspace), without touching grads(). The MADDPG actor update needs
+  // dQ/d(a_i) for one agent's action block only: ~count/in of the full cost.
+  // Throws std::invalid_argument for a range outside [0, in).
+  const float* input_grad_range(const float* dout, int batch, int begin, int count);
+
+  // target <- src (same shape; throws std::invalid_argument otherwise).
+  void copy_params_from(const Mlp& src);
+  // Polyak soft update (MADDPG target networks): target <- tau*src + (1-tau)*target.
+  void soft_update_from(const Mlp& src, float tau);
+
+ private:
+  MlpShape shape_;
+  std::vector<int> dims_;            // in, hidden..., out
+  std::vector<size_t> w_off_, b_off_;
+  std::vector<MlpTensor> tensors_;
+  int max_batch_ = 0;
+  AlignedFloats params_, grads_;
+  // Workspace: acts_[l] = input of layer l ([B][dims_[l]]), acts_.back() = output.
+  std::vector<AlignedFloats> acts_;
+  AlignedFloats delta_a_, delta_b_;  // ping-pong backward buffers, max width
+  int last_batch_ = -1;
+  const float* backward_impl(const float* dout, int batch, bool accumulate, bool input_grad,
+                             int begin, int count);
+};
+
+}  // namespace skyisle::rl

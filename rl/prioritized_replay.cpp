@@ -1,0 +1,279 @@
+// rl/prioritized_replay.cpp — joint PER buffer with next-observation-by-index
+// and n-step returns at sample time. Design notes live in the header.
+#include "rl/prioritized_replay.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+#include "rl/float16.h"
+#include "rl/nstep.h"
+
+namespace skyisle::rl {
+
+namespace {
+constexpr int kMaxNStep = 16;
+}
+
+int AgentSpec::action_dim() const {
+  int d = continuous;
+  for (int h : discrete_heads) d += h;
+  return d;
+}
+
+ReplayBatchStorage::ReplayBatchStorage(int B, size_t total_obs, size_t total_act, int num_agents)
+    : batch(B),
+      obs(size_t(B) * total_obs),
+      actions(size_t(B) * total_act),
+      next_obs(size_t(B) * total_obs),
+      returns(size_t(B) * num_agents),
+      team_return(B),
+      discount(B),
+      weights(B),
+      indices(B),
+      steps(B) {}
+
+ReplayBatch ReplayBatchStorage::view() {
+  return {obs.data(),      actions.data(), next_obs.data(), returns.data(), team_return.data(),
+          discount.data(), weights.data(), indices.data(),  steps.data()};
+}
+
+PrioritizedReplay::PrioritizedReplay(const ReplayConfig& cfg) : cfg_(cfg) {
+  auto fail = [](const std::string& m) { throw std::invalid_argument("replay config: " + m); };
+  if (cfg.agents.empty()) fail("agents: at least one learning agent is required");
+  if (cfg.capacity < 2 || cfg.capacity >= kNone) fail("capacity must be in [2, 2^32-1)");
+  if (cfg.n_step < 1 || cfg.n_step > kMaxNStep) fail("n_step must be in [1, 16]");
+  if (cfg.num_streams < 1 || cfg.num_streams > 65535) fail("num_streams must be in [1, 65535]");
+  if (!(cfg.gamma >= 0.0f && cfg.gamma <= 1.0f)) fail("gamma must be in [0, 1]");
+  if (!(cfg.alpha >= 0.0)) fail("alpha must be >= 0");
+  if (!(cfg.priority_eps > 0.0)) fail("priority_eps must be > 0");
+  for (size_t a = 0; a < cfg.agents.size(); ++a) {
+    const AgentSpec& s = cfg.agents[a];
+    const std::string where = "agents[" + std::to_string(a) + "]";
+    if (s.obs_dim <= 0) fail(where + ".obs_dim must be positive");
+    if (s.continuous < 0) fail(where + ".continuous must be >= 0");
+    for (int h : s.discrete_heads)
+      if (h < 1 || h > 256) fail(where + ".discrete_heads: each head needs 1..256 choices");
+    obs_off_.push_back(total_obs_);
+    act_off_.push_back(total_act_);
+    total_obs_ += size_t(s.obs_dim);
+    total_act_ += size_t(s.action_dim());
+    total_cont_ += size_t(s.continuous);
+    total_heads_ += s.discrete_heads.size();
+  }
+  if (total_act_ == 0) fail("agents have no action outputs");
+  const size_t C = cfg.capacity;
+  const size_t half_w = cfg.store_soft_actions ? total_act_ : total_cont_;
+  const size_t idx_w = cfg.store_soft_actions ? 0 : total_heads_;
+  // assign() zero-fills, touching every page now, so the peak RSS is reached at
+  // construction and stays flat during training.
+  obs_.assign(C * total_obs_, 0);
+  act_half_.assign(C * half_w, 0);
+  act_idx_.assign(C * idx_w, 0);
+  rew_.assign(C * cfg.agents.size(), 0.0f);
+  next_.assign(C, kNone);
+  flags_.assign(C, 0);
+  stream_.assign(C, 0);
+  seq_.assign(C, 0);
+  tree_ = SumTree(C);
+  streams_.resize(cfg.num_streams);
+  for (Stream& s : streams_) {
+    s.pending.assign(cfg.n_step + 1, kNone);
+    s.pending_seq.assign(cfg.n_step + 1, 0);
+  }
+}
+
+size_t PrioritizedReplay::memory_bytes() const {
+  return obs_.size() * 2 + act_half_.size() * 2 + act_idx_.size() + rew_.size() * 4 +
+         next_.size() * 4 + flags_.size() + stream_.size() * 2 + seq_.size() * 8 +
+         tree_.memory_bytes();
+}
+
+void PrioritizedReplay::clear() {
+  std::fill(next_.begin(), next_.end(), kNone);
+  std::fill(flags_.begin(), flags_.end(), 0);
+  std::fill(seq_.begin(), seq_.end(), 0);
+  tree_.clear();
+  for (Stream& s : streams_) {
+    s.last = kNone;
+    s.head = s.count = 0;
+  }
+  write_ = 0;
+  size_ = 0;
+  seq_counter_ = steps_added_ = 0;
+  max_priority_ = 1.0;
+}
+
+uint32_t PrioritizedReplay::alloc_slot() {
+  const uint32_t s = write_;
+  write_ = uint32_t((size_t(write_) + 1) % cfg_.capacity);
+  if (tree_.get(s) > 0.0) tree_.set(s, 0.0);  // evict the oldest slot
+  size_ = std::min(size_ + 1, cfg_.capacity);
+  seq_[s] = ++seq_counter_;
+  next_[s] = kNone;
+  flags_[s] = 0;
+  return s;
+}
+
+void PrioritizedReplay::mark_ready(uint32_t slot) {
+  // New samples get the running max priority (Schaul et al. 2016, Algorithm 1).
+  tree_.set(slot, cfg_.prioritized ? std::pow(max_priority_, cfg_.alpha) : 1.0);
+}
+
+void PrioritizedReplay::add(int stream, const float* obs, const float* action, const float* rewards,
+                            bool terminated, bool truncated, const float* final_obs) {
+  if (stream < 0 || stream >= cfg_.num_streams)
+    throw std::invalid_argument("PrioritizedReplay::add: stream " + std::to_string(stream) +
+                                " outside [0, " + std::to_string(cfg_.num_streams) + ")");
+  if (truncated && !terminated && final_obs == nullptr)
+    throw std::invalid_argument(
+        "PrioritizedReplay::add: a truncated episode needs its final observation to bootstrap");
+  Stream& st = streams_[stream];
+  const int n = cfg_.n_step;
+  const int A = num_agents();
+
+  const uint32_t s = alloc_slot();
+  floats_to_halves(obs, total_obs_, obs_.data() + size_t(s) * total_obs_);
+  if (cfg_.store_soft_actions) {
+    floats_to_halves(action, total_act_, act_half_.data() + size_t(s) * total_act_);
+  } else {
+    uint16_t* h = act_half_.data() + size_t(s) * total_cont_;
+    uint8_t* idx = act_idx_.data() + size_t(s) * total_heads_;
+    for (int a = 0; a < A; ++a) {
+      const AgentSpec& spec = cfg_.agents[a];
+      const float* row = action + act_off_[a];
+      floats_to_halves(row, size_t(spec.continuous), h);
+      h += spec.continuous;
+      const float* head = row + spec.continuous;
+      for (int k : spec.discrete_heads) {
+        int best = 0;
+        for (int j = 1; j < k; ++j)
+          if (head[j] > head[best]) best = j;
+        *idx++ = uint8_t(best);
+        head += k;
+      }
+    }
+  }
+  std::memcpy(rew_.data() + size_t(s) * A, rewards, sizeof(float) * A);
+  flags_[s] = uint8_t(kTransition | (terminated ? kTerminated : 0) | (truncated ? kTruncated : 0));
+  stream_[s] = uint16_t(stream);
+  ++steps_added_;
+
+  if (st.last != kNone && seq_[st.last] == st.last_seq) next_[st.last] = s;
+  st.last = s;
+  st.last_seq = seq_[s];
+
+  // Pending ring of capacity n+1: the oldest entry becomes sampleable once it has
+  // n successors (its whole window and bootstrap state exist).
+  const int ring = n + 1;
+  const int tail = (st.head + st.count) % ring;
+  st.pending[tail] = s;
+  st.pending_seq[tail] = seq_[s];
+  ++st.count;
+  auto pop_ready = [&]() {
+    const uint32_t p = st.pending[st.head];
+    if (seq_[p] == st.pending_seq[st.head]) mark_ready(p);
+    st.head = (st.head + 1) % ring;
+    --st.count;
+  };
+  while (st.count > n) pop_ready();
+
+  if (terminated || truncated) {
+    if (final_obs != nullptr) {
+      const uint32_t f = alloc_slot();  // obs-only slot: flags 0, never sampled
+      floats_to_halves(final_obs, total_obs_, obs_.data() + size_t(f) * total_obs_);
+      stream_[f] = uint16_t(stream);
+      if (seq_[s] == st.last_seq) next_[s] = f;
+    }
+    // The episode end cuts every pending window (nstep.h), so all are complete.
+    while (st.count > 0) pop_ready();
+    st.last = kNone;
+    st.head = 0;
+  }
+}
+
+void PrioritizedReplay::gather(uint32_t slot, int row, const ReplayBatch& out) const {
+  if (slot >= cfg_.capacity || !(flags_[slot] & kTransition))
+    throw std::invalid_argument("PrioritizedReplay::gather: slot " + std::to_string(slot) +
+                                " holds no transition");
+  const int A = num_agents();
+  const int n = cfg_.n_step;
+  if (out.obs) halves_to_floats(obs_.data() + size_t(slot) * total_obs_, total_obs_, out.obs + size_t(row) * total_obs_);
+  if (out.actions) {
+    float* dst = out.actions + size_t(row) * total_act_;
+    if (cfg_.store_soft_actions) {
+      halves_to_floats(act_half_.data() + size_t(slot) * total_act_, total_act_, dst);
+    } else {
+      const uint16_t* h = act_half_.data() + size_t(slot) * total_cont_;
+      const uint8_t* idx = act_idx_.data() + size_t(slot) * total_heads_;
+      for (int a = 0; a < A; ++a) {
+        const AgentSpec& spec = cfg_.agents[a];
+        float* d = dst + act_off_[a];
+        halves_to_floats(h, size_t(spec.continuous), d);
+        h += spec.continuous;
+        d += spec.continuous;
+        for (int k : spec.discrete_heads) {
+          std::fill_n(d, k, 0.0f);
+          d[*idx++] = 1.0f;
+          d += k;
+        }
+      }
+    }
+  }
+  // Walk the stream's chain for the n-step window (nstep.h).
+  NStepStep win[kMaxNStep];
+  int len = 0;
+  uint32_t cur = slot;
+  for (;;) {
+    const uint8_t f = flags_[cur];
+    win[len++] = {rew_.data() + size_t(cur) * A, (f & kTerminated) != 0, (f & kTruncated) != 0};
+    if ((f & (kTerminated | kTruncated)) || len == n) break;
+    cur = next_[cur];
+    if (cur == kNone || !(flags_[cur] & kTransition))
+      throw std::logic_error("PrioritizedReplay::gather: broken n-step chain at slot " + std::to_string(slot));
+  }
+  const uint32_t boot = next_[cur];
+  float team = 0.0f;
+  const NStepResult r = nstep_returns(std::span<const NStepStep>(win, size_t(len)), n, A, cfg_.gamma,
+                                      out.returns ? out.returns + size_t(row) * A : nullptr, &team);
+  if (out.team_return) out.team_return[row] = team;
+  if (out.discount) out.discount[row] = r.discount;
+  if (out.steps) out.steps[row] = r.steps;
+  if (out.next_obs) {
+    float* d = out.next_obs + size_t(row) * total_obs_;
+    if (boot != kNone)
+      halves_to_floats(obs_.data() + size_t(boot) * total_obs_, total_obs_, d);
+    else
+      std::fill_n(d, total_obs_, 0.0f);  // terminated without a stored final obs: discount is 0
+  }
+}
+
+void PrioritizedReplay::sample(int B, double beta, sim::Rng& rng, const ReplayBatch& out) const {
+  if (B <= 0) throw std::invalid_argument("PrioritizedReplay::sample: batch must be positive");
+  if (out.indices == nullptr)
+    throw std::invalid_argument("PrioritizedReplay::sample: out.indices is required");
+  if (tree_.count_nonzero() == 0)
+    throw std::logic_error("PrioritizedReplay::sample: no sampleable timestep yet");
+  stratified_sample(tree_, B, cfg_.prioritized ? beta : 0.0, rng, out.indices, out.weights);
+  if (!cfg_.prioritized && out.weights) std::fill_n(out.weights, B, 1.0f);
+  for (int j = 0; j < B; ++j) gather(out.indices[j], j, out);
+}
+
+void PrioritizedReplay::update_priorities(const uint32_t* indices, const float* td_abs, int B) {
+  if (!cfg_.prioritized) return;
+  for (int j = 0; j < B; ++j) {
+    const float td = td_abs[j];
+    if (!std::isfinite(td))
+      throw std::invalid_argument("PrioritizedReplay::update_priorities: non-finite TD error in row " +
+                                  std::to_string(j));
+    const uint32_t s = indices[j];
+    if (s >= cfg_.capacity || tree_.get(s) <= 0.0) continue;
+    const double p = double(std::fabs(td)) + cfg_.priority_eps;  // paper eq. (3): |delta| + eps
+    max_priority_ = std::max(max_priority_, p);
+    tree_.set(s, std::pow(p, cfg_.alpha));
+  }
+}
+
+}  // namespace skyisle::rl
