@@ -26,6 +26,20 @@ bool is_simple(const Polygon& p, std::string* why = nullptr);  // no self-inters
 // no repeated consecutive points closer than Box2D's linear slop at our scale).
 std::string polygon_problem(const Polygon& p);
 
+// polygon_problem with the vertex it concerns, so a validator can name the JSON
+// path (islands[i].vertices[k]); vertex = -1 when the problem is the whole polygon.
+struct PolygonIssue {
+  std::string message;   // empty = usable
+  int vertex = -1;
+};
+PolygonIssue polygon_issue(const Polygon& p);
+// is_simple that also reports the index of a vertex on the offending edge.
+bool is_simple_at(const Polygon& p, std::string* why, int* vertex);
+// Consecutive vertices closer than this are rejected (map units): Box2D welds
+// points closer than 0.5 * b2_linearSlop (0.0025 m); 0.5 u stays above that for
+// any internal scale up to 200 u per metre.
+inline constexpr double kMinVertexSpacing = 0.5;
+
 // Convex decomposition (ear clipping + Hertel-Mehlhorn merge), every piece CCW
 // with 3..8 vertices. Precondition: polygon_problem(p) is empty.
 std::vector<Polygon> convex_pieces(const Polygon& p);
