@@ -12,16 +12,30 @@ set(SIM_SCENARIO_SOURCES
 set(SIM_WORLD_SOURCES
   arena.cpp
   vec_env.cpp
+  flight.cpp
+  spawn.cpp
+  sensing.cpp
+  electronic_warfare.cpp
+  combat.cpp
+  capture.cpp
+  rewards.cpp
+  observation.cpp
+  box2d_baseline.cpp
 )
 
 # Scripted policies: idle, random, rule-based expert (paper 3.3).
 set(SIM_POLICY_SOURCES
   policy.cpp
+  policy_rule.cpp
+  frequency_predictor.cpp
+  target_assignment.cpp
+  steering.cpp
 )
 
 # Recorder and .skyrep replays.
 set(SIM_REPLAY_SOURCES
   replay.cpp
+  crc32.cpp
 )
 
 add_library(skyisle_sim STATIC

@@ -37,7 +37,9 @@ class Arena {
   int team_size(int team) const;
   uint64_t episode_seed() const;
 
-  const ObservationLayout& obs_layout(UavType type) const;
+  const ObservationLayout& obs_layout(UavType type) const;   // red team's layout
+  // Layout of `type` units on `team` (differs from red's when team sizes differ).
+  const ObservationLayout& obs_layout(int team, UavType type) const;
   int obs_size(int team, int unit) const;
   // Writes obs_size(team, unit) floats for that unit, from its team's picture.
   void observe(int team, int unit, float* out) const;
@@ -45,6 +47,11 @@ class Arena {
 
   // Accumulated metrics of the current episode so far (final once done()).
   EpisodeMetrics metrics(int team) const;
+
+  // Moves one UAV (editor, tests, scripted set-ups): sets its position (clamped
+  // into the map), heading and, when speed > 0, its speed; its Box2D body
+  // follows. The team picture updates on the next step.
+  void place_uav(int team, int unit, Vec2 pos, double heading, double speed = 0.0);
 
   // Random generator of this arena (policies that need randomness keep their own).
   Rng& rng();

@@ -1,1 +1,918 @@
-// placeholder: being written
+// sim/replay.cpp — the `.skyrep` recorder, reader, verifier and exporters (SPEC 5).
+// The byte layout is documented at the top of sim/replay.h; this file is the one
+// place that writes or reads it. Reading is two passes: first the framing (record
+// tags and lengths, checked against the file size before anything is allocated)
+// and the trailer's CRC-32, then the contents. So a truncated file is reported as
+// truncated, a complete but altered one as a checksum mismatch, and no length or
+// count field can make the reader allocate more than the file it was given.
+#include "sim/replay.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <bit>
+#include <cerrno>
+#include <cmath>
+#include <charconv>
+#include <cstring>
+#include <filesystem>
+#include <optional>
+#include <system_error>
+
+#include "sim/binary_io.h"
+#include "sim/crc32.h"
+
+namespace skyisle::sim {
+namespace {
+
+constexpr unsigned char kMagic[8] = {'S', 'K', 'Y', 'R', 'E', 'P', 0, 1};
+constexpr uint32_t kFormatVersion = 1;
+constexpr size_t kFileHeaderBytes = 16;  // magic + version + header length
+constexpr uint8_t kTagFrame = 'F';
+constexpr uint8_t kTagEnd = 'E';
+constexpr size_t kRecordHeaderBytes = 5;  // tag + u32 payload length
+// Trailer payload without its metrics JSON: u32 json length, u8 terminated,
+// u8 truncated, u32 frame count, u32 crc.
+constexpr size_t kTrailerFixedBytes = 4 + 1 + 1 + 4 + 4;
+// Serialised sizes of the per-item blocks of a frame record (see replay.h).
+constexpr size_t kUavBytes = 6 * 4 + 3 + 4 * 2 + 4 + 2;       // 41
+constexpr size_t kTrackBytes = 1 + 3 * 4 + 2 + 2 + 1 + 4 + 2;  // 24
+constexpr size_t kActionBytes = 2 * 4 + 3 * 2;                 // 14
+constexpr size_t kEventBytes = 1 + 1 + 2 + 2 + 4;              // 10
+constexpr size_t kCaptureBytes = 1 + 4 + 1 + 1;                // 7
+// Frames are flushed to the .tmp in batches so a killed process leaves a
+// readable (truncated) prefix without paying a syscall per step.
+constexpr uint32_t kFlushEveryFrames = 64;
+constexpr int kMaxTeamSize = 4096;  // far beyond the 50 v 50 target; bounds allocations
+
+const char* team_name(int t) { return t == 0 ? "red" : "blue"; }
+
+const char* event_name(EventType t) {
+  switch (t) {
+    case EventType::Detect: return "detect";
+    case EventType::Shot: return "shot";
+    case EventType::Hit: return "hit";
+    case EventType::Miss: return "miss";
+    case EventType::InvalidAttack: return "invalid_attack";
+    case EventType::Kill: return "kill";
+    case EventType::Destroyed: return "destroyed";
+    case EventType::Crash: return "crash";
+    case EventType::Jam: return "jam";
+    case EventType::Captured: return "captured";
+  }
+  return "unknown";
+}
+constexpr uint8_t kMaxEventType = uint8_t(EventType::Captured);
+
+const char* outcome_name(Outcome o) {
+  return o == Outcome::Win ? "win" : o == Outcome::Loss ? "loss" : "draw";
+}
+const char* end_reason_name(EndReason r) {
+  switch (r) {
+    case EndReason::None: return "none";
+    case EndReason::Elimination: return "elimination";
+    case EndReason::Capture: return "capture";
+    case EndReason::TimeLimit: return "time_limit";
+  }
+  return "none";
+}
+
+// Shortest text that reads back to the same float (C++17 to_chars), so exports
+// are exact and readable ("0.3", not "0.30000001192092896").
+std::string fmt_float(float v) {
+  char b[32];
+  auto r = std::to_chars(b, b + sizeof b, v);
+  return std::string(b, r.ptr);
+}
+std::string fmt_double(double v) {
+  char b[32];
+  auto r = std::to_chars(b, b + sizeof b, v);
+  return std::string(b, r.ptr);
+}
+// A float as the JSON number with the same shortest text.
+double json_float(float v) {
+  if (!std::isfinite(v)) return double(v);  // nlohmann writes null for these
+  std::string s = fmt_float(v);
+  double d = 0;
+  std::from_chars(s.data(), s.data() + s.size(), d);
+  return d;
+}
+std::string hex32(uint32_t v) {
+  char b[16];
+  std::snprintf(b, sizeof b, "0x%08x", v);
+  return b;
+}
+
+// ---- serialisation of the pieces of a frame --------------------------------
+
+void write_uav(ByteWriter& w, const UavState& u) {
+  w.f32(u.x); w.f32(u.y); w.f32(u.heading); w.f32(u.roll); w.f32(u.speed); w.f32(u.hp);
+  w.u8(uint8_t(u.type)); w.u8(u.team); w.u8(u.alive ? 1 : 0);
+  w.i16(u.missiles); w.i16(u.cooldown); w.i16(u.radar); w.i16(u.jammer);
+  w.f32(u.radar_range);
+  w.i16(u.death_step);
+}
+
+void write_track(ByteWriter& w, const Track& t) {
+  w.u8(t.seen ? 1 : 0);
+  w.f32(t.x); w.f32(t.y); w.f32(t.heading);
+  w.i16(t.radar); w.i16(t.last_seen_step);
+  w.u8(t.passive ? 1 : 0);
+  w.f32(t.passive_bearing);
+  w.i16(t.passive_unit);
+}
+
+void write_action(ByteWriter& w, const UavAction& a) {
+  w.f32(a.roll_rate); w.f32(a.thrust);
+  w.i16(a.radar); w.i16(a.jammer); w.i16(a.attack);
+}
+
+void write_event(ByteWriter& w, const Event& e) {
+  w.u8(uint8_t(e.type)); w.u8(e.team); w.i16(e.unit); w.i16(e.target); w.f32(e.value);
+}
+
+nlohmann::ordered_json metrics_to_json(const EpisodeMetrics& m) {
+  nlohmann::ordered_json j;
+  j["average_reward"] = m.average_reward;
+  j["preservation"] = m.preservation;
+  j["outcome"] = outcome_name(m.outcome);
+  j["captured"] = m.captured;
+  j["kills"] = m.kills;
+  j["losses"] = m.losses;
+  j["shots"] = m.shots;
+  j["hits"] = m.hits;
+  j["failed_attacks"] = m.failed_attacks;
+  j["detections"] = m.detections;
+  j["length"] = m.length;
+  j["end_reason"] = end_reason_name(m.end_reason);
+  return j;
+}
+
+// ---- reading -----------------------------------------------------------------
+
+struct Source {
+  const std::string& name;
+  [[noreturn]] void fail(const std::string& msg) const { throw ReplayError(name + ": " + msg); }
+  [[noreturn]] void truncated(size_t at, size_t frame, const std::string& what) const {
+    fail("truncated at byte " + std::to_string(at) + " (frame " + std::to_string(frame) +
+         " of ?): " + what);
+  }
+  [[noreturn]] void corrupt(size_t at, const std::string& what) const {
+    fail("corrupted at byte " + std::to_string(at) + ": " + what);
+  }
+};
+
+const nlohmann::json& field(const Source& src, const nlohmann::json& obj, const char* obj_name,
+                            const char* key) {
+  auto it = obj.find(key);
+  if (it == obj.end()) src.fail(std::string(obj_name) + "." + key + ": missing");
+  return *it;
+}
+int64_t int_field(const Source& src, const nlohmann::json& obj, const char* obj_name,
+                  const char* key, int64_t lo, int64_t hi) {
+  const auto& v = field(src, obj, obj_name, key);
+  if (!v.is_number_integer())
+    src.fail(std::string(obj_name) + "." + key + ": expected an integer, got " + v.dump());
+  // Unsigned values above int64 range are out of every range we accept.
+  if (v.is_number_unsigned() && v.get<uint64_t>() > uint64_t(INT64_MAX))
+    src.fail(std::string(obj_name) + "." + key + ": out of range");
+  int64_t x = v.get<int64_t>();
+  if (x < lo || x > hi)
+    src.fail(std::string(obj_name) + "." + key + ": " + std::to_string(x) + " is outside [" +
+             std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return x;
+}
+double num_field(const Source& src, const nlohmann::json& obj, const char* obj_name,
+                 const char* key) {
+  const auto& v = field(src, obj, obj_name, key);
+  if (!v.is_number()) src.fail(std::string(obj_name) + "." + key + ": expected a number");
+  return v.get<double>();
+}
+std::string str_field(const Source& src, const nlohmann::json& obj, const char* obj_name,
+                      const char* key) {
+  const auto& v = field(src, obj, obj_name, key);
+  if (!v.is_string()) src.fail(std::string(obj_name) + "." + key + ": expected a string");
+  return v.get<std::string>();
+}
+
+EpisodeMetrics metrics_from_json(const Source& src, const nlohmann::json& j, const char* name) {
+  if (!j.is_object()) src.fail(std::string(name) + ": expected an object");
+  EpisodeMetrics m;
+  m.average_reward = num_field(src, j, name, "average_reward");
+  m.preservation = num_field(src, j, name, "preservation");
+  const std::string o = str_field(src, j, name, "outcome");
+  if (o == "win") m.outcome = Outcome::Win;
+  else if (o == "loss") m.outcome = Outcome::Loss;
+  else if (o == "draw") m.outcome = Outcome::Draw;
+  else src.fail(std::string(name) + ".outcome: unknown value \"" + o + "\"");
+  const auto& cap = field(src, j, name, "captured");
+  if (!cap.is_boolean()) src.fail(std::string(name) + ".captured: expected true or false");
+  m.captured = cap.get<bool>();
+  constexpr int64_t big = INT32_MAX;
+  m.kills = int(int_field(src, j, name, "kills", 0, big));
+  m.losses = int(int_field(src, j, name, "losses", 0, big));
+  m.shots = int(int_field(src, j, name, "shots", 0, big));
+  m.hits = int(int_field(src, j, name, "hits", 0, big));
+  m.failed_attacks = int(int_field(src, j, name, "failed_attacks", 0, big));
+  m.detections = int(int_field(src, j, name, "detections", 0, big));
+  m.length = int(int_field(src, j, name, "length", 0, big));
+  const std::string r = str_field(src, j, name, "end_reason");
+  if (r == "none") m.end_reason = EndReason::None;
+  else if (r == "elimination") m.end_reason = EndReason::Elimination;
+  else if (r == "capture") m.end_reason = EndReason::Capture;
+  else if (r == "time_limit") m.end_reason = EndReason::TimeLimit;
+  else src.fail(std::string(name) + ".end_reason: unknown value \"" + r + "\"");
+  return m;
+}
+
+ReplayHeader decode_header(const Source& src, std::string_view text) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    src.fail(std::string("header JSON does not parse: ") + e.what());
+  }
+  if (!j.is_object()) src.fail("header: expected a JSON object");
+  ReplayHeader h;
+  if (str_field(src, j, "header", "format") != "skyisle.replay")
+    src.fail("header.format: expected \"skyisle.replay\"");
+  h.format_version = uint32_t(int_field(src, j, "header", "format_version", 0, UINT32_MAX));
+  if (h.format_version != kFormatVersion)
+    src.fail("header.format_version " + std::to_string(h.format_version) +
+             " disagrees with the file's format version " + std::to_string(kFormatVersion));
+  h.skyisle_version = str_field(src, j, "header", "skyisle_version");
+  const auto& seed = field(src, j, "header", "seed");
+  if (!seed.is_number_unsigned() && !(seed.is_number_integer() && seed.get<int64_t>() >= 0))
+    src.fail("header.seed: expected an unsigned integer");
+  h.seed = seed.get<uint64_t>();
+  h.red_policy = str_field(src, j, "header", "red_policy");
+  h.blue_policy = str_field(src, j, "header", "blue_policy");
+  const auto& ts = field(src, j, "header", "team_size");
+  if (!ts.is_array() || ts.size() != 2)
+    src.fail("header.team_size: expected an array of two integers");
+  for (int t = 0; t < 2; ++t) {
+    if (!ts[size_t(t)].is_number_integer()) src.fail("header.team_size: expected integers");
+    int64_t n = ts[size_t(t)].get<int64_t>();
+    if (n < 1 || n > kMaxTeamSize)
+      src.fail("header.team_size[" + std::to_string(t) + "]: " + std::to_string(n) +
+               " is outside [1, " + std::to_string(kMaxTeamSize) + "]");
+    h.team_size[t] = int(n);
+  }
+  h.scenario_json = str_field(src, j, "header", "scenario");
+  ScenarioLoad load = parse_scenario(h.scenario_json, src.name + " (embedded scenario)");
+  if (!load.scenario) {
+    std::string msg = "header.scenario: the embedded scenario is invalid: ";
+    if (!load.problems.empty()) msg += load.problems[0].path + ": " + load.problems[0].message;
+    if (load.problems.size() > 1) msg += " (+" + std::to_string(load.problems.size() - 1) + " more)";
+    src.fail(msg);
+  }
+  h.scenario = std::move(*load.scenario);
+  for (int t = 0; t < 2; ++t)
+    if (h.scenario.team(t).size != h.team_size[t])
+      src.fail("header.team_size[" + std::to_string(t) + "]: " + std::to_string(h.team_size[t]) +
+               " disagrees with the embedded scenario's " + team_name(t) + ".size " +
+               std::to_string(h.scenario.team(t).size));
+  return h;
+}
+
+// Decodes one frame record's payload. `index` is the frame's position in the file.
+// Actions in the file are the ones that produced this frame; they are returned in
+// `produced_by` and moved to the previous frame by the caller.
+void decode_frame(const Source& src, ByteReader& r, size_t index, const ReplayHeader& h,
+                  ReplayFrame& f, std::vector<UavAction>& produced_by) {
+  const size_t record_start = r.pos();
+  auto bad = [&](const std::string& what) {
+    src.corrupt(record_start, "frame " + std::to_string(index) + ": " + what);
+  };
+  const int n_total = h.team_size[0] + h.team_size[1];
+  f.step = r.i32();
+  if (f.step != int(index))
+    bad("step " + std::to_string(f.step) + " where " + std::to_string(index) + " was expected");
+  const uint16_t n_uavs = r.u16();
+  if (n_uavs != n_total)
+    bad(std::to_string(n_uavs) + " UAVs where the header's teams have " + std::to_string(n_total));
+  r.need(size_t(n_uavs) * kUavBytes);
+  f.uavs.resize(n_uavs);
+  for (int i = 0; i < n_uavs; ++i) {
+    UavState& u = f.uavs[size_t(i)];
+    u.x = r.f32(); u.y = r.f32(); u.heading = r.f32(); u.roll = r.f32(); u.speed = r.f32();
+    u.hp = r.f32();
+    const uint8_t type = r.u8(), team = r.u8(), alive = r.u8();
+    const uint8_t expected_team = i < h.team_size[0] ? 0 : 1;
+    if (type > 1) bad("uav " + std::to_string(i) + ": type " + std::to_string(type) + " is not 0 or 1");
+    if (team != expected_team)
+      bad("uav " + std::to_string(i) + ": team " + std::to_string(team) + " in a " +
+          team_name(expected_team) + " slot");
+    if (alive > 1) bad("uav " + std::to_string(i) + ": alive flag " + std::to_string(alive));
+    u.type = UavType(type);
+    u.team = team;
+    u.alive = alive != 0;
+    u.missiles = r.i16(); u.cooldown = r.i16(); u.radar = r.i16(); u.jammer = r.i16();
+    u.radar_range = r.f32();
+    u.death_step = r.i16();
+  }
+  for (int t = 0; t < 2; ++t) {
+    const uint16_t n = r.u16();
+    const int enemies = h.team_size[other_team(t)];
+    if (n != enemies)
+      bad(std::string(team_name(t)) + " picture holds " + std::to_string(n) +
+          " tracks where the enemy has " + std::to_string(enemies) + " UAVs");
+    r.need(size_t(n) * kTrackBytes);
+    f.tracks[t].resize(n);
+    for (Track& k : f.tracks[t]) {
+      k.seen = r.u8() != 0;
+      k.x = r.f32(); k.y = r.f32(); k.heading = r.f32();
+      k.radar = r.i16(); k.last_seen_step = r.i16();
+      k.passive = r.u8() != 0;
+      k.passive_bearing = r.f32();
+      k.passive_unit = r.i16();
+    }
+  }
+  const uint16_t n_actions = r.u16();
+  const int want_actions = index == 0 ? 0 : n_total;
+  if (n_actions != want_actions)
+    bad(std::to_string(n_actions) + " actions where " + std::to_string(want_actions) +
+        " were expected");
+  r.need(size_t(n_actions) * kActionBytes);
+  produced_by.resize(n_actions);
+  for (UavAction& a : produced_by) {
+    a.roll_rate = r.f32(); a.thrust = r.f32();
+    a.radar = r.i16(); a.jammer = r.i16(); a.attack = r.i16();
+  }
+  const uint16_t n_rewards = r.u16();
+  if (n_rewards != 0 && n_rewards != n_total)
+    bad(std::to_string(n_rewards) + " rewards where 0 or " + std::to_string(n_total) +
+        " were expected");
+  r.need(size_t(n_rewards) * 4);
+  f.rewards.resize(n_rewards);
+  for (float& x : f.rewards) x = r.f32();
+  const uint32_t n_events = r.u32();
+  // Checked against the bytes present before resize: a forged count cannot allocate.
+  if (size_t(n_events) > r.remaining() / kEventBytes)
+    bad(std::to_string(n_events) + " events do not fit in the record");
+  f.events.resize(n_events);
+  for (Event& e : f.events) {
+    const uint8_t type = r.u8();
+    if (type > kMaxEventType) bad("event type " + std::to_string(type) + " is unknown");
+    e.type = EventType(type);
+    e.team = r.u8();
+    if (e.team > 1) bad("event team " + std::to_string(e.team));
+    e.unit = r.i16();
+    e.target = r.i16();
+    e.value = r.f32();
+    if (e.unit < -1 || e.unit >= h.team_size[e.team] || e.target < -1 ||
+        e.target >= h.team_size[other_team(e.team)])
+      bad(std::string("event ") + event_name(e.type) + " names unit " + std::to_string(e.unit) +
+          " / target " + std::to_string(e.target) + " outside the teams");
+  }
+  f.capture_holder = r.i8();
+  f.capture_progress = r.f32();
+  f.contested = r.u8() != 0;
+  f.captured_by = r.i8();
+  if (f.capture_holder < -1 || f.capture_holder > 1 || f.captured_by < -1 || f.captured_by > 1)
+    bad("capture holder/captured_by outside -1..1");
+  if (!r.at_end()) bad(std::to_string(r.remaining()) + " unread bytes at the end of the record");
+}
+
+}  // namespace
+
+// ---- ReplayWriter --------------------------------------------------------------
+
+ReplayWriter::~ReplayWriter() {
+  // Destroyed without finish() (an exception unwound the recording loop): the
+  // partial .tmp is removed so no half-written file is left behind. A killed
+  // process never runs this; its .tmp stays and reads as "truncated".
+  if (file_) {
+    std::fclose(file_);
+    std::remove(tmp_path_.c_str());
+  }
+}
+
+void ReplayWriter::put(const void* data, size_t n) {
+  if (std::fwrite(data, 1, n, file_) != n)
+    throw ReplayError(tmp_path_ + ": write failed: " + std::strerror(errno));
+  crc_ = crc32_update(crc_, data, n);
+}
+
+void ReplayWriter::write_frame(const Arena& arena, std::span<const UavAction> actions) {
+  const WorldState& s = arena.state();
+  buf_.clear();
+  ByteWriter w(buf_);
+  w.u8(kTagFrame);
+  w.u32(0);  // payload length, patched below
+  w.i32(s.step);
+  w.u16(uint16_t(s.uavs.size()));
+  for (const UavState& u : s.uavs) write_uav(w, u);
+  for (int t = 0; t < 2; ++t) {
+    w.u16(uint16_t(s.tracks[t].size()));
+    for (const Track& k : s.tracks[t]) write_track(w, k);
+  }
+  w.u16(uint16_t(actions.size()));
+  for (const UavAction& a : actions) write_action(w, a);
+  // The arena may leave the reward vector empty before the first step.
+  w.u16(uint16_t(s.reward.size()));
+  for (float x : s.reward) w.f32(x);
+  w.u32(uint32_t(s.events.size()));
+  for (const Event& e : s.events) write_event(w, e);
+  w.i8(int8_t(s.capture_holder));
+  w.f32(s.capture_progress);
+  w.u8(s.contested ? 1 : 0);
+  w.i8(int8_t(s.captured_by));
+  w.patch_u32(1, uint32_t(buf_.size() - kRecordHeaderBytes));
+  put(buf_.data(), buf_.size());
+  ++frames_;
+  if (frames_ % kFlushEveryFrames == 0) std::fflush(file_);
+}
+
+void ReplayWriter::open(const std::string& path, const Arena& arena,
+                        const std::string& red_policy, const std::string& blue_policy) {
+  if (file_) throw ReplayError(path + ": ReplayWriter::open while " + path_ + " is still open");
+  const WorldState& s = arena.state();
+  if (s.step != 0)
+    throw ReplayError(path + ": ReplayWriter::open must follow Arena::reset (arena is at step " +
+                      std::to_string(s.step) + ")");
+  path_ = path;
+  tmp_path_ = path + ".tmp";
+  file_ = std::fopen(tmp_path_.c_str(), "wb");
+  if (!file_) throw ReplayError(tmp_path_ + ": cannot open for writing: " + std::strerror(errno));
+  crc_ = 0;
+  frames_ = 0;
+  const size_t n = s.uavs.size();
+  const size_t frame_bytes = kRecordHeaderBytes + 4 + 2 + n * kUavBytes +
+                             2 * (2 + n * kTrackBytes) + 2 + n * kActionBytes + 2 + n * 4 + 4 +
+                             16 * n * kEventBytes + kCaptureBytes;
+  // Reserved once; clear() keeps capacity, so add_step does not allocate unless a
+  // step has more than 16 events per UAV.
+  buf_.reserve(std::max<size_t>(frame_bytes, 1 << 16));
+
+  nlohmann::ordered_json h;
+  h["format"] = "skyisle.replay";
+  h["format_version"] = kFormatVersion;
+  h["skyisle_version"] = SKYISLE_VERSION;
+  h["seed"] = arena.episode_seed();
+  h["red_policy"] = red_policy;
+  h["blue_policy"] = blue_policy;
+  h["team_size"] = {arena.team_size(0), arena.team_size(1)};
+  h["scenario"] = scenario_to_json(arena.scenario());
+  const std::string text = h.dump();
+
+  buf_.clear();
+  ByteWriter w(buf_);
+  w.bytes(kMagic, sizeof kMagic);
+  w.u32(kFormatVersion);
+  w.u32(uint32_t(text.size()));
+  w.bytes(text.data(), text.size());
+  put(buf_.data(), buf_.size());
+  write_frame(arena, {});
+}
+
+void ReplayWriter::add_step(const Arena& arena, std::span<const UavAction> actions) {
+  if (!file_) throw ReplayError("ReplayWriter::add_step without open()");
+  if (arena.state().step != int(frames_))
+    throw ReplayError(path_ + ": add_step must follow each Arena::step exactly once (arena at step " +
+                      std::to_string(arena.state().step) + ", recording holds " +
+                      std::to_string(frames_) + " frames)");
+  if (actions.size() != size_t(arena.num_uavs()))
+    throw ReplayError(path_ + ": add_step got " + std::to_string(actions.size()) +
+                      " actions for " + std::to_string(arena.num_uavs()) + " UAVs");
+  write_frame(arena, actions);
+}
+
+void ReplayWriter::finish(const Arena& arena) {
+  if (!file_) throw ReplayError("ReplayWriter::finish without open()");
+  nlohmann::ordered_json m;
+  m["red"] = metrics_to_json(arena.metrics(0));
+  m["blue"] = metrics_to_json(arena.metrics(1));
+  m["winner"] = arena.state().winner;
+  const std::string text = m.dump();
+  buf_.clear();
+  ByteWriter w(buf_);
+  w.u8(kTagEnd);
+  w.u32(uint32_t(kTrailerFixedBytes + text.size()));
+  w.u32(uint32_t(text.size()));
+  w.bytes(text.data(), text.size());
+  w.u8(arena.state().terminated ? 1 : 0);
+  w.u8(arena.state().truncated ? 1 : 0);
+  w.u32(frames_);
+  put(buf_.data(), buf_.size());
+  // The CRC covers every byte before it, including this record's own start.
+  buf_.clear();
+  w.u32(crc_);
+  put(buf_.data(), buf_.size());
+  std::FILE* f = file_;
+  file_ = nullptr;
+  bool ok = std::fflush(f) == 0;
+  int err = errno;
+  if (std::fclose(f) != 0 && ok) {
+    ok = false;
+    err = errno;
+  }
+  if (!ok) {
+    std::remove(tmp_path_.c_str());
+    throw ReplayError(tmp_path_ + ": write failed: " + std::strerror(err));
+  }
+  if (std::rename(tmp_path_.c_str(), path_.c_str()) != 0) {
+    const int e = errno;
+    std::remove(tmp_path_.c_str());
+    throw ReplayError(path_ + ": cannot rename " + tmp_path_ + " into place: " + std::strerror(e));
+  }
+}
+
+// ---- reading -------------------------------------------------------------------
+
+Replay parse_replay(std::span<const unsigned char> bytes, const std::string& source) {
+  const Source src{source};
+  const unsigned char* d = bytes.data();
+  const size_t size = bytes.size();
+
+  // Magic first, on whatever prefix exists, so a foreign file is never called truncated.
+  if (size == 0) src.fail("empty file, not a skyisle replay");
+  if (std::memcmp(d, kMagic, std::min(size, sizeof kMagic)) != 0)
+    src.fail("not a skyisle replay (bad magic)");
+  if (size < kFileHeaderBytes) src.truncated(size, 0, "file ends inside the file header");
+  ByteReader top(d, sizeof kMagic, size);
+  const uint32_t version = top.u32();
+  if (version != kFormatVersion)
+    src.fail("unsupported format version " + std::to_string(version) + " (this build reads " +
+             std::to_string(kFormatVersion) + ")");
+  const uint32_t header_len = top.u32();
+  if (header_len > top.remaining())
+    src.truncated(size, 0, "file ends inside the header JSON (it declares " +
+                               std::to_string(header_len) + " bytes, " +
+                               std::to_string(top.remaining()) + " remain)");
+  const std::string_view header_text = top.view(header_len);
+
+  // Pass 1: framing. Record offsets only; nothing sized by a file field is allocated.
+  std::vector<size_t> frame_at;  // payload offset of each frame record
+  std::vector<uint32_t> frame_len;
+  size_t trailer_at = 0;
+  uint32_t trailer_len = 0;
+  while (true) {
+    const size_t at = top.pos();
+    if (top.at_end())
+      src.truncated(at, frame_at.size(),
+                    "file ends after " + std::to_string(frame_at.size()) +
+                        " frames without a trailer record (the recording was not finished)");
+    if (top.remaining() < kRecordHeaderBytes)
+      src.truncated(size, frame_at.size(), "file ends inside a record header");
+    const uint8_t tag = top.u8();
+    const uint32_t len = top.u32();
+    if (tag != kTagFrame && tag != kTagEnd) {
+      char t[8];
+      std::snprintf(t, sizeof t, "0x%02x", tag);
+      src.corrupt(at, std::string("unknown record tag ") + t + " (expected 'F' frame or 'E' trailer)");
+    }
+    if (len > top.remaining())
+      src.truncated(size, frame_at.size(),
+                    std::string("file ends inside a ") + (tag == kTagFrame ? "frame" : "trailer") +
+                        " record (it declares " + std::to_string(len) + " bytes, " +
+                        std::to_string(top.remaining()) + " remain)");
+    if (tag == kTagFrame) {
+      frame_at.push_back(top.pos());
+      frame_len.push_back(len);
+      top.skip(len);
+      continue;
+    }
+    trailer_at = top.pos();
+    trailer_len = len;
+    top.skip(len);
+    if (!top.at_end())
+      src.corrupt(top.pos(), std::to_string(top.remaining()) + " bytes after the trailer record");
+    break;
+  }
+  if (trailer_len < kTrailerFixedBytes)
+    src.corrupt(trailer_at, "trailer record of " + std::to_string(trailer_len) +
+                                " bytes is shorter than its fixed fields");
+  const uint32_t computed = crc32(d, size - 4);
+  ByteReader crc_reader(d, size - 4, size);
+  const uint32_t stored = crc_reader.u32();
+  if (stored != computed)
+    src.fail("checksum mismatch (stored " + hex32(stored) + ", computed " + hex32(computed) + ")");
+  if (frame_at.empty()) src.corrupt(kFileHeaderBytes + header_len, "no frame records");
+
+  // Pass 2: contents. The checksum matched, so errors here mean a faulty writer.
+  Replay rep;
+  rep.header = decode_header(src, header_text);
+  rep.frames.resize(frame_at.size());
+  std::vector<UavAction> produced_by;
+  for (size_t k = 0; k < frame_at.size(); ++k) {
+    ByteReader r(d, frame_at[k], frame_at[k] + frame_len[k]);
+    try {
+      decode_frame(src, r, k, rep.header, rep.frames[k], produced_by);
+    } catch (const ByteUnderflow& u) {
+      src.corrupt(u.offset, "frame " + std::to_string(k) + ": record too short for its contents");
+    }
+    if (k > 0) rep.frames[k - 1].actions = produced_by;
+  }
+  ByteReader t(d, trailer_at, trailer_at + trailer_len);
+  const uint32_t json_len = t.u32();
+  if (json_len > trailer_len - kTrailerFixedBytes)
+    src.corrupt(trailer_at, "trailer metrics JSON length " + std::to_string(json_len) +
+                                " exceeds the record");
+  const std::string_view mtext = t.view(json_len);
+  const uint8_t term = t.u8(), trunc = t.u8();
+  const uint32_t n_frames = t.u32();
+  if (t.remaining() != 4) src.corrupt(t.pos(), "trailer record has unread bytes");
+  if (term > 1 || trunc > 1) src.corrupt(trailer_at, "trailer flags are not 0 or 1");
+  rep.terminated = term != 0;
+  rep.truncated = trunc != 0;
+  if (n_frames != frame_at.size())
+    src.corrupt(trailer_at, "trailer says " + std::to_string(n_frames) + " frames, the file holds " +
+                                std::to_string(frame_at.size()));
+  nlohmann::json mj;
+  try {
+    mj = nlohmann::json::parse(mtext);
+  } catch (const nlohmann::json::exception& e) {
+    src.fail(std::string("trailer metrics JSON does not parse: ") + e.what());
+  }
+  if (!mj.is_object()) src.fail("trailer metrics: expected a JSON object");
+  rep.metrics[0] = metrics_from_json(src, field(src, mj, "metrics", "red"), "metrics.red");
+  rep.metrics[1] = metrics_from_json(src, field(src, mj, "metrics", "blue"), "metrics.blue");
+  return rep;
+}
+
+Replay read_replay(const std::string& path) {
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(st))
+    throw ReplayError(path + ": cannot open: " +
+                      (ec ? ec.message() : std::string(std::strerror(ENOENT))));
+  if (!std::filesystem::is_regular_file(st)) throw ReplayError(path + ": not a regular file");
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) throw ReplayError(path + ": cannot open: " + std::strerror(errno));
+  std::vector<unsigned char> data;
+  unsigned char chunk[1 << 16];
+  size_t got;
+  while ((got = std::fread(chunk, 1, sizeof chunk, f)) > 0) data.insert(data.end(), chunk, chunk + got);
+  const bool failed = std::ferror(f) != 0;
+  std::fclose(f);
+  if (failed) throw ReplayError(path + ": read error");
+  return parse_replay(data, path);
+}
+
+// ---- verification ----------------------------------------------------------------
+
+namespace {
+
+bool same(float a, float b) { return std::bit_cast<uint32_t>(a) == std::bit_cast<uint32_t>(b); }
+
+struct Mismatch {
+  std::string where;
+  std::string msg;
+  template <class T>
+  bool check(const char* name, T recorded, T simulated) {
+    bool eq;
+    if constexpr (std::is_same_v<T, float>) eq = same(recorded, simulated);
+    else eq = recorded == simulated;
+    if (eq) return true;
+    std::string a, b;
+    if constexpr (std::is_same_v<T, float>) {
+      a = fmt_float(recorded);
+      b = fmt_float(simulated);
+    } else {
+      a = std::to_string(+recorded);
+      b = std::to_string(+simulated);
+    }
+    msg = where + ": " + name + " recorded " + a + " but re-simulated " + b;
+    return false;
+  }
+};
+
+std::string uav_name(const ReplayHeader& h, size_t i) {
+  const int t = int(i) < h.team_size[0] ? 0 : 1;
+  const int unit = t == 0 ? int(i) : int(i) - h.team_size[0];
+  return std::string(team_name(t)) + " uav " + std::to_string(unit);
+}
+
+std::string compare_frame(const ReplayHeader& h, size_t k, const ReplayFrame& f,
+                          const WorldState& s) {
+  Mismatch m;
+  const std::string fr = "frame " + std::to_string(k);
+  m.where = fr;
+  if (!m.check("step", f.step, s.step)) return m.msg;
+  if (!m.check("uav count", f.uavs.size(), s.uavs.size())) return m.msg;
+  for (size_t i = 0; i < f.uavs.size(); ++i) {
+    const UavState &a = f.uavs[i], &b = s.uavs[i];
+    m.where = fr + ": " + uav_name(h, i);
+    if (!(m.check("x", a.x, b.x) && m.check("y", a.y, b.y) &&
+          m.check("heading", a.heading, b.heading) && m.check("roll", a.roll, b.roll) &&
+          m.check("speed", a.speed, b.speed) && m.check("hp", a.hp, b.hp) &&
+          m.check("type", int(a.type), int(b.type)) && m.check("team", a.team, b.team) &&
+          m.check("alive", a.alive, b.alive) && m.check("missiles", a.missiles, b.missiles) &&
+          m.check("cooldown", a.cooldown, b.cooldown) && m.check("radar", a.radar, b.radar) &&
+          m.check("jammer", a.jammer, b.jammer) &&
+          m.check("radar_range", a.radar_range, b.radar_range) &&
+          m.check("death_step", a.death_step, b.death_step)))
+      return m.msg;
+  }
+  for (int t = 0; t < 2; ++t) {
+    m.where = fr + ": " + team_name(t) + " picture";
+    if (!m.check("track count", f.tracks[t].size(), s.tracks[t].size())) return m.msg;
+    for (size_t e = 0; e < f.tracks[t].size(); ++e) {
+      const Track &a = f.tracks[t][e], &b = s.tracks[t][e];
+      m.where = fr + ": " + team_name(t) + " track of enemy " + std::to_string(e);
+      if (!(m.check("seen", a.seen, b.seen) && m.check("x", a.x, b.x) && m.check("y", a.y, b.y) &&
+            m.check("heading", a.heading, b.heading) && m.check("radar", a.radar, b.radar) &&
+            m.check("last_seen_step", a.last_seen_step, b.last_seen_step) &&
+            m.check("passive", a.passive, b.passive) &&
+            m.check("passive_bearing", a.passive_bearing, b.passive_bearing) &&
+            m.check("passive_unit", a.passive_unit, b.passive_unit)))
+        return m.msg;
+    }
+  }
+  m.where = fr;
+  if (!m.check("reward count", f.rewards.size(), s.reward.size())) return m.msg;
+  for (size_t i = 0; i < f.rewards.size(); ++i) {
+    m.where = fr + ": " + uav_name(h, i);
+    if (!m.check("reward", f.rewards[i], s.reward[i])) return m.msg;
+  }
+  m.where = fr;
+  if (!m.check("event count", f.events.size(), s.events.size())) return m.msg;
+  for (size_t i = 0; i < f.events.size(); ++i) {
+    const Event &a = f.events[i], &b = s.events[i];
+    m.where = fr + ": event " + std::to_string(i) + " (" + event_name(a.type) + ")";
+    if (!(m.check("type", int(a.type), int(b.type)) && m.check("team", a.team, b.team) &&
+          m.check("unit", a.unit, b.unit) && m.check("target", a.target, b.target) &&
+          m.check("value", a.value, b.value)))
+      return m.msg;
+  }
+  m.where = fr + ": capture";
+  if (!(m.check("holder", f.capture_holder, s.capture_holder) &&
+        m.check("progress", f.capture_progress, s.capture_progress) &&
+        m.check("contested", f.contested, s.contested) &&
+        m.check("captured_by", f.captured_by, s.captured_by)))
+    return m.msg;
+  return "";
+}
+
+}  // namespace
+
+std::string verify_replay(const Replay& r) {
+  if (r.frames.empty()) return "the replay has no frames";
+  std::optional<Arena> arena;
+  try {
+    arena.emplace(r.header.scenario);
+  } catch (const std::exception& e) {
+    return std::string("cannot build the arena from the embedded scenario: ") + e.what();
+  }
+  arena->reset(r.header.seed);
+  const size_t n = size_t(arena->num_uavs());
+  if (std::string m = compare_frame(r.header, 0, r.frames[0], arena->state()); !m.empty()) return m;
+  for (size_t k = 0; k + 1 < r.frames.size(); ++k) {
+    const auto& acts = r.frames[k].actions;
+    if (acts.size() != n)
+      return "frame " + std::to_string(k) + ": " + std::to_string(acts.size()) +
+             " recorded actions for " + std::to_string(n) + " UAVs";
+    if (arena->state().done())
+      return "frame " + std::to_string(k + 1) + ": the re-simulated episode ended at step " +
+             std::to_string(arena->state().step) + " but the recording continues";
+    arena->step(acts);
+    if (std::string m = compare_frame(r.header, k + 1, r.frames[k + 1], arena->state()); !m.empty())
+      return m;
+  }
+  const WorldState& s = arena->state();
+  const std::string end = "end of episode";
+  if (r.terminated != s.terminated || r.truncated != s.truncated)
+    return end + ": recorded terminated=" + std::to_string(r.terminated) + " truncated=" +
+           std::to_string(r.truncated) + ", re-simulated terminated=" + std::to_string(s.terminated) +
+           " truncated=" + std::to_string(s.truncated);
+  for (int t = 0; t < 2; ++t) {
+    const EpisodeMetrics a = r.metrics[t], b = arena->metrics(t);
+    const std::string w = end + ": " + team_name(t) + " metrics ";
+    auto d = [&](const char* name, double x, double y) -> std::string {
+      if (std::bit_cast<uint64_t>(x) == std::bit_cast<uint64_t>(y)) return "";
+      return w + name + " recorded " + fmt_double(x) + " but re-simulated " + fmt_double(y);
+    };
+    auto i = [&](const char* name, int x, int y) -> std::string {
+      if (x == y) return "";
+      return w + name + " recorded " + std::to_string(x) + " but re-simulated " + std::to_string(y);
+    };
+    for (const std::string& m :
+         {d("average_reward", a.average_reward, b.average_reward),
+          d("preservation", a.preservation, b.preservation),
+          i("outcome", int(a.outcome), int(b.outcome)), i("captured", a.captured, b.captured),
+          i("kills", a.kills, b.kills), i("losses", a.losses, b.losses),
+          i("shots", a.shots, b.shots), i("hits", a.hits, b.hits),
+          i("failed_attacks", a.failed_attacks, b.failed_attacks),
+          i("detections", a.detections, b.detections), i("length", a.length, b.length),
+          i("end_reason", int(a.end_reason), int(b.end_reason))})
+      if (!m.empty()) return m;
+  }
+  return "";
+}
+
+// ---- exports ---------------------------------------------------------------------
+
+std::string replay_to_json(const Replay& r) {
+  using J = nlohmann::ordered_json;
+  const ReplayHeader& h = r.header;
+  J out;
+  out["format"] = "skyisle.replay.json";
+  J& hj = out["header"];
+  hj["format_version"] = h.format_version;
+  hj["skyisle_version"] = h.skyisle_version;
+  hj["seed"] = h.seed;
+  hj["red_policy"] = h.red_policy;
+  hj["blue_policy"] = h.blue_policy;
+  hj["team_size"] = {h.team_size[0], h.team_size[1]};
+  hj["scenario"] = J::parse(h.scenario_json);
+  out["terminated"] = r.terminated;
+  out["truncated"] = r.truncated;
+  out["metrics"]["red"] = metrics_to_json(r.metrics[0]);
+  out["metrics"]["blue"] = metrics_to_json(r.metrics[1]);
+  // Frames are dumped one at a time (one compact line each), so the JSON tree in
+  // memory is one frame, not the episode: a 13,000-step 7 v 7 export would
+  // otherwise hold a ~0.4 GB DOM for a 100 MB text.
+  std::string text = out.dump(1);
+  text.pop_back();  // the closing '}'
+  text += ",\n \"frames\": [\n";
+  for (size_t fi = 0; fi < r.frames.size(); ++fi) {
+    const ReplayFrame& f = r.frames[fi];
+    J fj;
+    fj["step"] = f.step;
+    J uavs = J::array();
+    for (size_t i = 0; i < f.uavs.size(); ++i) {
+      const UavState& u = f.uavs[i];
+      uavs.push_back({{"team", team_name(u.team)},
+                      {"slot", u.team == 0 ? int(i) : int(i) - h.team_size[0]},
+                      {"type", u.type == UavType::Fighter ? "fighter" : "recon"},
+                      {"alive", u.alive},
+                      {"x", json_float(u.x)},
+                      {"y", json_float(u.y)},
+                      {"heading", json_float(u.heading)},
+                      {"roll", json_float(u.roll)},
+                      {"speed", json_float(u.speed)},
+                      {"hp", json_float(u.hp)},
+                      {"missiles", u.missiles},
+                      {"cooldown", u.cooldown},
+                      {"radar", u.radar},
+                      {"jammer", u.jammer},
+                      {"radar_range", json_float(u.radar_range)},
+                      {"death_step", u.death_step}});
+    }
+    fj["uavs"] = std::move(uavs);
+    for (int t = 0; t < 2; ++t) {
+      J tr = J::array();
+      for (const Track& k : f.tracks[t])
+        tr.push_back({{"seen", k.seen},
+                      {"x", json_float(k.x)},
+                      {"y", json_float(k.y)},
+                      {"heading", json_float(k.heading)},
+                      {"radar", k.radar},
+                      {"last_seen_step", k.last_seen_step},
+                      {"passive", k.passive},
+                      {"passive_bearing", json_float(k.passive_bearing)},
+                      {"passive_unit", k.passive_unit}});
+      fj["tracks"][team_name(t)] = std::move(tr);
+    }
+    J acts = J::array();
+    for (const UavAction& a : f.actions)
+      acts.push_back({{"roll_rate", json_float(a.roll_rate)},
+                      {"thrust", json_float(a.thrust)},
+                      {"radar", a.radar},
+                      {"jammer", a.jammer},
+                      {"attack", a.attack}});
+    fj["actions"] = std::move(acts);
+    J rew = J::array();
+    for (float x : f.rewards) rew.push_back(json_float(x));
+    fj["rewards"] = std::move(rew);
+    J ev = J::array();
+    for (const Event& e : f.events)
+      ev.push_back({{"type", event_name(e.type)},
+                    {"team", team_name(e.team)},
+                    {"unit", e.unit},
+                    {"target", e.target},
+                    {"value", json_float(e.value)}});
+    fj["events"] = std::move(ev);
+    fj["capture"] = {{"holder", f.capture_holder},
+                     {"progress", json_float(f.capture_progress)},
+                     {"contested", f.contested},
+                     {"captured_by", f.captured_by}};
+    text += "  ";
+    text += fj.dump();
+    text += fi + 1 < r.frames.size() ? ",\n" : "\n";
+  }
+  text += " ]\n}\n";
+  return text;
+}
+
+std::string replay_to_csv(const Replay& r) {
+  std::string out = "step,team,slot,type,alive,x,y,heading,roll,speed,hp,missiles,radar,jammer,reward\n";
+  const int n_red = r.header.team_size[0];
+  for (const ReplayFrame& f : r.frames) {
+    for (size_t i = 0; i < f.uavs.size(); ++i) {
+      const UavState& u = f.uavs[i];
+      const int slot = u.team == 0 ? int(i) : int(i) - n_red;
+      const float reward = i < f.rewards.size() ? f.rewards[i] : 0.0f;
+      out += std::to_string(f.step) + ',' + team_name(u.team) + ',' + std::to_string(slot) + ',' +
+             (u.type == UavType::Fighter ? "fighter" : "recon") + ',' + (u.alive ? '1' : '0') +
+             ',' + fmt_float(u.x) + ',' + fmt_float(u.y) + ',' + fmt_float(u.heading) + ',' +
+             fmt_float(u.roll) + ',' + fmt_float(u.speed) + ',' + fmt_float(u.hp) + ',' +
+             std::to_string(u.missiles) + ',' + std::to_string(u.radar) + ',' +
+             std::to_string(u.jammer) + ',' + fmt_float(reward) + '\n';
+    }
+  }
+  return out;
+}
+
+}  // namespace skyisle::sim

@@ -1,14 +1,33 @@
-// sim/replay.h — the `.skyrep` episode recording (SPEC 5). Binary, little-endian:
-//   magic "SKYREP\0\1", u32 format version, u32 header length, header JSON
-//   (scenario embedded canonically, seed, policies, skyisle version, team sizes),
-//   then one frame record per step (tag 'F'), streamed as the battle runs, then
-//   a trailer record (tag 'E') with final metrics JSON and a CRC-32 over every
-//   preceding byte. Frame: step, per-uav state (UavState fields), the actions
-//   that produced the next state, rewards, events, capture state.
-// A truncated or corrupted file gives a ReplayError naming the file and offset.
+// sim/replay.h — the `.skyrep` episode recording (SPEC 5). Binary, little-endian,
+// every field serialised explicitly (sim/binary_io.h; never a struct memcpy).
+//   0  8  magic "SKYREP\0\1"
+//   8  4  u32 format version (1)
+//  12  4  u32 header length H
+//  16  H  header JSON: {"format":"skyisle.replay","format_version","skyisle_version",
+//         "seed","red_policy","blue_policy","team_size":[N,M],"scenario":"<canonical
+//         scenario JSON, as a string>"}. No creation time: the same scenario, seed and
+//         actions give a byte-identical file.
+//  then records: u8 tag, u32 payload length, payload.
+//   'F' frame, one per step, streamed as the battle runs (frame 0 = just after reset):
+//       i32 step; u16 U (= N+M) x uav {f32 x,y,heading,roll,speed,hp; u8 type,team,
+//       alive; i16 missiles,cooldown,radar,jammer; f32 radar_range; i16 death_step};
+//       for red then blue: u16 count x track {u8 seen; f32 x,y,heading; i16 radar,
+//       last_seen_step; u8 passive; f32 passive_bearing; i16 passive_unit};
+//       u16 A x action {f32 roll_rate,thrust; i16 radar,jammer,attack} -- the actions
+//       that PRODUCED this frame (A = 0 in frame 0, U after), moved to the previous
+//       ReplayFrame on read; u16 R (0 or U) x f32 reward; u32 E x event {u8 type,
+//       team; i16 unit,target; f32 value}; i8 capture_holder; f32 capture_progress;
+//       u8 contested; i8 captured_by.
+//   'E' trailer, last: u32 length + metrics JSON {"red":{EpisodeMetrics},"blue":{..},
+//       "winner"}, u8 terminated, u8 truncated, u32 frame count, u32 CRC-32 (IEEE)
+//       of every byte of the file before it.
+// The writer streams to PATH.tmp and renames on finish, so PATH exists only complete.
+// A truncated or corrupted file gives a ReplayError naming the file and offset;
+// every length and count is checked against the bytes present before allocating.
 #pragma once
 #include <cstdint>
 #include <cstdio>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -79,10 +98,14 @@ class ReplayWriter {
   std::string path_, tmp_path_;
   uint32_t crc_ = 0;
   std::vector<unsigned char> buf_;
+  uint32_t frames_ = 0;           // frame records written so far
   void put(const void* data, size_t n);
+  void write_frame(const Arena& arena, std::span<const UavAction> actions);
 };
 
 Replay read_replay(const std::string& path);   // throws ReplayError
+// The same on bytes in memory; `source` names them in messages.
+Replay parse_replay(std::span<const unsigned char> bytes, const std::string& source);
 
 // Re-simulates from the header's seed and the recorded actions; returns an empty
 // string when every frame's state matches bit for bit, else the first mismatch.

@@ -1,0 +1,31 @@
+// sim/electronic_warfare.h — MaCA-style electronic warfare (SPEC 2, on by default).
+// K frequency points; a fighter's jammer spot-jams one frequency (action 1..K)
+// or barrages all (action K+1) inside jam_range and the jam_sector half-angle
+// around its heading. A radar inside that zone, switched on, has its range
+// multiplied by spot_factor when spot-jammed on its own frequency, by
+// barrage_factor under barrage; several jammers: the strongest (smallest)
+// factor wins. Jammer receivers sense enemy radars passively (bearing and
+// frequency, no distance) within passive_range. Our choice: every alive fighter
+// carries a receiver that works whether its own jammer is on or off (a receiver
+// listens; it does not need to transmit).
+#pragma once
+#include "sim/scenario.h"
+#include "sim/world.h"
+
+namespace skyisle::sim {
+
+inline bool jammer_is_barrage(int jammer, int frequencies) { return jammer == frequencies + 1; }
+inline bool jammer_is_spot(int jammer, int frequencies) { return jammer >= 1 && jammer <= frequencies; }
+
+// Range factor (1 = unaffected) that `jammer` imposes on the radar of `radar_unit`.
+// Both must be alive, of opposite teams; the jammer a fighter with its jammer on.
+double jam_factor(const UavState& jammer, const UavState& radar_unit, const EwParams& ew);
+// Same, with the jammer's heading given as (cos, sin): the Arena computes those
+// once per unit and step, so the sector test is a dot product, not an atan2.
+double jam_factor(const UavState& jammer, double cos_heading, double sin_heading,
+                  const UavState& radar_unit, const EwParams& ew);
+
+// True when a receiver at `receiver` senses the radar of `emitter` (on, in range).
+bool passive_senses(const UavState& receiver, const UavState& emitter, const EwParams& ew);
+
+}  // namespace skyisle::sim

@@ -1,0 +1,77 @@
+// sim/rewards.cpp — formulas documented in rewards.h.
+#include "sim/rewards.h"
+
+#include <algorithm>
+
+namespace skyisle::sim {
+
+void compute_rewards(const RewardParams& p, const WorldState& ws, const RewardInputs& in,
+                     std::span<float> raw, std::span<float> out) {
+  const int n = int(ws.uavs.size());
+  std::fill(raw.begin(), raw.begin() + n, 0.0f);
+  int captured_team = -1;
+  for (const Event& e : in.events) {
+    const int s = ws.slot(e.team, e.unit);
+    switch (e.type) {
+      case EventType::Kill: raw[size_t(s)] += float(p.kill); break;
+      case EventType::InvalidAttack:
+      case EventType::Miss: raw[size_t(s)] += float(p.failed_attack); break;
+      case EventType::Detect: raw[size_t(s)] += float(p.detect); break;
+      case EventType::Destroyed: raw[size_t(s)] += float(p.destroyed); break;
+      case EventType::Captured: captured_team = e.team; break;
+      default: break;
+    }
+  }
+  for (int s = 0; s < n; ++s) {
+    const UavState& u = ws.uavs[size_t(s)];
+    if (!u.alive) continue;
+    if (in.episode_end) raw[size_t(s)] += float(p.survive);
+    if (u.team == captured_team) raw[size_t(s)] += float(p.capture);
+  }
+
+  switch (p.allocation) {
+    case RewardAllocation::Individual:
+      std::copy(raw.begin(), raw.begin() + n, out.begin());
+      break;
+    case RewardAllocation::Team:
+      for (int t = 0; t < 2; ++t) {
+        const int m = ws.team_size[t];
+        if (m == 0) continue;
+        double sum = 0;
+        for (int u = 0; u < m; ++u) sum += raw[size_t(ws.slot(t, u))];
+        const float mean = float(sum / m);
+        for (int u = 0; u < m; ++u) out[size_t(ws.slot(t, u))] = mean;
+      }
+      break;
+    case RewardAllocation::Dynamic: {
+      std::copy(raw.begin(), raw.begin() + n, out.begin());
+      for (const Event& e : in.events) {
+        if (e.type != EventType::Kill || in.stride == 0 || in.detected.empty()) continue;
+        const int t = e.team;
+        int detectors = 0;
+        for (int u = 0; u < ws.team_size[t]; ++u)
+          detectors += in.detected[size_t(ws.slot(t, u) * in.stride + e.target)] ? 1 : 0;
+        for (int u = 0; u < ws.team_size[t]; ++u) {
+          if (u == e.unit) continue;  // the shooter's kill is already in r_i
+          const int s = ws.slot(t, u);
+          if (!in.detected[size_t(s * in.stride + e.target)]) continue;
+          out[size_t(s)] += float(detectors == 1 ? p.kill : p.assist);
+        }
+      }
+      if (captured_team >= 0 && !in.inside.empty()) {
+        const int t = captured_team;
+        int inside = 0, alive = 0, last = -1;
+        for (int u = 0; u < ws.team_size[t]; ++u) {
+          const int s = ws.slot(t, u);
+          if (!ws.uavs[size_t(s)].alive) continue;
+          ++alive;
+          if (in.inside[size_t(s)]) { ++inside; last = s; }
+        }
+        if (inside == 1) out[size_t(last)] += float(p.capture * (alive - 1));
+      }
+      break;
+    }
+  }
+}
+
+}  // namespace skyisle::sim
