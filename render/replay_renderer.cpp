@@ -1,0 +1,138 @@
+// render/replay_renderer.cpp
+#include "render/replay_renderer.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+
+#include "render/frame_renderer.h"
+#include "render/png_writer.h"
+#include "render/video_writer.h"
+#include "sim/arena.h"
+
+namespace skyisle::render {
+
+namespace {
+// View of frame i; adds the rewards received arriving at it (sim/replay.h) to the
+// running per-side score. Frames must be visited in order from 0.
+FrameView replay_view(const sim::Replay& replay, int i, double score[2]) {
+  const sim::ReplayFrame& f = replay.frames[size_t(i)];
+  for (size_t u = 0; u < f.rewards.size() && u < f.uavs.size(); ++u) score[f.uavs[u].team & 1] += f.rewards[u];
+  FrameView v = view_of(f, replay.header.team_size, score);
+  if (i == int(replay.frames.size()) - 1 && (replay.terminated || replay.truncated)) {
+    v.done = true;
+    v.winner = replay.metrics[0].outcome == sim::Outcome::Win   ? 0
+               : replay.metrics[1].outcome == sim::Outcome::Win ? 1
+                                                                : -1;
+    v.end_reason = replay.metrics[0].end_reason;
+  }
+  return v;
+}
+}  // namespace
+
+void ensure_output_dir(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw std::runtime_error(dir + ": cannot create output folder: " + ec.message());
+  if (!fs::is_directory(dir, ec)) throw std::runtime_error(dir + ": output path is not a folder");
+  if (::access(dir.c_str(), W_OK | X_OK) != 0) throw std::runtime_error(dir + ": output folder is not writable");
+}
+
+RenderReport render_replay_to_frames(const sim::Replay& replay, const RenderOptions& opt,
+                                     const RenderProgress& progress) {
+  auto t0 = std::chrono::steady_clock::now();
+  const int n = int(replay.frames.size());
+  if (n == 0) throw std::runtime_error("replay has no frames");
+  if (opt.every < 1) throw std::runtime_error("--every: must be >= 1, got " + std::to_string(opt.every));
+  int last = opt.to < 0 ? n - 1 : opt.to;
+  if (opt.from < 0 || opt.from >= n)
+    throw std::runtime_error("--from: frame " + std::to_string(opt.from) + " outside 0.." + std::to_string(n - 1));
+  if (last >= n) last = n - 1;
+  if (last < opt.from)
+    throw std::runtime_error("--to: " + std::to_string(opt.to) + " is before --from " + std::to_string(opt.from));
+  if (opt.frames_dir.empty() && opt.video_path.empty())
+    throw std::runtime_error("nothing to write: give a frames folder and/or a video path");
+  // Fail on a missing ffmpeg before creating any folder.
+  if (!opt.video_path.empty() && find_on_path("ffmpeg").empty())
+    throw std::runtime_error("ffmpeg not found on PATH: install ffmpeg to write " + opt.video_path);
+  if (!opt.frames_dir.empty()) ensure_output_dir(opt.frames_dir);
+  if (!opt.video_path.empty()) {
+    std::filesystem::path parent = std::filesystem::path(opt.video_path).parent_path();
+    ensure_output_dir(parent.empty() ? "." : parent.string());
+  }
+
+  FrameRenderer fr(replay.header.scenario, opt.palette ? *opt.palette : default_palette());
+  SceneBuilder& scene = fr.scene();
+  Camera cam = opt.zoom ? scene.region_camera(*opt.zoom, opt.width, opt.height)
+                        : scene.default_camera(opt.width, opt.height);
+  std::unique_ptr<VideoWriter> video;
+  if (!opt.video_path.empty()) video = std::make_unique<VideoWriter>(opt.video_path, opt.width, opt.height, opt.fps);
+
+  RenderReport rep;
+  rep.gl = "OSMesa";
+  const int total = (last - opt.from) / opt.every + 1;
+  const int trail = int(scene.palette().trail_length);
+  double score[2] = {0, 0};
+  Image img;
+  char name[64];
+  for (int i = 0; i <= last; ++i) {
+    const sim::ReplayFrame& f = replay.frames[size_t(i)];
+    FrameView v = replay_view(replay, i, score);
+    if (i < opt.from - trail) continue;  // trails need only the last few frames before `from`
+    scene.observe(v);
+    if (i < opt.from || (i - opt.from) % opt.every != 0) continue;
+    fr.render(v, cam, img);
+    ++rep.frames;
+    if (!opt.frames_dir.empty()) {
+      std::snprintf(name, sizeof name, "/frame_%06d.png", f.step);
+      write_png(opt.frames_dir + name, img);
+      ++rep.pngs;
+    }
+    if (video) {
+      video->add_frame(img);
+      ++rep.video_frames;
+    }
+    if (progress) progress(rep.frames, total);
+  }
+  if (video) video->finish();
+  rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return rep;
+}
+
+Image render_replay_frame(const sim::Replay& replay, int index, int width, int height,
+                          const std::optional<Region>& zoom, const Palette& palette) {
+  if (index < 0 || index >= int(replay.frames.size()))
+    throw std::runtime_error("frame " + std::to_string(index) + " outside the replay's 0.." +
+                             std::to_string(int(replay.frames.size()) - 1));
+  FrameRenderer fr(replay.header.scenario, palette);
+  Camera cam = zoom ? fr.scene().region_camera(*zoom, width, height) : fr.scene().default_camera(width, height);
+  const int trail = int(fr.scene().palette().trail_length);
+  double score[2] = {0, 0};
+  Image img;
+  for (int i = 0; i <= index; ++i) {
+    FrameView v = replay_view(replay, i, score);
+    if (i >= index - trail) fr.scene().observe(v);
+    if (i == index) fr.render(v, cam, img);
+  }
+  return img;
+}
+
+Image render_initial_state(const sim::Scenario& scenario, uint64_t seed, int width, int height,
+                           const std::optional<Region>& zoom, const Palette& palette) {
+  sim::Arena arena(scenario);
+  arena.reset(seed);
+  FrameRenderer fr(scenario, palette);
+  Camera cam = zoom ? fr.scene().region_camera(*zoom, width, height) : fr.scene().default_camera(width, height);
+  FrameView v = view_of(arena.state());
+  Image img;
+  fr.render(v, cam, img);
+  return img;
+}
+
+}  // namespace skyisle::render

@@ -1,0 +1,122 @@
+// tests/render/test_replay_renderer.cpp — replay -> PNG frames: selection of
+// frames, file names, determinism, and the errors for bad options.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "render/frame_renderer.h"
+#include "render/png_writer.h"
+#include "render/replay_renderer.h"
+#include "tests/render/fixtures.h"
+
+namespace skyisle::render {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Six frames of two formations closing in, in memory (no replay file needed).
+sim::Replay tiny_replay() {
+  sim::Replay r;
+  r.header.scenario = testing::one_island_scenario(3);
+  r.header.team_size[0] = r.header.team_size[1] = 3;
+  sim::WorldState w = testing::battle_state(3);
+  for (int k = 0; k < 6; ++k) {
+    sim::ReplayFrame f;
+    f.step = k;
+    for (auto& u : w.uavs) u.x += (u.team == 0 ? 10.0f : -10.0f);
+    f.uavs = w.uavs;
+    f.tracks[0] = w.tracks[0];
+    f.tracks[1] = w.tracks[1];
+    f.rewards.assign(w.uavs.size(), 0.5f);
+    r.frames.push_back(f);
+  }
+  r.truncated = true;
+  return r;
+}
+
+std::string fresh_dir(const std::string& name) {
+  std::string d = std::string(SKYISLE_TEST_OUTPUT) + "/" + name;
+  fs::remove_all(d);
+  return d;
+}
+
+TEST(ReplayRenderer, WritesEveryKthFrameNamedByStep) {
+  RenderOptions o;
+  o.width = 320, o.height = 200, o.every = 2;
+  o.frames_dir = fresh_dir("every2");
+  int calls = 0, last_total = 0;
+  RenderReport rep = render_replay_to_frames(tiny_replay(), o, [&](int done, int total) {
+    ++calls;
+    last_total = total;
+    EXPECT_EQ(done, calls);
+  });
+  EXPECT_EQ(rep.frames, 3);
+  EXPECT_EQ(rep.pngs, 3);
+  EXPECT_EQ(calls, 3);
+  EXPECT_EQ(last_total, 3);
+  for (const char* f : {"frame_000000.png", "frame_000002.png", "frame_000004.png"}) {
+    Image img = read_png(o.frames_dir + "/" + f);
+    EXPECT_EQ(img.width, 320);
+    EXPECT_EQ(img.height, 200);
+  }
+  EXPECT_FALSE(fs::exists(o.frames_dir + "/frame_000001.png"));
+}
+
+TEST(ReplayRenderer, FromToSelectsARange) {
+  RenderOptions o;
+  o.width = 160, o.height = 100, o.from = 2, o.to = 3;
+  o.frames_dir = fresh_dir("range");
+  RenderReport rep = render_replay_to_frames(tiny_replay(), o);
+  EXPECT_EQ(rep.frames, 2);
+  EXPECT_TRUE(fs::exists(o.frames_dir + "/frame_000002.png"));
+  EXPECT_TRUE(fs::exists(o.frames_dir + "/frame_000003.png"));
+  EXPECT_EQ(std::distance(fs::directory_iterator(o.frames_dir), fs::directory_iterator{}), 2);
+}
+
+TEST(ReplayRenderer, SameFrameGivesIdenticalPixels) {
+  sim::Replay r = tiny_replay();
+  Image a = render_replay_frame(r, 4, 320, 200), b = render_replay_frame(r, 4, 320, 200);
+  EXPECT_EQ(a.rgba, b.rgba);
+  Image c = render_replay_frame(r, 5, 320, 200);
+  EXPECT_NE(a.rgba, c.rgba);  // the units moved
+}
+
+TEST(ReplayRenderer, OneContextServesManySizes) {
+  GlRenderer gl(64, 64);
+  FrameRenderer fr(testing::one_island_scenario(3), default_palette(), &gl);
+  sim::WorldState w = testing::battle_state(3);
+  Image img;
+  for (auto [wd, ht] : {std::pair{640, 400}, std::pair{101, 77}, std::pair{1280, 720}}) {
+    fr.render(view_of(w), fr.scene().default_camera(wd, ht), img);
+    EXPECT_EQ(img.width, wd);
+    EXPECT_EQ(img.height, ht);
+    // The corner is the background colour, the map centre is island or water.
+    const uint8_t* p = img.pixel(0, ht - 1);
+    EXPECT_EQ(p[0], default_palette().background.r);
+    EXPECT_EQ(p[2], default_palette().background.b);
+  }
+}
+
+TEST(ReplayRenderer, BadOptionsAreClearErrorsBeforeAnythingIsWritten) {
+  sim::Replay r = tiny_replay();
+  RenderOptions o;
+  o.frames_dir = "/proc/skyisle_not_writable/frames";
+  try {
+    render_replay_to_frames(r, o);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("/proc/skyisle_not_writable/frames: cannot create output folder"),
+              std::string::npos) << e.what();
+  }
+  o.frames_dir = fresh_dir("bad");
+  o.from = 9;
+  EXPECT_THROW(render_replay_to_frames(r, o), std::runtime_error);
+  o.from = 3, o.to = 1;
+  EXPECT_THROW(render_replay_to_frames(r, o), std::runtime_error);
+  o.from = 0, o.to = -1, o.every = 0;
+  EXPECT_THROW(render_replay_to_frames(r, o), std::runtime_error);
+  EXPECT_FALSE(fs::exists(o.frames_dir + "/frame_000000.png"));
+}
+
+}  // namespace
+}  // namespace skyisle::render
