@@ -1,0 +1,230 @@
+// app/ui/viewport.cpp — see viewport.h.
+#include "app/ui/viewport.h"
+
+#include <cmath>
+#include <string>
+
+#include "app/ui/widget_registry.h"
+#include "sim/geometry.h"
+
+namespace skyisle::app::ui {
+namespace {
+
+constexpr ImU32 kWater = IM_COL32(22, 58, 92, 255);
+constexpr ImU32 kGrid = IM_COL32(40, 82, 120, 255);
+constexpr ImU32 kLand = IM_COL32(196, 178, 120, 255);
+constexpr ImU32 kObjective = IM_COL32(122, 186, 96, 255);
+constexpr ImU32 kSolid = IM_COL32(120, 104, 86, 255);
+constexpr ImU32 kOutline = IM_COL32(40, 30, 20, 255);
+constexpr ImU32 kSelected = IM_COL32(255, 255, 255, 255);
+constexpr ImU32 kInvalid = IM_COL32(255, 60, 60, 255);
+constexpr ImU32 kRed = IM_COL32(230, 70, 60, 255);
+constexpr ImU32 kBlue = IM_COL32(70, 140, 240, 255);
+
+// Round to 0.1 u: mouse positions become short, stable JSON numbers.
+double snap(double v) { return std::round(v * 10.0) / 10.0; }
+sim::Vec2 snap(sim::Vec2 v) { return {snap(v.x), snap(v.y)}; }
+
+float dist_px(ImVec2 a, ImVec2 b) { return std::hypot(a.x - b.x, a.y - b.y); }
+
+void draw_polygon(ImDrawList* dl, const MapView& view, const sim::Polygon& outline, ImU32 fill, ImU32 line,
+                  float thickness) {
+  if (outline.size() < 2) return;
+  ImVector<ImVec2> pts;
+  pts.reserve(int(outline.size()));
+  for (const sim::Vec2& p : outline) pts.push_back(view.to_screen(p));
+  if (fill != 0 && sim::polygon_problem(outline).empty()) {
+    for (const sim::Polygon& piece : sim::convex_pieces(outline)) {
+      ImVector<ImVec2> q;
+      for (const sim::Vec2& p : piece) q.push_back(view.to_screen(p));
+      dl->AddConvexPolyFilled(q.Data, q.Size, fill);
+    }
+  }
+  dl->AddPolyline(pts.Data, pts.Size, line, ImDrawFlags_Closed, thickness);
+}
+
+int island_under(const sim::Scenario& s, sim::Vec2 m) {
+  for (int i = int(s.islands.size()) - 1; i >= 0; --i)
+    if (sim::point_in_polygon(sim::island_outline(s.islands[size_t(i)]), m)) return i;
+  return -1;
+}
+
+}  // namespace
+
+sim::Vec2 rotate_handle_position(const sim::Island& is) {
+  // Along the island's local +y, a little outside its half height.
+  const double r = is.size.y * 0.5 + 20.0;
+  return {is.center.x - std::sin(is.rotation) * r, is.center.y + std::cos(is.rotation) * r};
+}
+
+void draw_arena(ImDrawList* dl, const MapView& view, const sim::Scenario& s, int selected) {
+  const ImVec2 a = view.to_screen({0, s.map_size.y}), b = view.to_screen({s.map_size.x, 0});
+  dl->AddRectFilled(a, b, kWater);
+  for (double x = 100; x < s.map_size.x; x += 100)
+    dl->AddLine(view.to_screen({x, 0}), view.to_screen({x, s.map_size.y}), kGrid);
+  for (double y = 100; y < s.map_size.y; y += 100)
+    dl->AddLine(view.to_screen({0, y}), view.to_screen({s.map_size.x, y}), kGrid);
+  for (size_t i = 0; i < s.islands.size(); ++i) {
+    const sim::Island& is = s.islands[i];
+    const sim::Polygon outline = sim::island_outline(is);
+    const bool bad = !sim::polygon_problem(outline).empty();
+    const ImU32 fill = is.objective ? kObjective : is.solid ? kSolid : kLand;
+    const bool sel = int(i) == selected;
+    draw_polygon(dl, view, outline, fill, bad ? kInvalid : sel ? kSelected : kOutline, sel ? 3.0f : 1.5f);
+    const ImVec2 c = view.to_screen(is.center);
+    const std::string label = is.name.empty() ? "island " + std::to_string(i) : is.name;
+    const ImVec2 ts = ImGui::CalcTextSize(label.c_str());
+    dl->AddText(ImVec2(c.x - ts.x * 0.5f, c.y - ts.y * 0.5f), IM_COL32(20, 20, 20, 255), label.c_str());
+    if (is.objective)
+      dl->AddCircle(c, 10.0f * view.scale, IM_COL32(255, 215, 0, 255), 24, 2.0f);
+  }
+  for (int t = 0; t < 2; ++t) {
+    const sim::Vec2 sc = s.spawn_center(t);
+    dl->AddCircle(view.to_screen(sc), float(s.team(t).spawn_radius) * view.scale, t == 0 ? kRed : kBlue, 32, 2.0f);
+    const std::string n = (t == 0 ? "red " : "blue ") + std::to_string(s.team(t).size);
+    dl->AddText(view.to_screen({sc.x - 12, sc.y + 6}), t == 0 ? kRed : kBlue, n.c_str());
+  }
+  dl->AddRect(a, b, IM_COL32(200, 200, 200, 255), 0.0f, 0, 2.0f);
+}
+
+void draw_editor_viewport(EditorState& ed, ViewportDrag& drag, const Layout& layout) {
+  place_window(layout.viewport);
+  ImGui::Begin("Viewport", nullptr, kPanelFlags | ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse);
+  sim::Scenario& s = ed.scenario;
+  const ImVec2 avail = ImGui::GetContentRegionAvail();
+  const MapView view = MapView::fit(ImGui::GetCursorScreenPos(), ImVec2(avail.x, avail.y - 22.0f), s.map_size);
+  ImGui::SetCursorScreenPos(view.origin);
+  const ImVec2 canvas(float(s.map_size.x) * view.scale, float(s.map_size.y) * view.scale);
+  ImGui::InvisibleButton("Arena canvas", canvas);
+  track_item("Arena canvas", WidgetKind::Canvas);
+  const bool hovered = ImGui::IsItemHovered();
+  const ImVec2 mouse = ImGui::GetIO().MousePos;
+  const sim::Vec2 m = view.to_map(mouse);
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  dl->PushClipRect(view.origin, ImVec2(view.origin.x + canvas.x, view.origin.y + canvas.y), true);
+  draw_arena(dl, view, s, ed.selected);
+
+  const bool sel_ok = ed.selected >= 0 && ed.selected < int(s.islands.size());
+  // Handles of the selected island.
+  if (sel_ok && !ed.placing_polygon) {
+    const sim::Island& is = s.islands[size_t(ed.selected)];
+    if (is.shape == sim::IslandShape::Polygon)
+      for (const sim::Vec2& v : is.vertices) {
+        const ImVec2 p = view.to_screen(v);
+        dl->AddRectFilled(ImVec2(p.x - 4, p.y - 4), ImVec2(p.x + 4, p.y + 4), kSelected);
+      }
+    else {
+      const ImVec2 c = view.to_screen(is.center), h = view.to_screen(rotate_handle_position(is));
+      dl->AddLine(c, h, kSelected);
+      dl->AddCircleFilled(h, kHandleRadiusPx, IM_COL32(255, 200, 60, 255));
+    }
+  }
+
+  // Mouse press on the canvas: place a polygon vertex, grab a handle, or select.
+  if (ImGui::IsItemActivated()) {
+    if (ed.placing_polygon) {
+      if (ed.polygon_draft.size() >= 3 && dist_px(mouse, view.to_screen(ed.polygon_draft.front())) <= 8.0f)
+        ed.finish_polygon();
+      else
+        ed.polygon_draft.push_back(snap(m));
+    } else {
+      drag = ViewportDrag{};
+      if (sel_ok) {
+        const sim::Island& is = s.islands[size_t(ed.selected)];
+        if (is.shape == sim::IslandShape::Polygon) {
+          for (size_t v = 0; v < is.vertices.size(); ++v)
+            if (dist_px(mouse, view.to_screen(is.vertices[v])) <= kHandleRadiusPx + 1) {
+              drag.kind = ViewportDrag::Kind::Vertex;
+              drag.vertex = int(v);
+              break;
+            }
+        } else if (dist_px(mouse, view.to_screen(rotate_handle_position(is))) <= kHandleRadiusPx + 1) {
+          drag.kind = ViewportDrag::Kind::Rotate;
+        }
+        if (drag.kind != ViewportDrag::Kind::None) drag.island = ed.selected;
+      }
+      if (drag.kind == ViewportDrag::Kind::None) {
+        ed.selected = island_under(s, m);
+        if (ed.selected >= 0) {
+          drag.kind = ViewportDrag::Kind::Move;
+          drag.island = ed.selected;
+        }
+      }
+      if (drag.island >= 0) {
+        drag.before = s.islands[size_t(drag.island)];
+        drag.start_map = m;
+      }
+    }
+  }
+
+  // Dragging: the island follows the mouse from its state at the press.
+  const bool drag_live = drag.kind != ViewportDrag::Kind::None && drag.island >= 0 && drag.island < int(s.islands.size());
+  if (drag_live && ImGui::IsItemActive()) {
+    sim::Island& is = s.islands[size_t(drag.island)];
+    const sim::Vec2 d = snap(m - drag.start_map);
+    switch (drag.kind) {
+      case ViewportDrag::Kind::Move:
+        is.center = snap(drag.before.center + d);
+        for (size_t v = 0; v < is.vertices.size(); ++v) is.vertices[v] = snap(drag.before.vertices[v] + d);
+        break;
+      case ViewportDrag::Kind::Rotate: {
+        const double a = std::atan2(m.y - is.center.y, m.x - is.center.x) - sim::kPi / 2.0;
+        is.rotation = sim::deg_to_rad(std::round(sim::rad_to_deg(sim::wrap_angle(a))));   // 1 degree steps
+        break;
+      }
+      case ViewportDrag::Kind::Vertex:
+        is.vertices[size_t(drag.vertex)] = snap(drag.before.vertices[size_t(drag.vertex)] + d);
+        break;
+      case ViewportDrag::Kind::None: break;
+    }
+    if (drag.kind == ViewportDrag::Kind::Vertex) {
+      const std::string why = sim::polygon_problem(is.vertices);
+      if (!why.empty()) {
+        draw_polygon(dl, view, is.vertices, 0, kInvalid, 3.0f);
+        dl->AddText(ImVec2(mouse.x + 12, mouse.y), kInvalid, why.c_str());
+      }
+    }
+  }
+  // Release: accept the edit as one undo step, or reject an impossible polygon.
+  if (drag_live && ImGui::IsItemDeactivated()) {
+    sim::Island& is = s.islands[size_t(drag.island)];
+    if (drag.kind == ViewportDrag::Kind::Vertex) {
+      const std::string why = sim::polygon_problem(is.vertices);
+      if (!why.empty()) {
+        is = drag.before;
+        ed.set_error("islands[" + std::to_string(drag.island) + "].vertices[" + std::to_string(drag.vertex) +
+                     "]: drag rejected: " + why);
+      } else {
+        refresh_polygon_bounds(is);
+      }
+    }
+    ed.commit();
+    drag = ViewportDrag{};
+  }
+
+  // The polygon being placed.
+  if (ed.placing_polygon && !ed.polygon_draft.empty()) {
+    for (size_t i = 0; i < ed.polygon_draft.size(); ++i) {
+      const ImVec2 p = view.to_screen(ed.polygon_draft[i]);
+      dl->AddCircleFilled(p, 4.0f, kSelected);
+      if (i > 0) dl->AddLine(view.to_screen(ed.polygon_draft[i - 1]), p, kSelected, 2.0f);
+    }
+    if (hovered) dl->AddLine(view.to_screen(ed.polygon_draft.back()), mouse, IM_COL32(255, 255, 255, 120), 1.0f);
+  }
+  dl->PopClipRect();
+
+  ImGui::SetCursorScreenPos(ImVec2(view.origin.x, view.origin.y + canvas.y + 4));
+  char buf[160];
+  if (hovered)
+    std::snprintf(buf, sizeof buf, "map (%.1f, %.1f)   scale %.2f px/u", m.x, m.y, double(view.scale));
+  else
+    std::snprintf(buf, sizeof buf, "scale %.2f px/u", double(view.scale));
+  ImGui::TextUnformatted(buf);
+  if (ed.placing_polygon) {
+    ImGui::SameLine();
+    ui_text("Placement hint", "  placing polygon: click to add vertices, click the first one or Finish to close");
+  }
+  ImGui::End();
+}
+
+}  // namespace skyisle::app::ui
