@@ -1,1 +1,35 @@
-# tests for rl/ (added with the module)
+# Tests for rl/. One block per engineer (numerical core, trainer).
+
+set(RL_CORE_TESTS
+  test_mlp.cpp
+  test_adam.cpp
+  test_gumbel_softmax.cpp
+  test_sum_tree.cpp
+  test_prioritized_replay.cpp
+  test_nstep.cpp
+  test_safetensors.cpp
+  test_float16.cpp
+)
+set(RL_TRAINER_TESTS
+  test_train_config.cpp
+  test_maddpg.cpp
+  test_trainer.cpp
+  test_behaviour_cloning.cpp
+)
+
+set(RL_TESTS ${RL_CORE_TESTS} ${RL_TRAINER_TESTS})
+if(RL_TESTS)
+  add_executable(rl_tests ${RL_TESTS})
+  target_compile_options(rl_tests PRIVATE ${SKYISLE_WARNINGS})
+  target_link_libraries(rl_tests PRIVATE skyisle_rl GTest::gtest_main)
+  target_compile_definitions(rl_tests PRIVATE SKYISLE_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data")
+  gtest_discover_tests(rl_tests DISCOVERY_TIMEOUT 60)
+endif()
+
+# A real SIGKILL of `skyisle train` mid-run, then --resume (trainer; issue 3 acceptance 4).
+if(TARGET skyisle)
+  add_test(NAME rl_kill_resume
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/kill_resume_test.sh $<TARGET_FILE:skyisle>
+                   ${CMAKE_SOURCE_DIR}/scenarios/5v5_rectangle.json ${CMAKE_CURRENT_BINARY_DIR}/kill_resume)
+  set_tests_properties(rl_kill_resume PROPERTIES TIMEOUT 600)
+endif()

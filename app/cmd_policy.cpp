@@ -1,0 +1,147 @@
+// app/cmd_policy.cpp — `skyisle policy act CHECKPOINT --agent red/K --obs FILE`:
+// the actor's outputs for given observation vectors, per head, as JSON — for
+// inspection and for checking a checkpoint against other frameworks (the same
+// safetensors opened in PyTorch must give the same numbers).
+// FILE: JSON (an array of vectors, or {"obs": [...]}) or CSV (one vector per row).
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "app/commands.h"
+#include "rl/checkpoint.h"
+#include "rl/gumbel_softmax.h"
+
+namespace skyisle::app {
+namespace {
+
+struct PolicyActArgs {
+  std::string checkpoint, agent, obs_file;
+};
+
+std::vector<std::vector<float>> read_obs(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw CliError(path + ": cannot open observation file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  std::vector<std::vector<float>> rows;
+  size_t first = text.find_first_not_of(" \t\r\n");
+  if (first != std::string::npos && (text[first] == '[' || text[first] == '{')) {
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(text);
+    } catch (const nlohmann::json::parse_error& e) {
+      throw CliError(path + ": not valid JSON: " + e.what());
+    }
+    if (j.is_object()) {
+      if (!j.contains("obs")) throw CliError(path + ": JSON object without an \"obs\" field");
+      j = j["obs"];
+    }
+    if (!j.is_array() || j.empty()) throw CliError(path + ": expected an array of observation vectors");
+    if (j[0].is_number()) j = nlohmann::json::array({j});
+    for (size_t r = 0; r < j.size(); ++r) {
+      if (!j[r].is_array()) throw CliError(path + ": obs[" + std::to_string(r) + "] is not an array");
+      std::vector<float> v;
+      for (size_t c = 0; c < j[r].size(); ++c) {
+        if (!j[r][c].is_number())
+          throw CliError(path + ": obs[" + std::to_string(r) + "][" + std::to_string(c) + "] is not a number");
+        v.push_back(j[r][c].get<float>());
+      }
+      rows.push_back(std::move(v));
+    }
+    return rows;
+  }
+  std::istringstream lines(text);
+  std::string line;
+  int ln = 0;
+  while (std::getline(lines, line)) {
+    ++ln;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    std::vector<float> v;
+    std::stringstream ls(line);
+    std::string cell;
+    int col = 0;
+    while (std::getline(ls, cell, ',')) {
+      ++col;
+      char* end = nullptr;
+      float x = std::strtof(cell.c_str(), &end);
+      while (end && (*end == ' ' || *end == '\r' || *end == '\t')) ++end;
+      if (end == cell.c_str() || (end && *end != '\0'))
+        throw CliError(path + ": line " + std::to_string(ln) + ", column " + std::to_string(col) + ": '" + cell +
+                       "' is not a number");
+      v.push_back(x);
+    }
+    rows.push_back(std::move(v));
+  }
+  if (rows.empty()) throw CliError(path + ": no observation rows");
+  return rows;
+}
+
+void run_policy_act(const PolicyActArgs& a) {
+  auto slash = a.agent.find('/');
+  std::string side = slash == std::string::npos ? "" : a.agent.substr(0, slash);
+  int unit = -1;
+  try {
+    if (slash != std::string::npos) unit = std::stoi(a.agent.substr(slash + 1));
+  } catch (const std::exception&) {
+  }
+  if ((side != "red" && side != "blue") || unit < 0)
+    throw CliError("--agent: expected red/K or blue/K, got '" + a.agent + "'", 2);
+  rl::LoadedPolicy lp;
+  try {
+    lp = rl::load_policy(a.checkpoint, side, 1);
+  } catch (const rl::CheckpointError& e) {
+    throw CliError(e.what());
+  }
+  if (unit >= lp.nets->num_agents())
+    throw CliError("--agent: " + a.agent + " does not exist; the checkpoint's " + side + " side has units 0.." +
+                   std::to_string(lp.nets->num_agents() - 1), 2);
+  const rl::AgentSpec& spec = lp.spec.agents[size_t(unit)];
+  const rl::HeadLayout& h = lp.spec.heads[size_t(unit)];
+  auto rows = read_obs(a.obs_file);
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (size_t r = 0; r < rows.size(); ++r) {
+    if (int(rows[r].size()) != spec.obs_dim)
+      throw CliError(a.obs_file + ": row " + std::to_string(r + 1) + " has " + std::to_string(rows[r].size()) +
+                     " values; " + a.agent + " (" + (lp.spec.types[size_t(unit)] == sim::UavType::Fighter ? "fighter" : "recon") +
+                     ") observes " + std::to_string(spec.obs_dim));
+    const float* raw = lp.nets->actor_forward(unit, rows[r].data(), 1);
+    nlohmann::ordered_json o;
+    o["row"] = r;
+    o["raw"] = std::vector<float>(raw, raw + spec.action_dim());
+    o["roll_rate"] = std::tanh(raw[0]);
+    o["thrust"] = std::tanh(raw[1]);
+    const char* names[3] = {"radar", "jammer", "attack"};
+    const rl::HeadBlock* blocks[3] = {&h.radar, &h.jammer, &h.attack};
+    for (int k = 0; k < 3; ++k) {
+      if (blocks[k]->size <= 0) continue;
+      std::vector<float> p(size_t(blocks[k]->size));
+      rl::softmax_rows(raw + blocks[k]->offset, 1, blocks[k]->size, blocks[k]->size, 1.0f, p.data(), blocks[k]->size);
+      o[names[k]] = {{"choice", rl::argmax(raw + blocks[k]->offset, blocks[k]->size)}, {"probabilities", p}};
+    }
+    out.push_back(o);
+  }
+  std::printf("%s\n", out.dump(2).c_str());
+}
+
+}  // namespace
+
+void add_policy_command(CLI::App& app, CommandResult&) {
+  auto a = std::make_shared<PolicyActArgs>();
+  CLI::App* p = app.add_subcommand("policy", "Inspect trained policies");
+  p->require_subcommand(1);
+  CLI::App* c = p->add_subcommand("act", "Print an actor's outputs per head for observation vectors");
+  c->add_option("checkpoint", a->checkpoint, "Checkpoint (.safetensors) or run folder")->required();
+  c->add_option("--agent", a->agent, "red/K or blue/K")->required();
+  c->add_option("--obs", a->obs_file, "JSON or CSV file of observation vectors")->required();
+  c->callback([a] { run_policy_act(*a); });
+}
+
+}  // namespace skyisle::app

@@ -1,0 +1,52 @@
+#include "app/statistics.h"
+
+#include <cmath>
+
+namespace skyisle::app {
+
+double t_critical_95(int dof) {
+  // Quantile t_{0.975, dof}; beyond 30 the normal approximation is within 2 %.
+  static constexpr double table[] = {0,      12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365,
+                                     2.306,  2.262,  2.228, 2.201, 2.179, 2.160, 2.145, 2.131,
+                                     2.120,  2.110,  2.101, 2.093, 2.086, 2.080, 2.074, 2.069,
+                                     2.064,  2.060,  2.056, 2.052, 2.048, 2.045, 2.042};
+  if (dof < 1) return 0;
+  if (dof <= 30) return table[dof];
+  if (dof <= 60) return 2.000 + (2.042 - 2.000) * (60.0 - dof) / 30.0;
+  if (dof <= 120) return 1.980 + (2.000 - 1.980) * (120.0 - dof) / 60.0;
+  return 1.960;
+}
+
+MeanCi mean_ci95(const std::vector<double>& xs) {
+  MeanCi r;
+  r.n = int(xs.size());
+  if (xs.empty()) return r;
+  double s = 0;
+  for (double x : xs) s += x;
+  r.mean = s / r.n;
+  r.lo = r.hi = r.mean;
+  if (r.n < 2) return r;
+  double ss = 0;
+  for (double x : xs) ss += (x - r.mean) * (x - r.mean);
+  r.stddev = std::sqrt(ss / (r.n - 1));
+  const double half = t_critical_95(r.n - 1) * r.stddev / std::sqrt(double(r.n));
+  r.lo = r.mean - half;
+  r.hi = r.mean + half;
+  return r;
+}
+
+MeanCi wilson_ci95(int k, int n) {
+  MeanCi r;
+  r.n = n;
+  if (n <= 0) return r;
+  const double z = 1.959964, p = double(k) / n, z2 = z * z;
+  const double centre = (p + z2 / (2 * n)) / (1 + z2 / n);
+  const double half = z * std::sqrt(p * (1 - p) / n + z2 / (4.0 * n * n)) / (1 + z2 / n);
+  r.mean = p;
+  r.lo = centre - half;
+  r.hi = centre + half;
+  r.stddev = std::sqrt(p * (1 - p));
+  return r;
+}
+
+}  // namespace skyisle::app

@@ -1,0 +1,51 @@
+// rl/actor_policy.cpp — see actor_policy.h.
+#include "rl/actor_policy.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace skyisle::rl {
+
+TeamSpec make_team_spec(const sim::Arena& arena, int team) {
+  TeamSpec s;
+  s.team = team;
+  s.action_layout = arena.action_layout(team);
+  for (int u = 0; u < arena.team_size(team); ++u) {
+    sim::UavType type = arena.state().uav(team, u).type;
+    HeadLayout h = make_head_layout(s.action_layout, type);
+    AgentSpec a;
+    a.obs_dim = arena.obs_size(team, u);
+    a.continuous = h.continuous;
+    for (int d = 0; d < h.num_discrete; ++d) a.discrete_heads.push_back(h.discrete[size_t(d)].size);
+    s.types.push_back(type);
+    s.heads.push_back(h);
+    s.agents.push_back(a);
+  }
+  return s;
+}
+
+ActorPolicy::ActorPolicy(Maddpg& nets, TeamSpec spec, std::string name)
+    : nets_(nets), spec_(std::move(spec)), name_(std::move(name)) {
+  if (int(spec_.agents.size()) != nets_.num_agents())
+    throw std::invalid_argument("ActorPolicy: team spec and networks disagree on the number of units");
+  int mo = 0, ma = 0;
+  for (const auto& a : spec_.agents) {
+    mo = std::max(mo, a.obs_dim);
+    ma = std::max(ma, a.action_dim());
+  }
+  obs_.assign(size_t(mo), 0.0f);
+  act_.assign(size_t(ma), 0.0f);
+}
+
+void ActorPolicy::reset(const sim::Arena&, int, uint64_t) {}
+
+void ActorPolicy::act(const sim::Arena& arena, int team, std::span<sim::UavAction> out) {
+  for (int u = 0; u < arena.team_size(team) && u < nets_.num_agents(); ++u) {
+    arena.observe(team, u, obs_.data());
+    const float* raw = nets_.actor_forward(u, obs_.data(), 1);
+    deterministic_action(spec_.heads[size_t(u)], raw, act_.data());
+    out[size_t(u)] = to_uav_action(spec_.heads[size_t(u)], act_.data());
+  }
+}
+
+}  // namespace skyisle::rl

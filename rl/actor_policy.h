@@ -1,0 +1,40 @@
+// rl/actor_policy.h — trained actors acting as a sim::Policy (decentralised
+// execution, paper section 2 CTDE): each unit observes from its team's picture
+// and its own actor picks the action deterministically (tanh, argmax). Used by
+// `eval`, by a frozen-checkpoint blue side and as a behaviour-cloning expert.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "rl/env_adapter.h"
+#include "rl/maddpg.h"
+#include "sim/policy.h"
+
+namespace skyisle::rl {
+
+// The learning agents of one team: per unit, its observation size and heads.
+struct TeamSpec {
+  int team = 0;
+  sim::ActionLayout action_layout;
+  std::vector<sim::UavType> types;     // per unit
+  std::vector<HeadLayout> heads;       // per unit
+  std::vector<AgentSpec> agents;       // per unit (obs_dim, continuous, discrete sizes)
+};
+TeamSpec make_team_spec(const sim::Arena& arena, int team);
+
+class ActorPolicy : public sim::Policy {
+ public:
+  // `nets` must outlive the policy; one unit per agent of `spec`.
+  ActorPolicy(Maddpg& nets, TeamSpec spec, std::string name = "maddpg");
+  const char* name() const override { return name_.c_str(); }
+  void reset(const sim::Arena& arena, int team, uint64_t seed) override;
+  void act(const sim::Arena& arena, int team, std::span<sim::UavAction> out) override;
+
+ private:
+  Maddpg& nets_;
+  TeamSpec spec_;
+  std::string name_;
+  std::vector<float> obs_, act_;
+};
+
+}  // namespace skyisle::rl

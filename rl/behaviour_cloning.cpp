@@ -1,0 +1,218 @@
+// rl/behaviour_cloning.cpp — see behaviour_cloning.h.
+#include "rl/behaviour_cloning.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+#include "rl/adam.h"
+#include "rl/gumbel_softmax.h"
+
+namespace skyisle::rl {
+
+Demonstrations collect_demonstrations(const sim::Scenario& s, sim::Policy& expert, sim::Policy& blue,
+                                      const DemoOptions& opt, PrioritizedReplay* replay) {
+  sim::Arena arena(s);
+  Demonstrations d;
+  d.spec = make_team_spec(arena, 0);
+  const int N = int(d.spec.agents.size());
+  const int total = arena.num_uavs();
+  d.obs.resize(size_t(N));
+  d.target.resize(size_t(N));
+  d.labels.resize(size_t(N));
+  int tot_obs = 0, tot_act = 0;
+  for (const auto& a : d.spec.agents) {
+    tot_obs += a.obs_dim;
+    tot_act += a.action_dim();
+  }
+  std::vector<sim::UavAction> actions(static_cast<size_t>(total));
+  // One episode is buffered so it can be dropped when its success is too low.
+  std::vector<float> ep_obs, ep_act, ep_rew, final_obs(static_cast<size_t>(tot_obs));
+  std::vector<uint8_t> ep_alive;
+  for (int e = 0; e < opt.episodes; ++e) {
+    const uint64_t seed = sim::mix_seed(opt.seed, uint64_t(e));
+    arena.reset(seed);
+    expert.reset(arena, 0, sim::mix_seed(seed, 1));
+    blue.reset(arena, 1, sim::mix_seed(seed, 2));
+    ep_obs.clear();
+    ep_act.clear();
+    ep_rew.clear();
+    ep_alive.clear();
+    int steps = 0;
+    while (!arena.state().done()) {
+      size_t o0 = ep_obs.size(), a0 = ep_act.size();
+      ep_obs.resize(o0 + size_t(tot_obs));
+      ep_act.resize(a0 + size_t(tot_act));
+      float* o = ep_obs.data() + o0;
+      float* a = ep_act.data() + a0;
+      for (int u = 0; u < N; ++u) {
+        arena.observe(0, u, o);
+        o += d.spec.agents[size_t(u)].obs_dim;
+      }
+      std::span<sim::UavAction> all(actions);
+      expert.act(arena, 0, all.subspan(0, size_t(arena.team_size(0))));
+      blue.act(arena, 1, all.subspan(size_t(arena.team_size(0))));
+      for (int u = 0; u < N; ++u) {
+        from_uav_action(d.spec.heads[size_t(u)], actions[size_t(u)], a);
+        a += d.spec.agents[size_t(u)].action_dim();
+        ep_alive.push_back(arena.state().uav(0, u).alive ? 1 : 0);
+      }
+      arena.step(actions);
+      for (int u = 0; u < N; ++u) ep_rew.push_back(arena.state().reward[size_t(arena.state().slot(0, u))]);
+      ++steps;
+    }
+    d.episodes_run++;
+    sim::EpisodeMetrics m = arena.metrics(0);
+    double success = m.outcome == sim::Outcome::Loss ? 0.0 : m.preservation;
+    if (success + 1e-12 < opt.min_success) continue;
+    d.episodes_kept++;
+    d.steps += steps;
+    {
+      float* o = final_obs.data();
+      for (int u = 0; u < N; ++u) {
+        arena.observe(0, u, o);
+        o += d.spec.agents[size_t(u)].obs_dim;
+      }
+    }
+    for (int t = 0; t < steps; ++t) {
+      const float* o = ep_obs.data() + size_t(t) * tot_obs;
+      const float* a = ep_act.data() + size_t(t) * tot_act;
+      for (int u = 0; u < N; ++u) {
+        const AgentSpec& sp = d.spec.agents[size_t(u)];
+        const HeadLayout& h = d.spec.heads[size_t(u)];
+        if (ep_alive[size_t(t) * N + u]) {
+          d.obs[size_t(u)].insert(d.obs[size_t(u)].end(), o, o + sp.obs_dim);
+          d.target[size_t(u)].insert(d.target[size_t(u)].end(), a, a + sp.action_dim());
+          for (int k = 0; k < h.num_discrete; ++k)
+            d.labels[size_t(u)].push_back(argmax(a + h.discrete[size_t(k)].offset, h.discrete[size_t(k)].size));
+        }
+        o += sp.obs_dim;
+        a += sp.action_dim();
+      }
+      if (replay) {
+        bool last = t + 1 == steps;
+        const sim::WorldState& ws = arena.state();
+        replay->add(0, ep_obs.data() + size_t(t) * tot_obs, ep_act.data() + size_t(t) * tot_act,
+                    ep_rew.data() + size_t(t) * N, last && ws.terminated, last && !ws.terminated && ws.truncated,
+                    last ? final_obs.data() : nullptr);
+      }
+    }
+  }
+  return d;
+}
+
+void imitation_scores(Maddpg& m, const Demonstrations& d, double* accuracy, double* mse) {
+  int64_t hits = 0, count = 0;
+  double se = 0;
+  int64_t cn = 0;
+  const int N = int(d.spec.agents.size());
+  for (int u = 0; u < N; ++u) {
+    const AgentSpec& sp = d.spec.agents[size_t(u)];
+    const HeadLayout& h = d.spec.heads[size_t(u)];
+    const size_t S = d.samples(u);
+    const int A = sp.action_dim();
+    for (size_t s0 = 0; s0 < S; s0 += size_t(m.config().max_batch)) {
+      int B = int(std::min(S - s0, size_t(m.config().max_batch)));
+      const float* raw = m.actor_forward(u, d.obs[size_t(u)].data() + s0 * size_t(sp.obs_dim), B);
+      for (int r = 0; r < B; ++r) {
+        const float* x = raw + size_t(r) * A;
+        const float* t = d.target[size_t(u)].data() + (s0 + size_t(r)) * size_t(A);
+        for (int c = 0; c < h.continuous; ++c) {
+          double e = std::tanh(x[c]) - t[c];
+          se += e * e;
+          ++cn;
+        }
+        for (int k = 0; k < h.num_discrete; ++k) {
+          const HeadBlock& b = h.discrete[size_t(k)];
+          hits += argmax(x + b.offset, b.size) == d.labels[size_t(u)][(s0 + size_t(r)) * size_t(h.num_discrete) + size_t(k)];
+          ++count;
+        }
+      }
+    }
+  }
+  if (accuracy) *accuracy = count ? double(hits) / double(count) : 0.0;
+  if (mse) *mse = cn ? se / double(cn) : 0.0;
+}
+
+BcReport behaviour_clone(Maddpg& m, const Demonstrations& d, const BcOptions& opt) {
+  const int N = int(d.spec.agents.size());
+  if (N != m.num_agents()) throw std::invalid_argument("behaviour_clone: demonstrations and networks differ");
+  BcReport rep;
+  imitation_scores(m, d, &rep.accuracy_before, &rep.mse_before);
+  const int B = std::min(opt.batch, m.config().max_batch);
+  sim::Rng rng(sim::mix_seed(opt.seed, 0xbc));
+  // Per-unit supervised training with its own optimiser and batch buffers.
+  std::vector<Adam> opts;
+  for (int u = 0; u < N; ++u) {
+    AdamConfig ac;
+    ac.lr = opt.lr;
+    ac.clip = ClipMode::GlobalNorm;
+    ac.clip_norm = 1.0f;
+    opts.emplace_back(m.nets(u).actor.num_params(), ac);
+  }
+  size_t maxo = 0, maxa = 0, maxh = 0;
+  for (const auto& a : d.spec.agents) {
+    maxo = std::max(maxo, size_t(a.obs_dim));
+    maxa = std::max(maxa, size_t(a.action_dim()));
+  }
+  for (const auto& h : d.spec.heads) maxh = std::max(maxh, size_t(h.num_discrete));
+  std::vector<float> xb(static_cast<size_t>(B) * maxo), tb(size_t(B) * maxa), yb(size_t(B) * maxa), db(size_t(B) * maxa);
+  std::vector<int> lb(static_cast<size_t>(B) * std::max<size_t>(maxh, 1)), col(static_cast<size_t>(B));
+  std::vector<std::vector<uint32_t>> order(static_cast<size_t>(N));
+  for (int u = 0; u < N; ++u) {
+    order[size_t(u)].resize(d.samples(u));
+    std::iota(order[size_t(u)].begin(), order[size_t(u)].end(), 0u);
+  }
+  for (int ep = 0; ep < opt.epochs; ++ep) {
+    double loss_sum = 0;
+    int64_t nb = 0;
+    for (int u = 0; u < N; ++u) {
+      const AgentSpec& sp = d.spec.agents[size_t(u)];
+      const HeadLayout& h = d.spec.heads[size_t(u)];
+      const int O = sp.obs_dim, A = sp.action_dim();
+      auto& ord = order[size_t(u)];
+      // Fisher-Yates with the BC rng: deterministic shuffles.
+      for (size_t i = ord.size(); i > 1; --i) std::swap(ord[i - 1], ord[rng.below(uint32_t(i))]);
+      Mlp& net = m.nets(u).actor;
+      for (size_t s0 = 0; s0 + 1 <= ord.size(); s0 += size_t(B)) {
+        const int b = int(std::min(size_t(B), ord.size() - s0));
+        for (int r = 0; r < b; ++r) {
+          const size_t s = ord[s0 + size_t(r)];
+          std::copy_n(d.obs[size_t(u)].data() + s * size_t(O), O, xb.data() + size_t(r) * O);
+          std::copy_n(d.target[size_t(u)].data() + s * size_t(A), A, tb.data() + size_t(r) * A);
+          for (int k = 0; k < h.num_discrete; ++k)
+            lb[size_t(r) * size_t(h.num_discrete) + size_t(k)] = d.labels[size_t(u)][s * size_t(h.num_discrete) + size_t(k)];
+        }
+        const float* raw = net.forward(xb.data(), b);
+        std::fill(db.begin(), db.begin() + size_t(b) * A, 0.0f);
+        // MSE on the tanh commands (scaled by the continuous width so the mean is per row).
+        tanh_forward(raw, b, h.continuous, A, yb.data(), A);
+        double l = mse_loss(yb.data(), tb.data(), b, h.continuous, A, A, db.data(), A, float(h.continuous));
+        // db holds dL/dy in its continuous columns; chain through tanh: dy/dx = 1 - y^2.
+        for (int r = 0; r < b; ++r)
+          for (int c = 0; c < h.continuous; ++c) {
+            const float y = yb[size_t(r) * A + c];
+            db[size_t(r) * A + c] *= 1.0f - y * y;
+          }
+        for (int k = 0; k < h.num_discrete; ++k) {
+          const HeadBlock& hb = h.discrete[size_t(k)];
+          for (int r = 0; r < b; ++r) col[size_t(r)] = lb[size_t(r) * size_t(h.num_discrete) + size_t(k)];
+          l += softmax_cross_entropy(raw + hb.offset, col.data(), b, hb.size, A, db.data() + hb.offset, A,
+                                     1.0f, false);
+        }
+        net.zero_grad();
+        net.backward(db.data(), b, true);
+        opts[size_t(u)].step(net.params(), net.grads());
+        loss_sum += l;
+        ++nb;
+      }
+    }
+    rep.epoch_loss.push_back(nb ? loss_sum / double(nb) : 0.0);
+  }
+  for (int u = 0; u < N; ++u) m.nets(u).target_actor.copy_params_from(m.nets(u).actor);
+  imitation_scores(m, d, &rep.accuracy_after, &rep.mse_after);
+  return rep;
+}
+
+}  // namespace skyisle::rl

@@ -1,0 +1,67 @@
+// rl/behaviour_cloning.h — the behaviour-cloning warm start (paper 2.2 (3), SPEC 4):
+// collect demonstrations from an expert acting for red (the rule-based expert of
+// paper 3.3, or a converged checkpoint whose episodes are kept when their task
+// success is >= 75 %), then pre-train the actors by supervised learning:
+//   L_i = mean (tanh(x_cont) - a*_cont)^2  +  sum_heads CE(logits_head, a*_head)
+// (paper eq. BC loss: MSE on the continuous commands; cross-entropy on the
+// discrete heads). Samples of dead units are skipped (their action is meaningless).
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "rl/actor_policy.h"
+#include "rl/maddpg.h"
+#include "rl/prioritized_replay.h"
+#include "sim/policy.h"
+#include "sim/scenario.h"
+
+namespace skyisle::rl {
+
+struct Demonstrations {
+  TeamSpec spec;
+  std::vector<std::vector<float>> obs;      // per unit [S_u][obs_u]
+  std::vector<std::vector<float>> target;   // per unit [S_u][act_u] (commands, one-hots)
+  std::vector<std::vector<int>> labels;     // per unit [S_u][num_discrete]
+  int episodes_run = 0, episodes_kept = 0;
+  int64_t steps = 0;
+  size_t samples(int u) const { return labels[size_t(u)].size() / size_t(std::max(1, spec.heads[size_t(u)].num_discrete)); }
+};
+
+struct DemoOptions {
+  int episodes = 8;
+  uint64_t seed = 1;
+  // Episodes kept when success >= min_success; success of an episode = its
+  // preservation rate, and 0 for a lost battle (ours: the paper does not define it).
+  double min_success = 0.0;   // 0 keeps everything (the rule expert); 0.75 for checkpoints
+};
+
+// Runs `expert` for red against `blue` on the scenario (its max_steps applies).
+// When `replay` is given, every step of kept episodes is also stored there as
+// experience (stream 0), so the critics see the expert's transitions (DDPGfD).
+Demonstrations collect_demonstrations(const sim::Scenario& s, sim::Policy& expert, sim::Policy& blue,
+                                      const DemoOptions& opt, PrioritizedReplay* replay = nullptr);
+
+struct BcReport {
+  std::vector<double> epoch_loss;  // mean loss per epoch, over units
+  double accuracy_before = 0;      // discrete-head imitation accuracy before training
+  double accuracy_after = 0;
+  double mse_before = 0, mse_after = 0;  // continuous heads
+};
+
+struct BcOptions {
+  int epochs = 30;
+  int batch = 256;
+  float lr = 1e-3f;
+  uint64_t seed = 1;
+};
+
+// Pre-trains every actor of m (unit u = agent u) on the demonstrations with its
+// own Adam (the RL optimiser state is untouched), then copies actors to targets.
+BcReport behaviour_clone(Maddpg& m, const Demonstrations& d, const BcOptions& opt);
+
+// Fraction of discrete-head choices of the deterministic actors that match the
+// expert labels, and the MSE of the continuous commands, over all samples.
+void imitation_scores(Maddpg& m, const Demonstrations& d, double* accuracy, double* mse);
+
+}  // namespace skyisle::rl

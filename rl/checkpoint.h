@@ -1,0 +1,56 @@
+// rl/checkpoint.h — MADDPG networks and training state <-> safetensors (SPEC 5).
+// Tensor names (Python: safetensors.safe_open; each MLP maps 1:1 onto a torch
+// nn.Sequential of Linear layers, weight [out, in]):
+//   {side}.agent{i}.{actor|critic|target_actor|target_critic}.layer{l}.{weight|bias}  F32
+//   {side}.agent{i}.{actor|critic}_opt.{m|v}  F32 [n],  .t  I64 [1]   (Adam state)
+//   {side}.agent{i}.rng  U64 [2]    (PCG32 state, increment of the update noise)
+//   {side}.updates       I64 [1]
+// Metadata: format "skyisle.checkpoint", version "1", "{side}.spec" (JSON: per
+// unit type and observation size, the action layout), and the trainer adds the
+// config, scenario and counters. A checkpoint for another scenario's observation
+// or action sizes is refused with a message naming both sizes.
+#pragma once
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "rl/actor_policy.h"
+#include "rl/maddpg.h"
+#include "rl/safetensors.h"
+#include "rl/train_config.h"
+
+namespace skyisle::rl {
+
+class CheckpointError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+std::string team_spec_to_json(const TeamSpec& s);
+TeamSpec team_spec_from_json(const std::string& text, const std::string& source);
+// Throws CheckpointError when the units' types, observation sizes or heads differ.
+void check_team_compatible(const TeamSpec& ckpt, const TeamSpec& env, const std::string& source,
+                           const std::string& what);
+
+// training_state: also targets, Adam moments, update RNGs and the update count.
+void add_team_tensors(SafetensorsWriter& w, const std::string& side, const Maddpg& m,
+                      bool training_state);
+void read_team_tensors(const SafetensorsFile& f, const std::string& side, Maddpg& m,
+                       bool training_state);
+
+// A directory (a run folder or its checkpoints/) resolves to the latest checkpoint.
+std::string resolve_checkpoint_path(const std::string& path);
+
+struct LoadedPolicy {
+  std::string path;
+  TeamSpec spec;
+  TrainConfig config;
+  std::unique_ptr<Maddpg> nets;
+  int64_t episode = 0;
+};
+// Loads one side's actors (and critics) for inference. Throws CheckpointError
+// (missing, truncated, corrupted, not a skyisle checkpoint) naming the file.
+LoadedPolicy load_policy(const std::string& path, const std::string& side = "red",
+                         int max_batch = 256);
+
+}  // namespace skyisle::rl

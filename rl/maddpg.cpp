@@ -1,0 +1,236 @@
+// rl/maddpg.cpp — the MADDPG update (see maddpg.h for the equations).
+#include "rl/maddpg.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+#include "rl/gumbel_softmax.h"
+
+namespace skyisle::rl {
+namespace {
+
+AdamConfig adam_config(float lr, float clip) {
+  AdamConfig c;
+  c.lr = lr;
+  c.clip = clip > 0 ? ClipMode::GlobalNorm : ClipMode::None;
+  c.clip_norm = clip;
+  return c;
+}
+
+// Discrete head blocks of an agent: [offset, size) after the continuous floats.
+template <typename F>
+void for_each_head(const AgentSpec& a, F&& f) {
+  int off = a.continuous;
+  for (int k : a.discrete_heads) {
+    f(off, k);
+    off += k;
+  }
+}
+
+}  // namespace
+
+Maddpg::Maddpg(std::vector<AgentSpec> agents, const MaddpgConfig& cfg, WorkerPool* pool)
+    : agents_(std::move(agents)), cfg_(cfg), pool_(pool) {
+  if (agents_.empty()) throw std::invalid_argument("Maddpg: no agents");
+  if (cfg_.max_batch < 1) throw std::invalid_argument("Maddpg: max_batch must be >= 1");
+  for (const auto& a : agents_) {
+    if (a.obs_dim <= 0 || a.action_dim() <= 0)
+      throw std::invalid_argument("Maddpg: agent with empty observation or action");
+    obs_off_.push_back(total_obs_);
+    act_off_.push_back(total_act_);
+    total_obs_ += a.obs_dim;
+    total_act_ += a.action_dim();
+  }
+  const int D = critic_input();
+  const size_t B = size_t(cfg_.max_batch);
+  const std::vector<int> hidden = {cfg_.hidden, cfg_.hidden};
+  for (int i = 0; i < num_agents(); ++i) {
+    const AgentSpec& a = agents_[size_t(i)];
+    auto n = std::make_unique<AgentNets>();
+    n->actor = Mlp({a.obs_dim, hidden, a.action_dim()}, cfg_.max_batch);
+    n->critic = Mlp({D, hidden, 1}, cfg_.max_batch);
+    n->target_actor = Mlp({a.obs_dim, hidden, a.action_dim()}, cfg_.max_batch);
+    n->target_critic = Mlp({D, hidden, 1}, cfg_.max_batch);
+    // Independent streams per agent and network, all derived from one seed.
+    sim::Rng init_rng(sim::mix_seed(cfg_.seed, uint64_t(3 * i)));
+    n->actor.init(init_rng);
+    n->critic.init(init_rng);
+    n->target_actor.copy_params_from(n->actor);
+    n->target_critic.copy_params_from(n->critic);
+    n->actor_opt = Adam(n->actor.num_params(), adam_config(cfg_.actor_lr, cfg_.grad_clip));
+    n->critic_opt = Adam(n->critic.num_params(), adam_config(cfg_.critic_lr, cfg_.grad_clip));
+    n->rng = sim::Rng(sim::mix_seed(cfg_.seed, uint64_t(3 * i + 1)));
+    nets_.push_back(std::move(n));
+
+    AgentWork w;
+    const size_t A = size_t(a.action_dim());
+    w.obs.assign(B * size_t(a.obs_dim), 0.0f);
+    w.next_obs.assign(B * size_t(a.obs_dim), 0.0f);
+    w.act_in.assign(B * size_t(D), 0.0f);
+    w.raw.assign(B * A, 0.0f);
+    w.soft.assign(B * A, 0.0f);
+    w.d_raw.assign(B * A, 0.0f);
+    w.d_act.assign(B * A, 0.0f);
+    w.dq.assign(B, 0.0f);
+    w.td.assign(B, 0.0f);
+    work_.push_back(std::move(w));
+  }
+  crit_in_.assign(B * size_t(D), 0.0f);
+  crit_next_in_.assign(B * size_t(D), 0.0f);
+}
+
+Maddpg::~Maddpg() = default;
+
+const float* Maddpg::actor_forward(int i, const float* obs, int B) {
+  return nets_[size_t(i)]->actor.forward(obs, B);
+}
+
+void Maddpg::sync_targets() {
+  for (auto& n : nets_) {
+    n->target_actor.copy_params_from(n->actor);
+    n->target_critic.copy_params_from(n->critic);
+  }
+}
+
+void Maddpg::target_pass(int j, const MaddpgBatch& b) {
+  const AgentSpec& a = agents_[size_t(j)];
+  AgentWork& w = work_[size_t(j)];
+  const int B = b.size, O = a.obs_dim, A = a.action_dim(), D = critic_input();
+  const int oo = obs_off_[size_t(j)], ao = act_off_[size_t(j)];
+  for (int r = 0; r < B; ++r) {
+    const float* o = b.obs + size_t(r) * total_obs_ + oo;
+    const float* on = b.next_obs + size_t(r) * total_obs_ + oo;
+    const float* ac = b.actions + size_t(r) * total_act_ + ao;
+    std::memcpy(w.obs.data() + size_t(r) * O, o, sizeof(float) * size_t(O));
+    std::memcpy(w.next_obs.data() + size_t(r) * O, on, sizeof(float) * size_t(O));
+    std::memcpy(crit_in_.data() + size_t(r) * D + oo, o, sizeof(float) * size_t(O));
+    std::memcpy(crit_in_.data() + size_t(r) * D + total_obs_ + ao, ac, sizeof(float) * size_t(A));
+    std::memcpy(crit_next_in_.data() + size_t(r) * D + oo, on, sizeof(float) * size_t(O));
+  }
+  // a'_j = mu'_j(o'_j), deterministic: tanh | one-hot argmax.
+  const float* raw = nets_[size_t(j)]->target_actor.forward(w.next_obs.data(), B);
+  for (int r = 0; r < B; ++r) {
+    const float* x = raw + size_t(r) * A;
+    float* y = crit_next_in_.data() + size_t(r) * D + total_obs_ + ao;
+    for (int c = 0; c < a.continuous; ++c) y[c] = std::tanh(x[c]);
+    for_each_head(a, [&](int off, int k) {
+      int m = argmax(x + off, k);
+      std::fill(y + off, y + off + k, 0.0f);
+      y[off + m] = 1.0f;
+    });
+  }
+}
+
+void Maddpg::update_agent(int i, const MaddpgBatch& b) {
+  const AgentSpec& a = agents_[size_t(i)];
+  AgentNets& n = *nets_[size_t(i)];
+  AgentWork& w = work_[size_t(i)];
+  const int B = b.size, A = a.action_dim(), D = critic_input(), N = num_agents();
+  const int ao = act_off_[size_t(i)];
+  const float invB = 1.0f / float(B);
+
+  // ---- critic: y = R^(m) + gamma^m Q'(o', a'), weighted MSE ----
+  const float* qn = n.target_critic.forward(crit_next_in_.data(), B);
+  for (int r = 0; r < B; ++r) w.td[size_t(r)] = b.returns[size_t(r) * N + i] + b.discount[r] * qn[r];
+  n.critic.zero_grad();
+  const float* q = n.critic.forward(crit_in_.data(), B);
+  double closs = 0, qsum = 0;
+  for (int r = 0; r < B; ++r) {
+    const float wt = b.weights ? b.weights[r] : 1.0f;
+    const float delta = w.td[size_t(r)] - q[r];  // y - Q
+    w.td[size_t(r)] = delta;
+    closs += double(wt) * double(delta) * double(delta);
+    qsum += q[r];
+    w.dq[size_t(r)] = -2.0f * wt * delta * invB;  // d/dQ of mean w (Q - y)^2
+  }
+  n.critic.backward(w.dq.data(), B, true);
+  n.critic_opt.step(n.critic.params(), n.critic.grads());
+  w.critic_loss = closs / B;
+  w.mean_q = qsum / B;
+
+  // ---- actor: -Q_i(o, a_1..mu_i(o_i)..a_N) + logit regulariser ----
+  const float* raw = n.actor.forward(w.obs.data(), B);
+  std::memcpy(w.raw.data(), raw, sizeof(float) * size_t(B) * A);
+  tanh_forward(w.raw.data(), B, a.continuous, A, w.soft.data(), A);
+  for_each_head(a, [&](int off, int k) {
+    gumbel_softmax_sample(w.raw.data() + off, B, k, A, cfg_.temperature, n.rng, w.soft.data() + off, A);
+  });
+  std::memcpy(w.act_in.data(), crit_in_.data(), sizeof(float) * size_t(B) * D);
+  for (int r = 0; r < B; ++r) {
+    float* dst = w.act_in.data() + size_t(r) * D + total_obs_ + ao;
+    const float* s = w.soft.data() + size_t(r) * A;
+    std::memcpy(dst, s, sizeof(float) * size_t(a.continuous));
+    // Straight-through: the critic sees the one-hot the environment would execute.
+    for_each_head(a, [&](int off, int k) {
+      int m = argmax(s + off, k);
+      std::fill(dst + off, dst + off + k, 0.0f);
+      dst[off + m] = 1.0f;
+    });
+  }
+  const float* qa = n.critic.forward(w.act_in.data(), B);
+  double aloss = 0;
+  for (int r = 0; r < B; ++r) {
+    aloss -= qa[r];
+    w.dq[size_t(r)] = -invB;
+  }
+  const float* din = n.critic.backward(w.dq.data(), B, false);
+  for (int r = 0; r < B; ++r)
+    std::memcpy(w.d_act.data() + size_t(r) * A, din + size_t(r) * D + total_obs_ + ao,
+                sizeof(float) * size_t(A));
+  tanh_backward(w.soft.data(), w.d_act.data(), B, a.continuous, A, w.d_raw.data(), A, false);
+  for_each_head(a, [&](int off, int k) {
+    softmax_backward(w.soft.data() + off, w.d_act.data() + off, B, k, A, cfg_.temperature,
+                     w.d_raw.data() + off, A, false);
+  });
+  if (cfg_.logit_reg > 0)
+    logit_regulariser(w.raw.data(), B, A, A, cfg_.logit_reg, w.d_raw.data(), A);
+  n.actor.zero_grad();
+  n.actor.backward(w.d_raw.data(), B, true);
+  n.actor_opt.step(n.actor.params(), n.actor.grads());
+  w.actor_loss = aloss / B;
+
+  // ---- target networks: theta' <- tau theta + (1 - tau) theta' ----
+  n.target_actor.soft_update_from(n.actor, cfg_.tau);
+  n.target_critic.soft_update_from(n.critic, cfg_.tau);
+}
+
+UpdateStats Maddpg::update(const MaddpgBatch& b, float* priority_out) {
+  if (b.size < 1 || b.size > cfg_.max_batch)
+    throw std::invalid_argument("Maddpg::update: batch size " + std::to_string(b.size) +
+                                " outside [1, " + std::to_string(cfg_.max_batch) + "]");
+  if (!b.obs || !b.actions || !b.returns || !b.next_obs || !b.discount)
+    throw std::invalid_argument("Maddpg::update: batch is missing a buffer");
+  const int N = num_agents();
+  auto pass = [&](int j) { target_pass(j, b); };
+  auto upd = [&](int i) { update_agent(i, b); };
+  if (pool_) {
+    pool_->parallel_for(N, pass);
+    pool_->parallel_for(N, upd);
+  } else {
+    for (int j = 0; j < N; ++j) pass(j);
+    for (int i = 0; i < N; ++i) upd(i);
+  }
+  UpdateStats s;
+  for (int i = 0; i < N; ++i) {
+    s.critic_loss += work_[size_t(i)].critic_loss / N;
+    s.actor_loss += work_[size_t(i)].actor_loss / N;
+    s.mean_q += work_[size_t(i)].mean_q / N;
+  }
+  double psum = 0;
+  for (int r = 0; r < b.size; ++r) {
+    float p = 0;
+    for (int i = 0; i < N; ++i) {
+      float d = std::fabs(work_[size_t(i)].td[size_t(r)]);
+      p = cfg_.priority == PriorityMode::Max ? std::max(p, d) : p + d / float(N);
+    }
+    if (priority_out) priority_out[r] = p;
+    psum += p;
+  }
+  s.mean_abs_td = psum / b.size;
+  ++updates_;
+  return s;
+}
+
+}  // namespace skyisle::rl

@@ -1,0 +1,139 @@
+// rl/maddpg.h — MADDPG with per-agent actors and per-agent centralized critics
+// (Lowe et al. 2017; paper section 2, Algorithm 1; SPEC 4), the update the
+// Rainbow pieces plug into (IS weights and n-step targets from the replay).
+//
+// Networks (paper 4.1: two hidden layers of 64, ReLU, Adam):
+//   actor_i  : o_i [obs_i] -> 64 -> 64 -> raw [act_i]  (pre-tanh | logits, env_adapter.h)
+//   critic_i : [o_1..o_N | a_1..a_N] [D] -> 64 -> 64 -> Q_i      (CTDE: all agents' obs+actions)
+//   targets  : copies of both, soft-updated  theta' <- tau theta + (1 - tau) theta'.
+// Update of one batch (B rows, row-major, joint rows in agent order):
+//   a'_j   = mu'_j(o'_j) deterministic (tanh, one-hot argmax)           for every j
+//   y_i    = R_i^(m) + disc * Q'_i(o', a')      disc = gamma^m, 0 at a terminal
+//            (paper eq. n-step target: y = R^(n) + gamma^m Q'(s_{t+m}, mu'(o_{t+m})))
+//   L_Q,i  = mean_b w_b (Q_i(o, a) - y_i)^2     w = PER IS weights (1 when uniform)
+//   L_mu,i = -mean_b Q_i(o, a_1..mu_i(o_i)..a_N) + logit_reg * mean(raw_i^2)
+//            with mu_i's discrete heads as straight-through Gumbel-softmax samples
+//            (forward one-hot, backward through softmax((l+g)/T)); the other agents'
+//            actions come from the batch (public MADDPG code).
+//   priority_b = mean_i |delta_b,i| (or max_i), delta = y - Q  (paper 2.1.2: global TD error)
+// Gradients are clipped to global norm grad_clip (0.5, public MADDPG code) per network.
+// Agents update independently after the shared target pass, split over the worker
+// pool (task i = agent i): deterministic for any thread count. No allocation in
+// update(): every buffer is sized at construction for max_batch.
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "rl/adam.h"
+#include "rl/mlp.h"
+#include "rl/prioritized_replay.h"
+#include "rl/worker_pool.h"
+#include "sim/random.h"
+
+namespace skyisle::rl {
+
+enum class PriorityMode : uint8_t { Mean, Max };
+
+struct MaddpgConfig {
+  int hidden = 64;
+  float actor_lr = 1e-4f;      // paper Table 2
+  float critic_lr = 1e-3f;     // paper Table 2
+  float tau = 0.01f;           // paper Table 2
+  float grad_clip = 0.5f;      // public MADDPG code
+  float logit_reg = 1e-3f;     // public MADDPG code
+  float temperature = 1.0f;    // Gumbel-softmax temperature
+  int max_batch = 256;         // largest batch update()/actor_forward() accept
+  PriorityMode priority = PriorityMode::Mean;
+  uint64_t seed = 1;
+};
+
+// The batch update() reads (row-major, B rows). IS weights may be nullptr (all 1).
+struct MaddpgBatch {
+  int size = 0;
+  const float* obs = nullptr;       // [B][total_obs]
+  const float* actions = nullptr;   // [B][total_act]
+  const float* returns = nullptr;   // [B][N] local n-step returns per agent
+  const float* next_obs = nullptr;  // [B][total_obs]
+  const float* discount = nullptr;  // [B]
+  const float* weights = nullptr;   // [B]
+};
+
+struct UpdateStats {
+  double critic_loss = 0;   // mean over agents of L_Q,i (IS-weighted)
+  double actor_loss = 0;    // mean over agents of -mean Q (without regulariser)
+  double mean_q = 0;        // mean over agents and rows of Q_i(o, a)
+  double mean_abs_td = 0;   // mean of the global priority
+};
+
+struct AgentNets {
+  Mlp actor, critic, target_actor, target_critic;
+  Adam actor_opt, critic_opt;
+  sim::Rng rng;             // Gumbel noise of this agent's actor update
+};
+
+class Maddpg {
+ public:
+  // pool may be nullptr (serial). Networks are initialised from cfg.seed.
+  Maddpg(std::vector<AgentSpec> agents, const MaddpgConfig& cfg, WorkerPool* pool);
+  ~Maddpg();
+  Maddpg(const Maddpg&) = delete;
+  Maddpg& operator=(const Maddpg&) = delete;
+
+  int num_agents() const { return int(agents_.size()); }
+  const std::vector<AgentSpec>& agents() const { return agents_; }
+  const MaddpgConfig& config() const { return cfg_; }
+  MaddpgConfig& mutable_config() { return cfg_; }
+  int total_obs() const { return total_obs_; }
+  int total_act() const { return total_act_; }
+  int obs_offset(int i) const { return obs_off_[size_t(i)]; }
+  int act_offset(int i) const { return act_off_[size_t(i)]; }
+  int critic_input() const { return total_obs_ + total_act_; }
+
+  // Actor i on B contiguous observations [B][obs_i]: raw outputs [B][act_i]
+  // (workspace of that actor, valid until its next forward).
+  const float* actor_forward(int i, const float* obs, int B);
+
+  // One MADDPG update of every agent on the batch; writes the global priority
+  // |delta| per row into priority_out [B] (may be nullptr).
+  UpdateStats update(const MaddpgBatch& batch, float* priority_out);
+
+  // Target networks <- online networks (after init or behaviour cloning).
+  void sync_targets();
+
+  AgentNets& nets(int i) { return *nets_[size_t(i)]; }
+  const AgentNets& nets(int i) const { return *nets_[size_t(i)]; }
+  int64_t updates() const { return updates_; }
+  void set_updates(int64_t u) { updates_ = u; }
+
+ private:
+  void target_pass(int j, const MaddpgBatch& b);
+  void update_agent(int i, const MaddpgBatch& b);
+
+  std::vector<AgentSpec> agents_;
+  MaddpgConfig cfg_;
+  WorkerPool* pool_ = nullptr;
+  std::vector<std::unique_ptr<AgentNets>> nets_;
+  std::vector<int> obs_off_, act_off_;
+  int total_obs_ = 0, total_act_ = 0;
+  int64_t updates_ = 0;
+
+  // Workspace (sized for cfg_.max_batch at construction).
+  std::vector<float> crit_in_;        // [B][D]  [o | a]
+  std::vector<float> crit_next_in_;   // [B][D]  [o' | a']
+  struct AgentWork {
+    std::vector<float> obs;           // [B][obs_i]   o_i gathered
+    std::vector<float> next_obs;      // [B][obs_i]   o'_i gathered
+    std::vector<float> act_in;        // [B][D]       [o | a with a_i = mu_i(o_i)]
+    std::vector<float> raw;           // [B][act_i]   actor pre-activations
+    std::vector<float> soft;          // [B][act_i]   tanh | Gumbel-softmax y
+    std::vector<float> d_raw;         // [B][act_i]
+    std::vector<float> d_act;         // [B][act_i]
+    std::vector<float> dq;            // [B]
+    std::vector<float> td;            // [B]          delta = y - Q
+    double critic_loss = 0, actor_loss = 0, mean_q = 0;
+  };
+  std::vector<AgentWork> work_;
+};
+
+}  // namespace skyisle::rl

@@ -1,0 +1,101 @@
+// rl/train_config.h — every hyperparameter of a training run, with the paper's
+// Table 2 values as defaults (SPEC 4), a JSON form (RUN_DIR/config.json) and the
+// `--set key=value` overrides of `skyisle train`. Where the paper is silent the
+// defaults follow the public MADDPG code (Lowe et al. 2017: gradient clip 0.5,
+// logit regulariser 1e-3) or are ours and say so.
+#pragma once
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace skyisle::rl {
+
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// The paper's ablation (section 4, Figure 6): one switch picks the components.
+enum class Variant : uint8_t { Maddpg, MaddpgPer, MaddpgPerNstep, Rainbow };
+const char* variant_name(Variant v);
+// Throws ConfigError listing the valid names.
+Variant parse_variant(const std::string& s);
+
+struct TrainConfig {
+  // --- run shape (paper Table 2) ---
+  std::string variant = "rainbow";  // maddpg | maddpg+per | maddpg+per+nstep | rainbow
+  std::string blue = "rule";        // idle | random | rule | maddpg | PATH.safetensors (frozen)
+  int episodes = 100;               // paper Table 2
+  int max_steps = 13000;            // paper Table 2 (steps per episode; truncation)
+  uint64_t seed = 1;
+  int envs = 2;                     // arenas stepped side by side (ours)
+  int threads = 2;                  // worker threads for rollouts and agent updates (ours)
+  // --- networks and optimisation (paper Table 2; section 4.1: two hidden layers of 64) ---
+  int hidden = 64;
+  double actor_lr = 1e-4;
+  double critic_lr = 1e-3;
+  double gamma = 0.95;
+  double tau = 0.01;
+  double grad_clip = 0.5;           // public MADDPG code: clip_by_norm 0.5
+  double logit_reg = 1e-3;          // public MADDPG code: 1e-3 * mean(logits^2)
+  double gumbel_temperature = 1.0;  // public MADDPG code samples Gumbel-softmax at T = 1
+  // --- replay (paper Table 2 and section 2.2) ---
+  int64_t buffer_size = 500000;
+  int batch_size = 256;
+  double per_alpha = 0.6;           // paper 4.1 (Schaul et al.)
+  double per_beta0 = 0.4;           // IS exponent, annealed linearly to 1 over the run
+  double per_eps = 1e-6;            // paper eq. priority (|delta| + eps)
+  std::string priority_mode = "mean";  // global priority over agents' TD errors: mean | max
+  int nstep = 3;                    // paper 4.1 (Hessel et al.); used by the *nstep variants
+  // --- cadence (public MADDPG code trains every 100 steps after a warm-up) ---
+  int warmup_steps = 1024;          // ours: transitions stored before the first update
+  int train_every = 100;            // env steps (summed over envs) between update rounds
+  int updates_per_round = 1;        // gradient steps per agent in one round
+  // --- exploration ---
+  double explore_noise = 0.2;       // std-dev of Gaussian noise on the tanh heads
+  double explore_noise_final = 0.05;// linearly annealed to this over the run
+  double explore_random = 0.0;      // chance a discrete head is sampled uniformly (ours)
+  // --- behaviour cloning warm start (paper 2.2 (3); rainbow variant only) ---
+  std::string bc_source = "rule";   // rule | PATH.safetensors (a converged checkpoint)
+  int bc_episodes = 8;              // demonstration episodes collected
+  int bc_epochs = 30;               // passes over the demonstrations
+  int bc_batch = 256;
+  double bc_lr = 1e-3;
+  double bc_min_success = 0.75;     // paper 2.2: keep checkpoint episodes with success >= 75 %
+  int bc_max_steps = 0;             // steps per demonstration episode; 0 = max_steps
+  // --- reward allocation: auto = dynamic for rainbow (paper 2.1.3), the scenario's otherwise ---
+  std::string reward_allocation = "auto";  // auto | scenario | individual | team | dynamic
+  // --- checkpoints ---
+  int checkpoint_every = 10;        // episodes between checkpoints (and always at the end)
+  int keep_checkpoints = 3;         // older ckpt_*.safetensors are removed (latest kept)
+  std::string checkpoint_buffer = "auto";  // auto | always | never: include the replay buffer
+  int checkpoint_buffer_max_mb = 1024;     // auto: include it while it is at most this big
+
+  Variant variant_enum() const { return parse_variant(variant); }
+  bool uses_per() const;
+  bool uses_nstep() const;
+  bool uses_bc() const;
+  int effective_nstep() const { return uses_nstep() ? nstep : 1; }
+};
+
+// Key names accepted by --set and the JSON form, in their canonical order.
+const std::vector<std::string>& config_keys();
+
+// Applies "key=value"; throws ConfigError for an unknown key (with close matches)
+// or a value of the wrong type or range.
+void apply_setting(TrainConfig& c, const std::string& key_equals_value);
+void set_value(TrainConfig& c, const std::string& key, const std::string& value);
+
+// Range and enumeration checks of the whole config; throws ConfigError naming the key.
+void validate_config(const TrainConfig& c);
+
+std::string config_to_json(const TrainConfig& c);   // canonical, every key
+// Parses a JSON object; unknown keys and wrong types are errors naming `source`.
+TrainConfig config_from_json(const std::string& text, const std::string& source);
+TrainConfig load_config_file(const std::string& path);
+
+// Keys within edit distance 3 or sharing a substring with `key` (for messages).
+std::vector<std::string> close_keys(const std::string& key);
+
+}  // namespace skyisle::rl

@@ -1,0 +1,643 @@
+// rl/trainer.cpp — see trainer.h for the loop, rounds and the resume guarantee.
+#include "rl/trainer.h"
+
+#include <nlohmann/json.hpp>
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <deque>
+#include <fstream>
+#include <sstream>
+
+#include "rl/actor_policy.h"
+#include "rl/behaviour_cloning.h"
+#include "rl/checkpoint.h"
+#include "rl/env_adapter.h"
+#include "rl/maddpg.h"
+#include "rl/prioritized_replay.h"
+#include "rl/replay_state_io.h"
+#include "rl/worker_pool.h"
+#include "sim/arena.h"
+#include "sim/policy.h"
+
+namespace skyisle::rl {
+namespace fs = std::filesystem;
+
+void write_file_atomic(const fs::path& path, const std::string& content) {
+  const fs::path tmp = path.string() + ".tmp";
+  int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd < 0) throw TrainError(tmp.string() + ": cannot create file");
+  size_t done = 0;
+  while (done < content.size()) {
+    ssize_t n = ::write(fd, content.data() + done, content.size() - done);
+    if (n <= 0) {
+      ::close(fd);
+      ::unlink(tmp.c_str());
+      throw TrainError(tmp.string() + ": write failed");
+    }
+    done += size_t(n);
+  }
+  ::fsync(fd);
+  ::close(fd);
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw TrainError(path.string() + ": cannot rename temp file into place");
+  }
+}
+
+namespace {
+
+constexpr const char* kCsvHeader =
+    "episode,env_steps,avg_reward,preservation,win,captured,kills,losses,actor_loss,critic_loss,"
+    "mean_q,beta,wall_s\n";
+
+std::string csv_row(const EpisodeRow& r) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf, "%d,%lld,%.6f,%.6f,%d,%d,%d,%d,%.6g,%.6g,%.6g,%.4f,%.3f\n", r.episode,
+                (long long)r.env_steps, r.avg_reward, r.preservation, r.win, r.captured, r.kills, r.losses,
+                r.actor_loss, r.critic_loss, r.mean_q, r.beta, r.wall_s);
+  return buf;
+}
+
+sim::RewardAllocation allocation_for(const TrainConfig& c, sim::RewardAllocation scenario_alloc) {
+  const auto& a = c.reward_allocation;
+  if (a == "individual") return sim::RewardAllocation::Individual;
+  if (a == "team") return sim::RewardAllocation::Team;
+  if (a == "dynamic") return sim::RewardAllocation::Dynamic;
+  if (a == "auto" && c.uses_bc()) return sim::RewardAllocation::Dynamic;  // rainbow: paper 2.1.3
+  return scenario_alloc;
+}
+
+// Keys that must agree between a checkpoint and the config of the resumed run.
+const char* kResumeKeys[] = {"variant", "blue", "seed", "envs", "hidden", "buffer_size", "batch_size",
+                             "nstep", "max_steps", "reward_allocation", "train_every",
+                             "updates_per_round", "warmup_steps"};
+
+// One side driven by networks: the learner (red, or blue `maddpg`) or a frozen checkpoint.
+struct NetSide {
+  int team = 0;
+  bool learning = false;
+  TeamSpec spec;
+  std::unique_ptr<Maddpg> m;
+  std::unique_ptr<LoadedPolicy> frozen;  // owns m's twin when frozen
+  Maddpg* nets = nullptr;
+  std::unique_ptr<PrioritizedReplay> replay;
+  ReplayBatchStorage batch;
+  std::vector<float> prio;
+  std::vector<sim::Rng> explore;  // per agent
+  sim::Rng sample_rng;
+  bool per = false;
+  // Rollout buffers, [E][...].
+  std::vector<float> obs, act, rew, final_obs;
+  std::vector<std::vector<float>> gather;  // per agent [E][obs_i]
+  // Loss means over the current round's updates.
+  double aloss = 0, closs = 0, q = 0;
+  int64_t n_upd = 0;
+  int total_obs = 0, total_act = 0;
+  std::vector<int> obs_off, act_off;
+
+  void init_buffers(int E) {
+    total_obs = total_act = 0;
+    obs_off.clear();
+    act_off.clear();
+    for (const auto& a : spec.agents) {
+      obs_off.push_back(total_obs);
+      act_off.push_back(total_act);
+      total_obs += a.obs_dim;
+      total_act += a.action_dim();
+    }
+    obs.assign(size_t(E) * total_obs, 0.0f);
+    act.assign(size_t(E) * total_act, 0.0f);
+    rew.assign(size_t(E) * spec.agents.size(), 0.0f);
+    final_obs.assign(size_t(E) * total_obs, 0.0f);
+    gather.resize(spec.agents.size());
+    for (size_t i = 0; i < spec.agents.size(); ++i) gather[i].assign(size_t(E) * spec.agents[i].obs_dim, 0.0f);
+  }
+};
+
+}  // namespace
+
+struct Trainer::Impl {
+  sim::Scenario scenario;
+  TrainConfig cfg;
+  fs::path run_dir;
+  std::unique_ptr<WorkerPool> pool;
+  std::vector<sim::Arena> arenas;
+  std::vector<std::unique_ptr<sim::Policy>> blue_scripted;  // per env, when blue is scripted
+  NetSide red, blue;
+  bool blue_net = false;
+  std::vector<sim::UavAction> actions;  // [E][num_uavs]
+  std::vector<uint8_t> active;
+  std::vector<int> active_list;
+  std::vector<sim::EpisodeMetrics> ep_metrics;
+  int episodes_done = 0;
+  int64_t env_steps = 0, steps_since_train = 0;
+  bool bit_exact = true, resumed = false;
+  std::string last_ckpt;
+  std::deque<EpisodeRow> recent;
+  int stop_after = -1;
+
+  Impl(const sim::Scenario& s, const TrainConfig& c, fs::path dir) : scenario(s), cfg(c), run_dir(std::move(dir)) {
+    validate_config(cfg);
+    scenario.max_steps = cfg.max_steps;
+    scenario.rewards.allocation = allocation_for(cfg, s.rewards.allocation);
+    pool = std::make_unique<WorkerPool>(cfg.threads);
+    for (int k = 0; k < cfg.envs; ++k) arenas.emplace_back(scenario);
+    const int E = cfg.envs;
+    actions.assign(size_t(E) * arenas[0].num_uavs(), sim::UavAction{});
+    active.assign(size_t(E), 0);
+    active_list.reserve(size_t(E));
+    ep_metrics.resize(size_t(E));
+    setup_learner(red, 0, cfg.variant, 101);
+    const std::string& b = cfg.blue;
+    if (b == "maddpg") {
+      blue_net = true;
+      setup_learner(blue, 1, "maddpg", 202);  // the paper's opponent: standard MADDPG
+    } else if (sim::make_policy(b)) {
+      for (int k = 0; k < E; ++k) blue_scripted.push_back(sim::make_policy(b));
+    } else if (fs::exists(b) || b.find(".safetensors") != std::string::npos) {
+      blue_net = true;
+      blue.team = 1;
+      blue.spec = make_team_spec(arenas[0], 1);
+      blue.frozen = std::make_unique<LoadedPolicy>(load_policy(b, "red", std::max(E, 1)));
+      check_team_compatible(blue.frozen->spec, blue.spec, b, "the blue side of this scenario");
+      blue.nets = blue.frozen->nets.get();
+      blue.init_buffers(E);
+    } else {
+      throw ConfigError("config key 'blue': '" + b + "' is neither a policy (" +
+                        std::string(sim::scripted_policy_names()) + ", maddpg) nor a checkpoint file");
+    }
+  }
+
+  void setup_learner(NetSide& s, int team, const std::string& variant, uint64_t salt) {
+    TrainConfig vc = cfg;
+    vc.variant = variant;
+    s.team = team;
+    s.learning = true;
+    s.spec = make_team_spec(arenas[0], team);
+    MaddpgConfig mc;
+    mc.hidden = cfg.hidden;
+    mc.actor_lr = float(cfg.actor_lr);
+    mc.critic_lr = float(cfg.critic_lr);
+    mc.tau = float(cfg.tau);
+    mc.grad_clip = float(cfg.grad_clip);
+    mc.logit_reg = float(cfg.logit_reg);
+    mc.temperature = float(cfg.gumbel_temperature);
+    mc.max_batch = std::max(cfg.batch_size, cfg.envs);
+    mc.priority = cfg.priority_mode == "max" ? PriorityMode::Max : PriorityMode::Mean;
+    mc.seed = sim::mix_seed(cfg.seed, salt);
+    s.m = std::make_unique<Maddpg>(s.spec.agents, mc, pool.get());
+    s.nets = s.m.get();
+    ReplayConfig rc;
+    rc.capacity = size_t(cfg.buffer_size);
+    rc.agents = s.spec.agents;
+    rc.num_streams = cfg.envs;
+    rc.n_step = vc.effective_nstep();
+    rc.gamma = float(cfg.gamma);
+    rc.prioritized = vc.uses_per();
+    rc.alpha = cfg.per_alpha;
+    rc.priority_eps = cfg.per_eps;
+    s.per = vc.uses_per();
+    s.replay = std::make_unique<PrioritizedReplay>(rc);
+    s.batch = ReplayBatchStorage(cfg.batch_size, s.replay->total_obs(), s.replay->total_act(),
+                                 int(s.spec.agents.size()));
+    s.prio.assign(size_t(cfg.batch_size), 0.0f);
+    s.explore.clear();
+    for (size_t i = 0; i < s.spec.agents.size(); ++i)
+      s.explore.emplace_back(sim::mix_seed(cfg.seed, salt * 1000 + i));
+    s.sample_rng = sim::Rng(sim::mix_seed(cfg.seed, salt + 7));
+    s.init_buffers(cfg.envs);
+  }
+
+  double progress() const { return double(episodes_done) / double(cfg.episodes); }
+  double beta() const { return cfg.per_beta0 + (1.0 - cfg.per_beta0) * progress(); }
+  float noise() const {
+    return float(cfg.explore_noise + (cfg.explore_noise_final - cfg.explore_noise) * progress());
+  }
+
+  // Rollout loops: a pool hand-off costs a thread wake-up per call (tens of µs,
+  // milliseconds on a loaded machine) while one env step or a batch-of-E actor
+  // pass costs a few µs, so rollouts run on the caller's thread unless there are
+  // many envs; the pool is kept for the updates (batch 256), where it pays.
+  template <typename F>
+  void for_tasks(int n, F&& f) {
+    if (cfg.envs >= 8) {
+      pool->parallel_for(n, f);
+    } else {
+      for (int t = 0; t < n; ++t) f(t);
+    }
+  }
+
+  // Observations of one net side for env k (team picture of each unit).
+  void observe(NetSide& s, int k, float* dst) {
+    for (size_t u = 0; u < s.spec.agents.size(); ++u) arenas[size_t(k)].observe(s.team, int(u), dst + s.obs_off[u]);
+  }
+
+  // Batched actor inference over the active envs, one task per agent.
+  void act(NetSide& s, bool explore) {
+    const int n = int(active_list.size());
+    const int team_base = s.team == 0 ? 0 : arenas[0].team_size(0);
+    const int U = arenas[0].num_uavs();
+    const float sigma = noise();
+    for_tasks(int(s.spec.agents.size()), [&](int i) {
+      const int O = s.spec.agents[size_t(i)].obs_dim, A = s.spec.agents[size_t(i)].action_dim();
+      float* g = s.gather[size_t(i)].data();
+      for (int j = 0; j < n; ++j)
+        std::copy_n(s.obs.data() + size_t(active_list[size_t(j)]) * s.total_obs + s.obs_off[size_t(i)], O,
+                    g + size_t(j) * O);
+      const float* raw = s.nets->actor_forward(i, g, n);
+      const HeadLayout& h = s.spec.heads[size_t(i)];
+      for (int j = 0; j < n; ++j) {
+        const int k = active_list[size_t(j)];
+        float* av = s.act.data() + size_t(k) * s.total_act + s.act_off[size_t(i)];
+        if (explore)
+          exploratory_action(h, raw + size_t(j) * A, sigma, float(cfg.gumbel_temperature),
+                             float(cfg.explore_random), s.explore[size_t(i)], av);
+        else
+          deterministic_action(h, raw + size_t(j) * A, av);
+        actions[size_t(k) * U + size_t(team_base + i)] = to_uav_action(h, av);
+      }
+    });
+  }
+
+  void train_side(NetSide& s) {
+    if (!s.learning) return;
+    PrioritizedReplay& r = *s.replay;
+    if (r.sampleable() < size_t(cfg.batch_size) || r.steps_added() < uint64_t(cfg.warmup_steps)) return;
+    ReplayBatch view = s.batch.view();
+    for (int u = 0; u < cfg.updates_per_round; ++u) {
+      r.sample(cfg.batch_size, beta(), s.sample_rng, view);
+      MaddpgBatch mb{cfg.batch_size, view.obs, view.actions, view.returns, view.next_obs, view.discount,
+                     s.per ? view.weights : nullptr};
+      UpdateStats st = s.m->update(mb, s.prio.data());
+      if (s.per) r.update_priorities(view.indices, s.prio.data(), cfg.batch_size);
+      s.aloss += st.actor_loss;
+      s.closs += st.critic_loss;
+      s.q += st.mean_q;
+      s.n_upd++;
+    }
+  }
+
+  // One round: episodes [episodes_done, episodes_done + R).
+  void run_round(int R) {
+    const int U = arenas[0].num_uavs();
+    const int NR = arenas[0].team_size(0);
+    for (NetSide* s : {&red, &blue}) s->aloss = s->closs = s->q = 0, s->n_upd = 0;
+    for (int k = 0; k < R; ++k) {
+      const uint64_t seed = sim::mix_seed(cfg.seed ^ 0x5eedULL, uint64_t(episodes_done + k));
+      arenas[size_t(k)].reset(seed);
+      if (!blue_scripted.empty()) blue_scripted[size_t(k)]->reset(arenas[size_t(k)], 1, sim::mix_seed(seed, 7));
+      active[size_t(k)] = 1;
+    }
+    for (;;) {
+      active_list.clear();
+      for (int k = 0; k < R; ++k)
+        if (active[size_t(k)]) active_list.push_back(k);
+      if (active_list.empty()) break;
+      const int n = int(active_list.size());
+      for_tasks(n, [&](int j) {
+        const int k = active_list[size_t(j)];
+        observe(red, k, red.obs.data() + size_t(k) * red.total_obs);
+        if (blue_net) observe(blue, k, blue.obs.data() + size_t(k) * blue.total_obs);
+      });
+      act(red, true);
+      if (blue_net) act(blue, blue.learning);
+      for_tasks(n, [&](int j) {
+        const int k = active_list[size_t(j)];
+        sim::Arena& a = arenas[size_t(k)];
+        std::span<sim::UavAction> all(actions.data() + size_t(k) * U, size_t(U));
+        if (!blue_scripted.empty()) blue_scripted[size_t(k)]->act(a, 1, all.subspan(size_t(NR)));
+        a.step(all);
+        if (a.state().done()) {
+          observe(red, k, red.final_obs.data() + size_t(k) * red.total_obs);
+          if (blue_net) observe(blue, k, blue.final_obs.data() + size_t(k) * blue.total_obs);
+        }
+      });
+      for (int k : active_list) {
+        const sim::Arena& a = arenas[size_t(k)];
+        const sim::WorldState& ws = a.state();
+        const bool term = ws.terminated, trunc = ws.truncated && !ws.terminated;
+        for (NetSide* s : {&red, &blue}) {
+          if (!s->learning) continue;
+          const size_t N = s->spec.agents.size();
+          float* rw = s->rew.data() + size_t(k) * N;
+          for (size_t u = 0; u < N; ++u) rw[u] = ws.reward[size_t(ws.slot(s->team, int(u)))];
+          s->replay->add(k, s->obs.data() + size_t(k) * s->total_obs, s->act.data() + size_t(k) * s->total_act,
+                         rw, term, trunc, ws.done() ? s->final_obs.data() + size_t(k) * s->total_obs : nullptr);
+        }
+        ++env_steps;
+        ++steps_since_train;
+        if (ws.done()) {
+          active[size_t(k)] = 0;
+          ep_metrics[size_t(k)] = a.metrics(0);
+        }
+      }
+      while (steps_since_train >= cfg.train_every) {
+        steps_since_train -= cfg.train_every;
+        train_side(red);
+        if (blue_net) train_side(blue);
+      }
+    }
+  }
+
+  // ---------- run folder ----------
+  fs::path ckpt_dir() const { return run_dir / "checkpoints"; }
+
+  void save_checkpoint() {
+    SafetensorsWriter w;
+    w.set_metadata("format", "skyisle.checkpoint");
+    w.set_metadata("version", "1");
+    w.set_metadata("config", config_to_json(cfg));
+    w.set_metadata("scenario", sim::scenario_to_json(scenario));
+    w.set_metadata("episode", std::to_string(episodes_done));
+    w.set_metadata("env_steps", std::to_string(env_steps));
+    w.set_metadata("variant", cfg.variant);
+    w.set_metadata("red.spec", team_spec_to_json(red.spec));
+    if (blue.learning) w.set_metadata("blue.spec", team_spec_to_json(blue.spec));
+    bool with_buffer = cfg.checkpoint_buffer == "always";
+    if (cfg.checkpoint_buffer == "auto") {
+      size_t bytes = ReplayStateIO::state_bytes(*red.replay) +
+                     (blue.learning ? ReplayStateIO::state_bytes(*blue.replay) : 0);
+      with_buffer = bytes <= size_t(cfg.checkpoint_buffer_max_mb) * 1024u * 1024u;
+    }
+    w.set_metadata("replay_included", with_buffer ? "1" : "0");
+    int64_t counters[3] = {episodes_done, env_steps, steps_since_train};
+    w.add_i64("trainer.counters", {3}, counters);
+    for (NetSide* s : {&red, &blue}) {
+      if (!s->learning) continue;
+      const std::string side = s->team == 0 ? "red" : "blue";
+      add_team_tensors(w, side, *s->m, true);
+      std::vector<uint64_t> rng;
+      for (const auto& r : s->explore) {
+        rng.push_back(r.state());
+        rng.push_back(r.increment());
+      }
+      rng.push_back(s->sample_rng.state());
+      rng.push_back(s->sample_rng.increment());
+      w.add_u64(side + ".rollout_rng", {int64_t(rng.size() / 2), 2}, rng.data());
+      if (with_buffer) ReplayStateIO::save(*s->replay, side + ".replay", w);
+    }
+    fs::create_directories(ckpt_dir());
+    char name[64];
+    std::snprintf(name, sizeof name, "ckpt_%06d.safetensors", episodes_done);
+    try {
+      w.write(ckpt_dir() / name);
+    } catch (const SafetensorsError& e) {
+      throw TrainError(e.what());
+    }
+    write_file_atomic(ckpt_dir() / "latest", std::string(name) + "\n");
+    last_ckpt = (ckpt_dir() / name).string();
+    // Keep the newest keep_checkpoints files (names sort by episode).
+    std::vector<std::string> all;
+    for (const auto& e : fs::directory_iterator(ckpt_dir())) {
+      std::string f = e.path().filename().string();
+      if (f.rfind("ckpt_", 0) == 0 && f.size() > 12 && f.substr(f.size() - 12) == ".safetensors") all.push_back(f);
+    }
+    std::sort(all.begin(), all.end());
+    for (size_t i = 0; i + size_t(cfg.keep_checkpoints) < all.size(); ++i) fs::remove(ckpt_dir() / all[i]);
+  }
+
+  void load_checkpoint(const std::string& path) {
+    SafetensorsFile f;
+    try {
+      f = SafetensorsFile::read(path);
+    } catch (const SafetensorsError& e) {
+      throw CheckpointError(e.what());
+    }
+    try {
+      if (f.metadata_value("format") != "skyisle.checkpoint")
+        throw CheckpointError(path + ": not a skyisle checkpoint (metadata format)");
+      TrainConfig saved = config_from_json(f.metadata_value("config"), path + " (metadata config)");
+      nlohmann::json a = nlohmann::json::parse(config_to_json(saved));
+      nlohmann::json b = nlohmann::json::parse(config_to_json(cfg));
+      for (const char* k : kResumeKeys)
+        if (a[k] != b[k])
+          throw CheckpointError(path + ": config key '" + k + "' is " + a[k].dump() + " in the checkpoint but " +
+                                b[k].dump() + " now; a resumed run must keep it");
+      check_team_compatible(team_spec_from_json(f.metadata_value("red.spec"), path), red.spec, path,
+                            "this scenario (red)");
+      if (blue.learning)
+        check_team_compatible(team_spec_from_json(f.metadata_value("blue.spec"), path), blue.spec, path,
+                              "this scenario (blue)");
+      const bool with_buffer = f.metadata_value("replay_included") == "1";
+      int64_t counters[3];
+      f.read_i64("trainer.counters", {3}, counters);
+      episodes_done = int(counters[0]);
+      env_steps = counters[1];
+      steps_since_train = counters[2];
+      for (NetSide* s : {&red, &blue}) {
+        if (!s->learning) continue;
+        const std::string side = s->team == 0 ? "red" : "blue";
+        read_team_tensors(f, side, *s->m, true);
+        std::vector<uint64_t> rng((s->explore.size() + 1) * 2);
+        f.read_u64(side + ".rollout_rng", {int64_t(rng.size() / 2), 2}, rng.data());
+        for (size_t i = 0; i < s->explore.size(); ++i) s->explore[i].set_raw(rng[2 * i], rng[2 * i + 1]);
+        s->sample_rng.set_raw(rng[rng.size() - 2], rng[rng.size() - 1]);
+        if (with_buffer) ReplayStateIO::load(*s->replay, side + ".replay", f);
+      }
+      bit_exact = with_buffer;
+    } catch (const SafetensorsError& e) {
+      throw CheckpointError(e.what());
+    } catch (const ConfigError& e) {
+      throw CheckpointError(e.what());
+    }
+  }
+
+  void warm_start(const MessageCallback& msg) {
+    if (!cfg.uses_bc() || cfg.bc_episodes <= 0) return;
+    sim::Scenario demo_s = scenario;
+    if (cfg.bc_max_steps > 0) demo_s.max_steps = cfg.bc_max_steps;
+    std::unique_ptr<sim::Policy> expert;
+    std::unique_ptr<LoadedPolicy> expert_nets;
+    DemoOptions opt;
+    opt.episodes = cfg.bc_episodes;
+    opt.seed = sim::mix_seed(cfg.seed, 0xbc0);
+    if (cfg.bc_source == "rule") {
+      expert = sim::make_policy("rule");
+    } else {
+      expert_nets = std::make_unique<LoadedPolicy>(load_policy(cfg.bc_source, "red", 1));
+      check_team_compatible(expert_nets->spec, red.spec, cfg.bc_source, "this scenario (red)");
+      expert = std::make_unique<ActorPolicy>(*expert_nets->nets, expert_nets->spec, "checkpoint");
+      opt.min_success = cfg.bc_min_success;  // paper 2.2: task success >= 75 %
+    }
+    // Demonstrations face a scripted blue (the learning/frozen blue has no policy object here).
+    auto blue_demo = sim::make_policy(blue_scripted.empty() ? "rule" : cfg.blue);
+    Demonstrations d = collect_demonstrations(demo_s, *expert, *blue_demo, opt, red.replay.get());
+    if (d.episodes_kept == 0)
+      throw TrainError("behaviour cloning: no demonstration episode reached the success threshold " +
+                       std::to_string(opt.min_success));
+    BcOptions bo;
+    bo.epochs = cfg.bc_epochs;
+    bo.batch = cfg.bc_batch;
+    bo.lr = float(cfg.bc_lr);
+    bo.seed = cfg.seed;
+    BcReport rep = behaviour_clone(*red.m, d, bo);
+    if (msg) {
+      char buf[256];
+      std::snprintf(buf, sizeof buf,
+                    "behaviour cloning: %d/%d episodes, %lld steps; discrete accuracy %.3f -> %.3f, "
+                    "command MSE %.3f -> %.3f",
+                    d.episodes_kept, d.episodes_run, (long long)d.steps, rep.accuracy_before, rep.accuracy_after,
+                    rep.mse_before, rep.mse_after);
+      msg(buf);
+    }
+  }
+
+  void rewrite_metrics_for_resume() {
+    const fs::path p = run_dir / "metrics.csv";
+    std::string out = kCsvHeader;
+    std::ifstream in(p);
+    std::string line;
+    int kept = 0;
+    if (in && std::getline(in, line)) {
+      while (kept < episodes_done && std::getline(in, line)) {
+        out += line + "\n";
+        ++kept;
+      }
+    }
+    if (kept < episodes_done)
+      throw TrainError(p.string() + ": holds " + std::to_string(kept) + " episode rows but the checkpoint is at episode " +
+                       std::to_string(episodes_done));
+    write_file_atomic(p, out);
+  }
+};
+
+Trainer::Trainer(const sim::Scenario& scenario, const TrainConfig& cfg, fs::path run_dir)
+    : impl_(std::make_unique<Impl>(scenario, cfg, std::move(run_dir))) {}
+Trainer::~Trainer() = default;
+void Trainer::stop_after(int episodes) { impl_->stop_after = episodes; }
+
+TrainSummary Trainer::run(bool resume, const EpisodeCallback& on_episode, const MessageCallback& on_message) {
+  Impl& m = *impl_;
+  std::error_code ec;
+  fs::create_directories(m.run_dir, ec);
+  if (ec) throw TrainError(m.run_dir.string() + ": cannot create the run folder");
+  const fs::path latest = m.ckpt_dir() / "latest";
+  if (resume) {
+    if (!fs::exists(latest))
+      throw TrainError(m.run_dir.string() + ": nothing to resume (no checkpoints/latest)");
+    // A kill during an atomic write leaves only its PATH.tmp; drop those first.
+    for (const fs::path& dir : {m.run_dir, m.ckpt_dir()})
+      if (fs::is_directory(dir))
+        for (const auto& e : fs::directory_iterator(dir))
+          if (e.path().extension() == ".tmp") fs::remove(e.path(), ec);
+    m.load_checkpoint(resolve_checkpoint_path(m.run_dir.string()));
+    m.resumed = true;
+    m.rewrite_metrics_for_resume();
+    if (on_message) {
+      on_message("resumed at episode " + std::to_string(m.episodes_done) + (m.bit_exact ? "" :
+                 " (replay buffer not in the checkpoint: the continuation is not bit-identical)"));
+    }
+  } else {
+    if (fs::exists(latest))
+      throw TrainError(m.run_dir.string() + ": already holds a run (checkpoints/latest); use --resume or another --out");
+    write_file_atomic(m.run_dir / "config.json", config_to_json(m.cfg));
+    write_file_atomic(m.run_dir / "metrics.csv", kCsvHeader);
+    m.warm_start(on_message);
+  }
+  write_file_atomic(m.run_dir / "config.json", config_to_json(m.cfg));
+  std::FILE* csv = std::fopen((m.run_dir / "metrics.csv").c_str(), "a");
+  if (!csv) throw TrainError((m.run_dir / "metrics.csv").string() + ": cannot open for appending");
+  const auto t0 = std::chrono::steady_clock::now();
+  const int start_episode = m.episodes_done;
+  const int64_t start_steps = m.env_steps;
+  int next_ckpt = (m.episodes_done / m.cfg.checkpoint_every + 1) * m.cfg.checkpoint_every;
+  TrainSummary sum;
+  try {
+    while (m.episodes_done < m.cfg.episodes) {
+      const int R = std::min(m.cfg.envs, m.cfg.episodes - m.episodes_done);
+      const double beta = m.red.per ? m.beta() : 1.0;
+      m.run_round(R);
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      for (int k = 0; k < R; ++k) {
+        const sim::EpisodeMetrics& em = m.ep_metrics[size_t(k)];
+        EpisodeRow row;
+        row.episode = m.episodes_done + k + 1;
+        row.env_steps = m.env_steps;
+        row.avg_reward = em.average_reward;
+        row.preservation = em.preservation;
+        row.win = em.outcome == sim::Outcome::Win;
+        row.captured = em.captured;
+        row.kills = em.kills;
+        row.losses = em.losses;
+        const double nu = double(std::max<int64_t>(1, m.red.n_upd));
+        row.actor_loss = m.red.aloss / nu;
+        row.critic_loss = m.red.closs / nu;
+        row.mean_q = m.red.q / nu;
+        row.beta = beta;
+        row.wall_s = wall;
+        std::string line = csv_row(row);
+        std::fputs(line.c_str(), csv);
+        m.recent.push_back(row);
+        if (m.recent.size() > 10) m.recent.pop_front();
+        if (on_episode) {
+          TrainProgress p;
+          p.episode = row.episode;
+          p.episodes = m.cfg.episodes;
+          p.env_steps = m.env_steps;
+          p.steps_per_s = wall > 0 ? double(m.env_steps - start_steps) / wall : 0;
+          const int done_here = row.episode - start_episode;
+          p.eta_s = done_here > 0 ? wall / done_here * (m.cfg.episodes - row.episode) : 0;
+          for (const auto& r : m.recent) {
+            p.recent_reward += r.avg_reward / double(m.recent.size());
+            p.recent_preservation += r.preservation / double(m.recent.size());
+          }
+          p.updates = m.red.m->updates();
+          on_episode(row, p);
+        }
+      }
+      std::fflush(csv);
+      m.episodes_done += R;
+      if (m.episodes_done >= next_ckpt || m.episodes_done >= m.cfg.episodes) {
+        ::fsync(fileno(csv));
+        m.save_checkpoint();
+        next_ckpt = (m.episodes_done / m.cfg.checkpoint_every + 1) * m.cfg.checkpoint_every;
+      }
+      if (m.stop_after >= 0 && m.episodes_done >= m.stop_after) break;
+    }
+  } catch (...) {
+    std::fclose(csv);
+    throw;
+  }
+  std::fclose(csv);
+  sum.episodes = m.episodes_done;
+  sum.env_steps = m.env_steps;
+  sum.updates = m.red.m->updates();
+  sum.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  int wins = 0;
+  for (const auto& r : m.recent) {
+    sum.recent_reward += r.avg_reward / double(m.recent.size());
+    sum.recent_preservation += r.preservation / double(m.recent.size());
+    wins += r.win;
+  }
+  sum.win_rate = m.recent.empty() ? 0 : double(wins) / double(m.recent.size());
+  sum.resumed = m.resumed;
+  sum.bit_exact_resume = m.bit_exact;
+  sum.last_checkpoint = m.last_ckpt;
+  nlohmann::ordered_json j;
+  j["format"] = "skyisle.train_summary";
+  j["variant"] = m.cfg.variant;
+  j["blue"] = m.cfg.blue;
+  j["scenario"] = m.scenario.name;
+  j["episodes"] = sum.episodes;
+  j["env_steps"] = sum.env_steps;
+  j["updates"] = sum.updates;
+  j["wall_s_this_session"] = sum.wall_s;
+  j["recent10_avg_reward"] = sum.recent_reward;
+  j["recent10_preservation"] = sum.recent_preservation;
+  j["recent10_win_rate"] = sum.win_rate;
+  j["resumed"] = sum.resumed;
+  j["resume_bit_exact"] = sum.bit_exact_resume;
+  j["last_checkpoint"] = sum.last_checkpoint;
+  write_file_atomic(m.run_dir / "summary.json", j.dump(2) + "\n");
+  return sum;
+}
+
+}  // namespace skyisle::rl

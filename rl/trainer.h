@@ -1,0 +1,95 @@
+// rl/trainer.h — the headless training loop (paper Algorithm 1, SPEC 4):
+// vectorised rollouts over `envs` arenas, red = the MADDPG learner, blue =
+// `rule`/`idle`/`random` | `maddpg` learning at the same time | a frozen
+// checkpoint; replay (uniform or PER, 1- or n-step), updates every `train_every`
+// env steps, optional behaviour-cloning warm start, checkpoints and resume.
+//
+// Episodes run in ROUNDS: the `envs` arenas start episodes r*E .. r*E+E-1
+// together and the round ends when all of them have ended (finished arenas wait).
+// Rounds make every checkpoint fall on an episode boundary with no episode in
+// flight, so the saved state is complete: networks, Adam moments, every RNG,
+// counters and — unless disabled — the replay buffer. A run resumed from such a
+// checkpoint is bit-identical to an uninterrupted run (tests/rl/test_trainer.cpp,
+// tests/rl/kill_resume_test.sh). Without the buffer (checkpoint_buffer=never, or
+// auto and the buffer larger than checkpoint_buffer_max_mb) the resumed run
+// refills an empty buffer and is NOT bit-identical (summary.json says so).
+//
+// Run folder: config.json, metrics.csv (one row per episode), summary.json,
+// checkpoints/ckpt_EPISODE.safetensors and checkpoints/latest (name of the newest).
+// Every file is written atomically (temp file + rename); metrics.csv is appended
+// and, on resume, cut back to the checkpoint's episode count.
+#pragma once
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "rl/train_config.h"
+#include "sim/scenario.h"
+
+namespace skyisle::rl {
+
+class TrainError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct EpisodeRow {
+  int episode = 0;              // 1-based
+  int64_t env_steps = 0;        // after this episode's round
+  double avg_reward = 0;        // paper 3.4 (red)
+  double preservation = 0;      // paper 3.4 (red)
+  int win = 0, captured = 0, kills = 0, losses = 0;
+  double actor_loss = 0, critic_loss = 0, mean_q = 0;  // means over the round's updates
+  double beta = 0;
+  double wall_s = 0;            // seconds since the run (or resume) started — the only
+                                // column that differs between identical runs
+};
+
+struct TrainProgress {
+  int episode = 0, episodes = 0;
+  int64_t env_steps = 0;
+  double steps_per_s = 0, eta_s = 0;
+  double recent_reward = 0, recent_preservation = 0;  // mean of the last 10 episodes
+  int64_t updates = 0;
+};
+
+struct TrainSummary {
+  int episodes = 0;
+  int64_t env_steps = 0, updates = 0;
+  double wall_s = 0;
+  double recent_reward = 0, recent_preservation = 0, win_rate = 0;
+  bool resumed = false, bit_exact_resume = true;
+  std::string last_checkpoint;
+};
+
+using EpisodeCallback = std::function<void(const EpisodeRow&, const TrainProgress&)>;
+using MessageCallback = std::function<void(const std::string&)>;
+
+class Trainer {
+ public:
+  // scenario_json is embedded in checkpoints; cfg is validated (ConfigError).
+  Trainer(const sim::Scenario& scenario, const TrainConfig& cfg, std::filesystem::path run_dir);
+  ~Trainer();
+  Trainer(const Trainer&) = delete;
+  Trainer& operator=(const Trainer&) = delete;
+
+  // resume = false: the run folder must not hold a checkpoint yet (TrainError
+  // suggests --resume). resume = true: continues from checkpoints/latest.
+  TrainSummary run(bool resume, const EpisodeCallback& on_episode = {},
+                   const MessageCallback& on_message = {});
+
+  // Stops run() after the round that reaches `episodes` (and its checkpoint, if
+  // one falls there), as if the process had been killed then. For tests.
+  void stop_after(int episodes);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Writes `content` to PATH.tmp, fsyncs and renames it over PATH.
+void write_file_atomic(const std::filesystem::path& path, const std::string& content);
+
+}  // namespace skyisle::rl

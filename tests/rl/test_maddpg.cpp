@@ -1,0 +1,278 @@
+// tests/rl/test_maddpg.cpp — the MADDPG update: critic regression, actor
+// improvement on a one-step toy, soft update math, determinism across threads.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include "rl/env_adapter.h"
+#include "rl/gumbel_softmax.h"
+#include "rl/maddpg.h"
+
+namespace skyisle::rl {
+namespace {
+
+AgentSpec spec(int obs, std::vector<int> heads) {
+  AgentSpec a;
+  a.obs_dim = obs;
+  a.continuous = 2;
+  a.discrete_heads = std::move(heads);
+  return a;
+}
+
+struct BatchData {
+  int B;
+  std::vector<float> obs, act, ret, next_obs, disc, w;
+  BatchData(int B_, int O, int A, int N) : B(B_), obs(size_t(B_) * O), act(size_t(B_) * A),
+      ret(size_t(B_) * N), next_obs(size_t(B_) * O), disc(size_t(B_)), w(size_t(B_), 1.0f) {}
+  MaddpgBatch view() {
+    return {B, obs.data(), act.data(), ret.data(), next_obs.data(), disc.data(), w.data()};
+  }
+};
+
+void fill_random(BatchData& d, const Maddpg& m, sim::Rng& rng) {
+  for (auto& x : d.obs) x = rng.uniform(-1, 1);
+  for (auto& x : d.next_obs) x = rng.uniform(-1, 1);
+  for (int r = 0; r < d.B; ++r)
+    for (int i = 0; i < m.num_agents(); ++i) {
+      const AgentSpec& a = m.agents()[size_t(i)];
+      float* v = d.act.data() + size_t(r) * m.total_act() + m.act_offset(i);
+      v[0] = rng.uniform(-1, 1);
+      v[1] = rng.uniform(-1, 1);
+      int off = a.continuous;
+      for (int k : a.discrete_heads) {
+        for (int j = 0; j < k; ++j) v[off + j] = 0;
+        v[off + int(rng.below(uint32_t(k)))] = 1;
+        off += k;
+      }
+    }
+}
+
+TEST(Maddpg, CriticLearnsAFixedTarget) {
+  MaddpgConfig cfg;
+  cfg.max_batch = 128;
+  cfg.critic_lr = 3e-3f;
+  cfg.seed = 5;
+  Maddpg m({spec(6, {3}), spec(5, {3, 4})}, cfg, nullptr);
+  sim::Rng rng(11);
+  BatchData d(128, m.total_obs(), m.total_act(), 2);
+  fill_random(d, m, rng);
+  // y = R (discount 0): agent 0 sees sum of o_1, agent 1 sees its own thrust action.
+  for (int r = 0; r < d.B; ++r) {
+    const float* o = d.obs.data() + size_t(r) * m.total_obs();
+    const float* a = d.act.data() + size_t(r) * m.total_act();
+    d.ret[size_t(r) * 2 + 0] = o[0] + 0.5f * o[1];
+    d.ret[size_t(r) * 2 + 1] = a[m.act_offset(1) + 1];
+    d.disc[size_t(r)] = 0.0f;
+  }
+  double first = 0, last = 0;
+  for (int it = 0; it < 1500; ++it) {
+    UpdateStats s = m.update(d.view(), nullptr);
+    if (it == 0) first = s.critic_loss;
+    last = s.critic_loss;
+  }
+  EXPECT_GT(first, 0.05);
+  EXPECT_LT(last, first * 0.05) << "first " << first << " last " << last;
+}
+
+TEST(Maddpg, PriorityIsMeanOrMaxOfAbsTd) {
+  for (PriorityMode mode : {PriorityMode::Mean, PriorityMode::Max}) {
+    MaddpgConfig cfg;
+    cfg.max_batch = 16;
+    cfg.priority = mode;
+    Maddpg m({spec(4, {3}), spec(4, {3})}, cfg, nullptr);
+    sim::Rng rng(2);
+    BatchData d(16, m.total_obs(), m.total_act(), 2);
+    fill_random(d, m, rng);
+    for (int r = 0; r < 16; ++r) {
+      d.ret[size_t(r) * 2] = 1.0f;
+      d.ret[size_t(r) * 2 + 1] = -3.0f;
+    }
+    // Q of both critics before the update, via a twin network with the same seed.
+    Maddpg twin({spec(4, {3}), spec(4, {3})}, cfg, nullptr);
+    std::vector<float> in(size_t(m.critic_input()) * 16);
+    for (int r = 0; r < 16; ++r) {
+      std::memcpy(in.data() + size_t(r) * m.critic_input(), d.obs.data() + size_t(r) * m.total_obs(),
+                  sizeof(float) * size_t(m.total_obs()));
+      std::memcpy(in.data() + size_t(r) * m.critic_input() + m.total_obs(),
+                  d.act.data() + size_t(r) * m.total_act(), sizeof(float) * size_t(m.total_act()));
+    }
+    std::vector<float> q0(16), q1(16), qn0(16), qn1(16);
+    std::memcpy(q0.data(), twin.nets(0).critic.forward(in.data(), 16), 64);
+    std::memcpy(q1.data(), twin.nets(1).critic.forward(in.data(), 16), 64);
+    std::vector<float> prio(16);
+    for (auto& x : d.disc) x = 0.0f;  // y = R exactly
+    m.update(d.view(), prio.data());
+    for (int r = 0; r < 16; ++r) {
+      float t0 = std::fabs(1.0f - q0[size_t(r)]), t1 = std::fabs(-3.0f - q1[size_t(r)]);
+      float want = mode == PriorityMode::Max ? std::max(t0, t1) : 0.5f * (t0 + t1);
+      EXPECT_NEAR(prio[size_t(r)], want, 1e-5f);
+    }
+  }
+}
+
+TEST(Maddpg, SoftUpdateMath) {
+  MaddpgConfig cfg;
+  cfg.max_batch = 32;
+  cfg.tau = 0.25f;
+  Maddpg m({spec(4, {3})}, cfg, nullptr);
+  sim::Rng rng(3);
+  BatchData d(32, m.total_obs(), m.total_act(), 1);
+  fill_random(d, m, rng);
+  for (auto& x : d.ret) x = rng.uniform(-1, 1);
+  for (auto& x : d.disc) x = 0.9f;
+  m.update(d.view(), nullptr);  // online and target now differ
+  auto& n = m.nets(0);
+  std::vector<float> t0(n.target_critic.params(), n.target_critic.params() + n.target_critic.num_params());
+  std::vector<float> a0(n.target_actor.params(), n.target_actor.params() + n.target_actor.num_params());
+  m.update(d.view(), nullptr);
+  size_t differ = 0;
+  for (size_t k = 0; k < t0.size(); ++k) {
+    float want = 0.25f * n.critic.params()[k] + 0.75f * t0[k];
+    EXPECT_NEAR(n.target_critic.params()[k], want, 1e-6f);
+    differ += std::fabs(n.target_critic.params()[k] - n.critic.params()[k]) > 1e-7f;
+  }
+  for (size_t k = 0; k < a0.size(); ++k)
+    EXPECT_NEAR(n.target_actor.params()[k], 0.25f * n.actor.params()[k] + 0.75f * a0[k], 1e-6f);
+  EXPECT_GT(differ, t0.size() / 2);
+}
+
+// One agent, one step: r = 1 - (a0 - 0.5)^2 - (a1 + 0.3)^2 + [discrete == 2].
+// Data comes from the current actor with exploration, so the actor must improve Q.
+TEST(Maddpg, ActorImprovesOnOneStepToy) {
+  MaddpgConfig cfg;
+  cfg.max_batch = 64;
+  cfg.actor_lr = 3e-3f;
+  cfg.critic_lr = 3e-3f;
+  cfg.seed = 9;
+  AgentSpec a = spec(3, {4});
+  Maddpg m({a}, cfg, nullptr);
+  HeadLayout h;
+  h.continuous = 2;
+  h.radar = {2, 4};
+  h.size = 6;
+  h.discrete[0] = h.radar;
+  h.num_discrete = 1;
+  sim::Rng rng(21);
+  auto reward = [](const float* v) {
+    return 1.0f - (v[0] - 0.5f) * (v[0] - 0.5f) - (v[1] + 0.3f) * (v[1] + 0.3f) + (v[4] > 0.5f ? 1.0f : 0.0f);
+  };
+  auto greedy_return = [&]() {
+    std::vector<float> obs(64 * 3), v(6);
+    for (auto& x : obs) x = rng.uniform(-1, 1);
+    const float* raw = m.actor_forward(0, obs.data(), 64);
+    double s = 0;
+    for (int r = 0; r < 64; ++r) {
+      deterministic_action(h, raw + r * 6, v.data());
+      s += reward(v.data());
+    }
+    return s / 64;
+  };
+  const double before = greedy_return();
+  BatchData d(64, 3, 6, 1);
+  for (int it = 0; it < 2000; ++it) {
+    for (auto& x : d.obs) x = rng.uniform(-1, 1);
+    const float* raw = m.actor_forward(0, d.obs.data(), 64);
+    for (int r = 0; r < 64; ++r) {
+      exploratory_action(h, raw + r * 6, 0.3f, 1.0f, 0.2f, rng, d.act.data() + r * 6);
+      d.ret[size_t(r)] = reward(d.act.data() + r * 6);
+      d.disc[size_t(r)] = 0.0f;
+    }
+    m.update(d.view(), nullptr);
+  }
+  const double after = greedy_return();
+  EXPECT_GT(after, before + 0.3) << "before " << before << " after " << after;
+  EXPECT_GT(after, 1.8) << "optimum is 2.0";
+}
+
+TEST(Maddpg, UpdateIsDeterministicAcrossThreadCounts) {
+  MaddpgConfig cfg;
+  cfg.max_batch = 64;
+  cfg.seed = 77;
+  std::vector<AgentSpec> agents = {spec(7, {11, 12, 6}), spec(7, {11, 12, 6}), spec(6, {11})};
+  WorkerPool pool2(2);
+  Maddpg serial(agents, cfg, nullptr), threaded(agents, cfg, &pool2);
+  sim::Rng rng(4);
+  BatchData d(64, serial.total_obs(), serial.total_act(), 3);
+  std::vector<float> p1(64), p2(64);
+  for (int it = 0; it < 20; ++it) {
+    fill_random(d, serial, rng);
+    for (auto& x : d.ret) x = rng.uniform(-2, 2);
+    for (auto& x : d.disc) x = rng.uniform() < 0.1f ? 0.0f : 0.857375f;
+    for (auto& x : d.w) x = rng.uniform(0.2f, 1.0f);
+    UpdateStats s1 = serial.update(d.view(), p1.data());
+    UpdateStats s2 = threaded.update(d.view(), p2.data());
+    ASSERT_EQ(s1.critic_loss, s2.critic_loss);
+    ASSERT_EQ(s1.actor_loss, s2.actor_loss);
+    ASSERT_EQ(0, std::memcmp(p1.data(), p2.data(), 64 * sizeof(float)));
+  }
+  for (int i = 0; i < 3; ++i) {
+    const auto& a = serial.nets(i);
+    const auto& b = threaded.nets(i);
+    EXPECT_EQ(0, std::memcmp(a.actor.params(), b.actor.params(), a.actor.num_params() * 4));
+    EXPECT_EQ(0, std::memcmp(a.critic.params(), b.critic.params(), a.critic.num_params() * 4));
+    EXPECT_EQ(0, std::memcmp(a.target_critic.params(), b.target_critic.params(),
+                             a.target_critic.num_params() * 4));
+  }
+  // A different seed gives different networks.
+  MaddpgConfig other = cfg;
+  other.seed = 78;
+  Maddpg m3(agents, other, nullptr);
+  EXPECT_NE(0, std::memcmp(m3.nets(0).actor.params(), Maddpg(agents, cfg, nullptr).nets(0).actor.params(),
+                           m3.nets(0).actor.num_params() * 4));
+}
+
+TEST(EnvAdapter, LayoutAndRoundTrip) {
+  sim::ActionLayout al;  // K = 10, 7 enemies
+  HeadLayout f = make_head_layout(al, sim::UavType::Fighter);
+  HeadLayout r = make_head_layout(al, sim::UavType::Recon);
+  EXPECT_EQ(f.size, 2 + 11 + 12 + 8);
+  EXPECT_EQ(r.size, 2 + 11);
+  EXPECT_EQ(f.num_discrete, 3);
+  EXPECT_EQ(r.num_discrete, 1);
+  EXPECT_EQ(f.attack.offset, 2 + 11 + 12);
+  sim::UavAction a;
+  a.roll_rate = -0.25f;
+  a.thrust = 0.75f;
+  a.radar = 4;
+  a.jammer = 11;
+  a.attack = 3;
+  std::vector<float> v(size_t(f.size));
+  from_uav_action(f, a, v.data());
+  sim::UavAction b = to_uav_action(f, v.data());
+  EXPECT_FLOAT_EQ(b.roll_rate, -0.25f);
+  EXPECT_FLOAT_EQ(b.thrust, 0.75f);
+  EXPECT_EQ(b.radar, 4);
+  EXPECT_EQ(b.jammer, 11);
+  EXPECT_EQ(b.attack, 3);
+  float sum = 0;
+  for (float x : v) sum += x;
+  EXPECT_FLOAT_EQ(sum, -0.25f + 0.75f + 3.0f);  // three one-hot blocks
+  sim::UavAction rb = to_uav_action(r, v.data());
+  EXPECT_EQ(rb.jammer, 0);
+  EXPECT_EQ(rb.attack, 0);
+}
+
+TEST(EnvAdapter, ExplorationSamplesFollowTheLogits) {
+  HeadLayout h = make_head_layout(sim::ActionLayout{2, 3, 0, 0}, sim::UavType::Recon);
+  ASSERT_EQ(h.size, 5);
+  std::vector<float> raw = {0.0f, 0.0f, std::log(1.0f), std::log(2.0f), std::log(5.0f)};
+  sim::Rng rng(8);
+  std::vector<int> counts(3, 0);
+  std::vector<float> v(5);
+  double cont_sq = 0;
+  const int n = 40000;
+  for (int t = 0; t < n; ++t) {
+    exploratory_action(h, raw.data(), 0.1f, 1.0f, 0.0f, rng, v.data());
+    counts[size_t(to_uav_action(h, v.data()).radar)]++;
+    cont_sq += double(v[0]) * v[0];
+  }
+  EXPECT_NEAR(counts[0] / double(n), 0.125, 0.01);
+  EXPECT_NEAR(counts[1] / double(n), 0.25, 0.01);
+  EXPECT_NEAR(counts[2] / double(n), 0.625, 0.01);
+  EXPECT_NEAR(std::sqrt(cont_sq / n), 0.1, 0.01);  // tanh(0) + N(0, 0.1)
+}
+
+}  // namespace
+}  // namespace skyisle::rl
