@@ -1,4 +1,5 @@
 # app/ — the `skyisle` executable: CLI subcommands (and, later, the ImGui panels).
+add_subdirectory(ui)   # skyisle_ui: the ImGui editor, replay viewer, dashboard (issue 5)
 set(APP_SOURCES
   main.cpp
   scenario_arg.cpp
@@ -6,7 +7,24 @@ set(APP_SOURCES
   cmd_simulate.cpp
   cmd_replay.cpp
   cmd_bench.cpp
+  cmd_render.cpp
+  cmd_bench_render.cpp
+  cmd_edit.cpp
+  cmd_gui.cpp
+  cmd_bench_ui.cpp
+  cmd_train.cpp
+  cmd_eval.cpp
+  cmd_policy.cpp
+  cmd_bench_train.cpp
+  statistics.cpp
+  experiment_plan.cpp
+  experiment_runner.cpp
+  experiment_report.cpp
+  cmd_experiment.cpp
 )
 add_executable(skyisle ${APP_SOURCES})
 target_compile_options(skyisle PRIVATE ${SKYISLE_WARNINGS})
 target_link_libraries(skyisle PRIVATE skyisle_sim CLI11::CLI11)
+target_link_libraries(skyisle PRIVATE skyisle_rl)
+target_link_libraries(skyisle PRIVATE skyisle_render)
+target_link_libraries(skyisle PRIVATE skyisle_ui)

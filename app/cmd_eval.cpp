@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "rl/trainer.h"
 #include "app/scenario_arg.h"
 #include "app/statistics.h"
 #include "rl/actor_policy.h"
@@ -116,10 +117,12 @@ void run_eval(const EvalArgs& a) {
                   " \"win_rate\": [%.6f, %.6f, %.6f],\n \"capture_rate\": [%.6f, %.6f, %.6f]}\n",
                   lp.path.c_str(), s.name.c_str(), blue->name(), a.episodes, r.mean, r.lo, r.hi, p.mean, p.lo,
                   p.hi, w.mean, w.lo, w.hi, c.mean, c.lo, c.hi);
-    std::FILE* f = std::fopen(a.json_out.c_str(), "w");
-    if (!f) throw CliError(a.json_out + ": cannot write");
-    std::fputs(buf, f);
-    std::fclose(f);
+    // Atomic: `skyisle experiment` treats an existing eval.json as a finished run.
+    try {
+      rl::write_file_atomic(a.json_out, buf);
+    } catch (const std::exception& e) {
+      throw CliError(a.json_out + ": cannot write: " + e.what());
+    }
   }
 }
 

@@ -11,6 +11,7 @@
 
 #include "app/commands.h"
 #include "app/scenario_arg.h"
+#include "render/replay_renderer.h"
 #include "sim/arena.h"
 #include "sim/policy.h"
 #include "sim/replay.h"
@@ -25,6 +26,9 @@ struct SimulateOptions {
   uint64_t seed = 1;
   int max_steps = 0;      // 0: the scenario's
   std::string record;
+  std::string render_dir;  // frames of each recorded battle (record and render in one go)
+  std::string video;       // .mp4 / .gif of each recorded battle
+  int every = 1;
   bool json = false;
 };
 
@@ -80,6 +84,19 @@ void run_simulate(const SimulateOptions& o, CommandResult& result) {
   if (o.max_steps < 0) throw CliError("--max-steps: must be >= 1, got " + std::to_string(o.max_steps));
   if (o.max_steps > 0) scenario.max_steps = o.max_steps;
   if (o.episodes < 1) throw CliError("--episodes: must be >= 1, got " + std::to_string(o.episodes));
+  if (o.every < 1) throw CliError("--every: must be >= 1, got " + std::to_string(o.every));
+  const bool rendering = !o.render_dir.empty() || !o.video.empty();
+  // Rendering works from the recording, so a battle rendered is always also recorded.
+  std::string record = o.record;
+  if (rendering && record.empty())
+    record = (o.render_dir.empty() ? std::string("battle") : o.render_dir + "/battle") + ".skyrep";
+  if (!o.render_dir.empty()) {
+    try {
+      render::ensure_output_dir(o.render_dir);
+    } catch (const std::exception& e) {
+      throw CliError(std::string("--render: ") + e.what());
+    }
+  }
   const std::string red_name = o.red.empty() ? scenario.red.policy : o.red;
   const std::string blue_name = o.blue.empty() ? scenario.blue.policy : o.blue;
   auto red = policy_or_throw(red_name, "red");
@@ -99,8 +116,8 @@ void run_simulate(const SimulateOptions& o, CommandResult& result) {
     blue->reset(arena, 1, sim::mix_seed(episode_seed, 202));
     sim::ReplayWriter writer;
     std::string path;
-    if (!o.record.empty()) {
-      path = record_path(o.record, e, o.episodes);
+    if (!record.empty()) {
+      path = record_path(record, e, o.episodes);
       writer.open(path, arena, red_name, blue_name);
     }
     while (!arena.state().done()) {
@@ -111,6 +128,22 @@ void run_simulate(const SimulateOptions& o, CommandResult& result) {
       if (writer.is_open()) writer.add_step(arena, actions);
     }
     if (writer.is_open()) writer.finish(arena);
+    std::string rendered;
+    if (rendering) {
+      render::RenderOptions ro;
+      ro.every = o.every;
+      if (!o.render_dir.empty())
+        ro.frames_dir = o.episodes == 1 ? o.render_dir : record_path(o.render_dir + "/episode", e, o.episodes);
+      if (!o.video.empty()) ro.video_path = record_path(o.video, e, o.episodes);
+      try {
+        const render::RenderReport rep = render::render_replay_to_frames(sim::read_replay(path), ro);
+        rendered = " | rendered " + std::to_string(rep.frames) + " frames" +
+                   (ro.frames_dir.empty() ? "" : " to " + ro.frames_dir) +
+                   (ro.video_path.empty() ? "" : " and " + ro.video_path);
+      } catch (const std::exception& ex) {
+        throw CliError(std::string("render: ") + ex.what());
+      }
+    }
 
     const sim::EpisodeMetrics m[2] = {arena.metrics(0), arena.metrics(1)};
     const int winner = arena.state().winner;
@@ -135,6 +168,7 @@ void run_simulate(const SimulateOptions& o, CommandResult& result) {
           m[0].preservation, m[0].kills, m[0].losses, blue_name.c_str(), m[1].average_reward,
           m[1].preservation, m[1].kills, m[1].losses, path.empty() ? "" : " | recorded ",
           path.c_str());
+      if (!rendered.empty()) std::printf("  %s\n", rendered.c_str() + 3);
     }
   }
   const double n = o.episodes;
@@ -168,6 +202,9 @@ void add_simulate_command(CLI::App& app, CommandResult& result) {
   cmd->add_option("--seed", opts->seed, "base seed; episode e uses mix_seed(seed, e)")->capture_default_str();
   cmd->add_option("--max-steps", opts->max_steps, "override the scenario's max_steps");
   cmd->add_option("--record", opts->record, "write a .skyrep replay (OUT_0003.skyrep per episode when several)");
+  cmd->add_option("--render", opts->render_dir, "render each recorded battle to PNG frames in DIR");
+  cmd->add_option("--video", opts->video, "render each recorded battle to a video (.mp4 or .gif; needs ffmpeg)");
+  cmd->add_option("--every", opts->every, "with --render/--video: draw every K-th step")->capture_default_str();
   cmd->add_flag("--json", opts->json, "print JSON instead of text");
   cmd->callback([opts, &result] { run_simulate(*opts, result); });
 }

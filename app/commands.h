@@ -31,5 +31,16 @@ void add_simulate_command(CLI::App& app, CommandResult& result);   // cmd_simula
 void add_replay_command(CLI::App& app, CommandResult& result);     // cmd_replay.cpp
 // `bench` and its `sim` subcommand; other modules add theirs to the returned parent.
 CLI::App* add_bench_command(CLI::App& app, CommandResult& result); // cmd_bench.cpp
+void add_edit_command(CLI::App& app, CommandResult& result);       // cmd_edit.cpp (app/ui)
+void add_gui_command(CLI::App& app, CommandResult& result);        // cmd_gui.cpp (app/ui)
+void add_bench_ui_command(CLI::App& bench, CommandResult& result); // cmd_bench_ui.cpp (app/ui)
+void add_render_command(CLI::App& app, CommandResult& result);     // cmd_render.cpp
+void add_bench_render_command(CLI::App& bench, CommandResult& result);  // cmd_bench_render.cpp
+void add_train_command(CLI::App& app, CommandResult& result);      // cmd_train.cpp (rl)
+void add_eval_command(CLI::App& app, CommandResult& result);       // cmd_eval.cpp (rl)
+void add_policy_command(CLI::App& app, CommandResult& result);     // cmd_policy.cpp (rl)
+void add_bench_train_command(CLI::App& bench, CommandResult& result);  // cmd_bench_train.cpp (rl)
+
+void add_experiment_command(CLI::App& app, CommandResult& result); // cmd_experiment.cpp (issue 6)
 
 }  // namespace skyisle::app

@@ -15,7 +15,17 @@ int main(int argc, char** argv) {
   add_validate_command(app, result);
   add_simulate_command(app, result);
   add_replay_command(app, result);
-  add_bench_command(app, result);
+  CLI::App* bench = add_bench_command(app, result);
+  add_bench_render_command(*bench, result);
+  add_bench_train_command(*bench, result);
+  add_train_command(app, result);
+  add_eval_command(app, result);
+  add_policy_command(app, result);
+  add_bench_ui_command(*bench, result);
+  add_render_command(app, result);
+  add_edit_command(app, result);
+  add_gui_command(app, result);
+  add_experiment_command(app, result);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

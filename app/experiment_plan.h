@@ -1,0 +1,45 @@
+// app/experiment_plan.h — an experiment plan (experiments/*.json): runs =
+// scenario x variant x seed with overrides, and budgets that scale episodes and
+// steps (`smoke` for tests, `short` for <= 2 h on 2 cores, `paper` = Table 2).
+#pragma once
+#include <map>
+#include <string>
+#include <vector>
+
+namespace skyisle::app {
+
+struct ExperimentBudget {
+  int episodes = 0, max_steps = 0;
+  int eval_episodes = 100, eval_max_steps = 0;   // paper: 100 missions per checkpoint
+  std::map<std::string, std::string> set;        // --set overrides for `train`
+};
+
+struct ExperimentRunSpec {
+  std::string group;      // row label in the report ("7v7", "maddpg+per", "ellipse")
+  std::string scenario;   // path, relative to the plan's repository root
+  std::string variant;
+  std::map<std::string, std::string> set;
+};
+
+struct ExperimentPlan {
+  std::string name, description, source;
+  std::vector<int> seeds;
+  std::map<std::string, ExperimentBudget> budgets;
+  std::vector<ExperimentRunSpec> runs;
+  std::string paper_metric;                      // average_reward | preservation
+  std::map<std::string, double> paper_values;    // "group/variant" -> the paper's figure
+};
+
+// One concrete training + evaluation job.
+struct ExperimentJob {
+  ExperimentRunSpec spec;
+  int seed = 0;
+  std::string id;         // directory name: GROUP__VARIANT__sSEED
+};
+
+// Throws std::runtime_error("PLAN: path: message") on any problem.
+ExperimentPlan load_experiment_plan(const std::string& path);
+std::vector<ExperimentJob> expand_jobs(const ExperimentPlan& plan);
+std::string job_key(const ExperimentRunSpec& r);   // "group/variant"
+
+}  // namespace skyisle::app
