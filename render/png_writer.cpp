@@ -49,29 +49,43 @@ std::vector<unsigned char> encode_png(const Image& img, bool flip_rows) {
   return png;
 }
 
+namespace {
+// Built by appending: GCC 12 raises a false -Wrestrict on chained
+// `std::string + const char*` here (GCC bug 105329).
+std::runtime_error png_error(const std::string& path, const char* what, const char* why) {
+  std::string msg = path;
+  msg += ": ";
+  msg += what;
+  msg += ": ";
+  msg += why;
+  return std::runtime_error(msg);
+}
+}  // namespace
+
 void write_png(const std::string& path, const Image& img, bool flip_rows) {
   std::vector<unsigned char> png = encode_png(img, flip_rows);
-  std::string tmp = path + ".tmp";
+  std::string tmp = path;
+  tmp += ".tmp";
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) throw std::runtime_error(path + ": cannot write PNG: " + std::strerror(errno));
+  if (!f) throw png_error(path, "cannot write PNG", std::strerror(errno));
   bool ok = std::fwrite(png.data(), 1, png.size(), f) == png.size();
   int err = errno;
   ok = (std::fclose(f) == 0) && ok;
   if (!ok) {
     std::remove(tmp.c_str());
-    throw std::runtime_error(path + ": cannot write PNG: " + std::strerror(err));
+    throw png_error(path, "cannot write PNG", std::strerror(err));
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     err = errno;
     std::remove(tmp.c_str());
-    throw std::runtime_error(path + ": cannot rename PNG into place: " + std::strerror(err));
+    throw png_error(path, "cannot rename PNG into place", std::strerror(err));
   }
 }
 
 Image read_png(const std::string& path) {
   int w = 0, h = 0, n = 0;
   unsigned char* data = stbi_load(path.c_str(), &w, &h, &n, 4);
-  if (!data) throw std::runtime_error(path + ": cannot read PNG: " + stbi_failure_reason());
+  if (!data) throw png_error(path, "cannot read PNG", stbi_failure_reason());
   Image img(w, h);
   std::memcpy(img.rgba.data(), data, img.rgba.size());
   stbi_image_free(data);

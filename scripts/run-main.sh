@@ -14,5 +14,5 @@ mkdir -p out
 if ./build/skyisle render --help >/dev/null 2>&1; then
   video_args=()
   command -v ffmpeg >/dev/null 2>&1 && video_args=(--video out/default.mp4)
-  ./build/skyisle render out/default.skyrep --out out/frames --every 4 "${video_args[@]}"
+  ./build/skyisle render out/default.skyrep --out out/frames --every 1 --fps 15 "${video_args[@]}"
 fi
