@@ -90,9 +90,15 @@ std::vector<JobOutcome> run_experiment(const ExperimentPlan& plan, const Experim
   std::vector<JobOutcome> outcomes(jobs.size());
   std::atomic<size_t> next{0};
   std::mutex log_mutex;
-  auto say = [&](const std::string& s) {
+  // "[i/n] ID: what" — formatted with snprintf (chained std::string + trips
+  // GCC 12's false -Wrestrict, bug 105329).
+  auto say = [&](size_t i, const std::string& id, const std::string& what) {
+    char head[64];
+    std::snprintf(head, sizeof head, "[%zu/%zu] ", i + 1, jobs.size());
+    std::string line = head;
+    line.append(id).append(": ").append(what);
     std::lock_guard<std::mutex> lock(log_mutex);
-    if (log) log(s);
+    if (log) log(line);
   };
   auto worker = [&] {
     for (size_t i = next++; i < jobs.size(); i = next++) {
@@ -103,23 +109,24 @@ std::vector<JobOutcome> run_experiment(const ExperimentPlan& plan, const Experim
       out.log = dir + "/job.log";
       if (fs::exists(dir + "/eval.json")) {
         out.skipped = true;
-        say("[" + std::to_string(i + 1) + "/" + std::to_string(jobs.size()) + "] " + job.id + ": finished earlier, skipped");
+        say(i, job.id, "finished earlier, skipped");
         continue;
       }
       fs::create_directories(dir);
       const bool has_ckpt = fs::exists(dir + "/train/checkpoints/latest");
       const auto t0 = std::chrono::steady_clock::now();
-      say("[" + std::to_string(i + 1) + "/" + std::to_string(jobs.size()) + "] " + job.id + ": " +
-          (has_ckpt ? "resuming" : "training"));
+      say(i, job.id, has_ckpt ? "resuming" : "training");
       for (const auto& args : job_commands(plan, job, o, has_ckpt)) {
         out.exit_code = spawn_and_wait(exe, args, out.log);
         if (out.exit_code != 0) break;
       }
       out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      char buf[64];
-      std::snprintf(buf, sizeof buf, " (%.1f s)", out.wall_s);
-      say("[" + std::to_string(i + 1) + "/" + std::to_string(jobs.size()) + "] " + job.id + ": " +
-          (out.exit_code == 0 ? "done" : "FAILED with exit code " + std::to_string(out.exit_code) + ", see " + out.log) + buf);
+      char buf[96];
+      if (out.exit_code == 0)
+        std::snprintf(buf, sizeof buf, "done (%.1f s)", out.wall_s);
+      else
+        std::snprintf(buf, sizeof buf, "FAILED with exit code %d after %.1f s, see ", out.exit_code, out.wall_s);
+      say(i, job.id, out.exit_code == 0 ? std::string(buf) : std::string(buf).append(out.log));
     }
   };
   std::vector<std::thread> pool;

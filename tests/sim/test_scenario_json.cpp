@@ -253,7 +253,14 @@ std::vector<fs::path> shipped() {
 TEST(ScenarioJson, ShippedScenariosAreTheSixScalesTimesThreeShapesPlusDefault) {
   std::set<std::string> names;
   for (const auto& p : shipped()) names.insert(p.filename().string());
-  EXPECT_EQ(names.size(), 19u);
+  // 18 paper scales x shapes, default.json, and one beyond the paper (50 v 50).
+  EXPECT_EQ(names.size(), 20u);
+  {
+    ScenarioLoad big = load_scenario_file(kScenarios + "/50v50_rectangle.json");
+    ASSERT_TRUE(big.scenario) << dump(big.problems);
+    EXPECT_EQ(big.scenario->red.size, 50);
+    EXPECT_EQ(big.scenario->blue.size, 50);
+  }
   for (int n = 5; n <= 10; ++n) {
     for (const char* shape : {"ellipse", "rectangle", "triangle"}) {
       const std::string f = std::to_string(n) + "v" + std::to_string(n) + "_" + shape + ".json";
