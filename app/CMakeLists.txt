@@ -28,3 +28,5 @@ target_link_libraries(skyisle PRIVATE skyisle_sim CLI11::CLI11)
 target_link_libraries(skyisle PRIVATE skyisle_rl)
 target_link_libraries(skyisle PRIVATE skyisle_render)
 target_link_libraries(skyisle PRIVATE skyisle_ui)
+# `build/skyisle`, as the README and scripts/run-main.sh call it.
+set_target_properties(skyisle PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
