@@ -221,10 +221,13 @@ std::vector<std::string> write_report(const ExperimentPlan& plan, const std::str
   md << "\n";
 
   // Improvement factors (paper Table 5) wherever a group has both maddpg and rainbow.
-  std::map<std::string, std::pair<const GroupResult*, const GroupResult*>> pairs;
+  // In the plan's order; only groups where both variants have evaluated runs.
+  std::vector<std::pair<std::string, std::pair<const GroupResult*, const GroupResult*>>> pairs;
   for (const auto& g : groups) {
-    if (g.variant == "maddpg") pairs[g.group].first = &g;
-    if (g.variant == "rainbow") pairs[g.group].second = &g;
+    auto it = std::find_if(pairs.begin(), pairs.end(), [&](const auto& p) { return p.first == g.group; });
+    if (it == pairs.end()) it = pairs.insert(pairs.end(), {g.group, {nullptr, nullptr}});
+    if (g.variant == "maddpg" && g.reward.n > 0) it->second.first = &g;
+    if (g.variant == "rainbow" && g.reward.n > 0) it->second.second = &g;
   }
   bool any_pair = false;
   for (const auto& [name, p] : pairs) any_pair |= p.first && p.second;
