@@ -35,9 +35,37 @@ target_compile_options(skyisle_rl PRIVATE ${SKYISLE_WARNINGS})
 # the same way (no ODR mix of AVX and SSE instantiations or alignments). Not
 # -march=native: GCC 12 warns inside Eigen's AVX-512 kernels, and AVX2 is the
 # common denominator of x86-64 machines of the last decade.
-option(SKYISLE_RL_AVX2 "Compile rl/ with AVX2, FMA and F16C" ON)
+# Only when the compiler accepts the flags AND the build machine runs such code
+# (checked by running a small AVX2/FMA/F16C program at configure time); otherwise
+# the portable SSE2 build (Eigen's SSE kernels, scalar float16 conversion), so a
+# binary never dies with SIGILL on the machine that built it. OFF forces the
+# portable build (tests/CMakeLists.txt builds and tests it as rl_portable_tests).
+option(SKYISLE_RL_AVX2 "Compile rl/ with AVX2, FMA and F16C when the build machine supports them" ON)
+set(SKYISLE_RL_SIMD_FLAGS -mavx2 -mfma -mf16c)
 if(SKYISLE_RL_AVX2)
-  target_compile_options(skyisle_rl PUBLIC -mavx2 -mfma -mf16c)
+  include(CheckCXXSourceRuns)
+  set(CMAKE_REQUIRED_FLAGS "-mavx2 -mfma -mf16c")
+  check_cxx_source_runs([[
+    #include <immintrin.h>
+    int main() {
+      if (!__builtin_cpu_supports("avx2") || !__builtin_cpu_supports("fma") ||
+          !__builtin_cpu_supports("f16c")) return 1;
+      volatile float in[8] = {1, 2, 3, 4, 5, 6, 7, 8};
+      __m256 a = _mm256_loadu_ps(const_cast<float*>(in));
+      __m256 b = _mm256_fmadd_ps(a, a, a);
+      __m128i h = _mm256_cvtps_ph(b, 0);
+      __m256 c = _mm256_cvtph_ps(h);
+      __m256i d = _mm256_add_epi32(_mm256_cvtps_epi32(c), _mm256_set1_epi32(1));
+      return _mm256_extract_epi32(d, 0) == 3 ? 0 : 2;   // 1*1+1 = 2, + 1
+    }]] SKYISLE_RL_AVX2_RUNS)
+  unset(CMAKE_REQUIRED_FLAGS)
+  if(NOT SKYISLE_RL_AVX2_RUNS)
+    message(STATUS "rl: AVX2/FMA/F16C not supported by this compiler or CPU; portable build")
+  endif()
+endif()
+if(SKYISLE_RL_AVX2 AND SKYISLE_RL_AVX2_RUNS)
+  target_compile_options(skyisle_rl PUBLIC ${SKYISLE_RL_SIMD_FLAGS})
+  message(STATUS "rl: compiled with ${SKYISLE_RL_SIMD_FLAGS}")
 endif()
 # Eigen packs GEMM operands into a temporary block: heap-allocated above
 # EIGEN_STACK_ALLOCATION_LIMIT (128 KB), on the stack (alloca) below it. The 10v10
@@ -45,3 +73,13 @@ endif()
 # malloc (tests/rl/test_mlp.cpp counts). 2 MB fits the 8 MB default thread stack.
 target_compile_definitions(skyisle_rl PUBLIC EIGEN_STACK_ALLOCATION_LIMIT=2097152)
 target_link_libraries(skyisle_rl PUBLIC skyisle_sim Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
+
+# The portable build of the numerical core, always without the SIMD flags, so the
+# fallback path is compiled and tested on every machine (rl_portable_tests).
+# sim/ is compiled without the flags too, so linking it here mixes nothing.
+if(SKYISLE_BUILD_TESTS)
+  add_library(skyisle_rl_portable STATIC ${RL_CORE_SOURCES})
+  target_compile_options(skyisle_rl_portable PRIVATE ${SKYISLE_WARNINGS})
+  target_compile_definitions(skyisle_rl_portable PUBLIC EIGEN_STACK_ALLOCATION_LIMIT=2097152)
+  target_link_libraries(skyisle_rl_portable PUBLIC skyisle_sim Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
+endif()

@@ -6,7 +6,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
-scripts/build.sh
+scripts/build.sh --target skyisle   # only what the main job runs
 mkdir -p out
 ./build/skyisle simulate scenarios/default.json --red rule --blue rule --seed 1 \
   --record out/default.skyrep

@@ -26,6 +26,17 @@ if(RL_TESTS)
   gtest_discover_tests(rl_tests DISCOVERY_TIMEOUT 60)
 endif()
 
+# The same core tests against the portable build of rl/ (no AVX2/FMA/F16C; see
+# rl/CMakeLists.txt), so the fallback for older CPUs is tested on every machine.
+if(TARGET skyisle_rl_portable)
+  add_executable(rl_portable_tests test_portable_build.cpp test_mlp.cpp test_adam.cpp
+                                   test_float16.cpp test_safetensors.cpp test_gumbel_softmax.cpp)
+  target_compile_options(rl_portable_tests PRIVATE ${SKYISLE_WARNINGS})
+  target_link_libraries(rl_portable_tests PRIVATE skyisle_rl_portable GTest::gtest_main)
+  target_compile_definitions(rl_portable_tests PRIVATE SKYISLE_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data")
+  gtest_discover_tests(rl_portable_tests DISCOVERY_TIMEOUT 60 TEST_PREFIX portable.)
+endif()
+
 # A real SIGKILL of `skyisle train` mid-run, then --resume (trainer; issue 3 acceptance 4).
 if(TARGET skyisle)
   add_test(NAME rl_kill_resume
