@@ -4,8 +4,10 @@
 # Scenario model, JSON and island geometry (no Box2D needed).
 set(SIM_SCENARIO_SOURCES
   scenario.cpp
+  scenario_fields.cpp
   scenario_json.cpp
   geometry.cpp
+  spawn.cpp
 )
 
 # The Box2D arena and battle rules.
@@ -13,14 +15,15 @@ set(SIM_WORLD_SOURCES
   arena.cpp
   vec_env.cpp
   flight.cpp
-  spawn.cpp
   sensing.cpp
   electronic_warfare.cpp
   combat.cpp
   capture.cpp
   rewards.cpp
   observation.cpp
+  side_frame.cpp
   box2d_baseline.cpp
+  episode.cpp
 )
 
 # Scripted policies: idle, random, rule-based expert (paper 3.3).

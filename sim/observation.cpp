@@ -3,6 +3,8 @@
 // or unseen slots are 0 with their mask 0. W, H = map size, diag = sqrt(W^2+H^2),
 // K = EW frequency points, psi = own heading. "bearing" is the direction to the
 // other object relative to psi (cos, sin); "rel heading" is its heading - psi.
+// Everything is in the observing team's frame (sim/side_frame.h): red's is the
+// world, blue's is the world mirrored in x, so both teams see the battle as red.
 //
 // Index map (fighter; recon drops the marked * fields):
 //  own block
@@ -28,6 +30,8 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+
+#include "sim/side_frame.h"
 
 namespace skyisle::sim {
 
@@ -85,16 +89,19 @@ void write_observation(const Scenario& s, const WorldState& ws, const Observatio
   const int K = std::max(1, s.ew.frequencies);
   const double W = s.map_size.x, H = s.map_size.y;
   const double inv_diag = 1.0 / std::sqrt(W * W + H * H);
-  const double ch = std::cos(double(me.heading)), sh = std::sin(double(me.heading));
+  // Team frame (side_frame.h): world x offsets and cos(heading) of every
+  // object are multiplied by sx (+1 red, exact; -1 blue), roll changes sign.
+  const double sx = frame_sign(team);
+  const double ch = sx * std::cos(double(me.heading)), sh = std::sin(double(me.heading));
 
   float* o = out + L.own;
   o[0] = 1.0f;
-  o[1] = float(me.x / W);
+  o[1] = float(to_team_x(me.x, W, team) / W);
   o[2] = float(me.y / H);
   o[3] = float(ch);
   o[4] = float(sh);
   o[5] = float(me.speed / tp.max_speed);
-  o[6] = float(me.roll / s.flight.max_roll);
+  o[6] = float(sx * me.roll / s.flight.max_roll);
   o[7] = float(me.hp / tp.hit_points);
   o[8] = me.radar != 0 ? 1.0f : 0.0f;
   o[9] = float(me.radar) / float(K);
@@ -128,7 +135,7 @@ void write_observation(const Scenario& s, const WorldState& ws, const Observatio
     ++k;
     if (!fr.alive) continue;
     dst[0] = 1.0f;
-    bearing(double(fr.x) - me.x, double(fr.y) - me.y, dst + 1);
+    bearing(sx * (double(fr.x) - me.x), double(fr.y) - me.y, dst + 1);
   }
 
   const auto& tracks = ws.tracks[team];
@@ -139,10 +146,10 @@ void write_observation(const Scenario& s, const WorldState& ws, const Observatio
     float* dst = out + L.enemies + e * L.enemy_stride;
     if (t.seen) {
       dst[0] = 1.0f;
-      const double dx = double(t.x) - me.x, dy = double(t.y) - me.y;
+      const double dx = sx * (double(t.x) - me.x), dy = double(t.y) - me.y;
       bearing(dx, dy, dst + 1);
       // cos/sin(theta - psi) by the angle-difference identities.
-      const double ct = track_dir ? track_dir[2 * e] : std::cos(double(t.heading));
+      const double ct = sx * (track_dir ? track_dir[2 * e] : std::cos(double(t.heading)));
       const double st = track_dir ? track_dir[2 * e + 1] : std::sin(double(t.heading));
       dst[4] = float(ct * ch + st * sh);
       dst[5] = float(st * ch - ct * sh);
@@ -160,7 +167,8 @@ void write_observation(const Scenario& s, const WorldState& ws, const Observatio
     float* pas = dst + (fighter ? 8 : 7);
     if (t.passive) {
       pas[0] = 1.0f;
-      const double cb = std::cos(double(t.passive_bearing)), sb = std::sin(double(t.passive_bearing));
+      const double cb = sx * std::cos(double(t.passive_bearing));
+      const double sb = std::sin(double(t.passive_bearing));
       pas[1] = float(cb * ch + sb * sh);
       pas[2] = float(sb * ch - cb * sh);
     }
@@ -169,7 +177,7 @@ void write_observation(const Scenario& s, const WorldState& ws, const Observatio
   float* ob = out + L.objective;
   if (obj.exists) {
     float tmp[3];
-    bearing(obj.center.x - me.x, obj.center.y - me.y, tmp);
+    bearing(sx * (obj.center.x - me.x), obj.center.y - me.y, tmp);
     ob[0] = tmp[1];
     ob[1] = tmp[2];
     ob[2] = tmp[0];

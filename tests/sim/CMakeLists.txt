@@ -13,8 +13,10 @@ set(SIM_WORLD_TESTS
   test_capture.cpp
   test_rewards.cpp
   test_observation.cpp
+  test_observation_side_frame.cpp
   test_arena.cpp
   test_vec_env.cpp
+  test_episode.cpp
 )
 set(SIM_POLICY_TESTS
   test_frequency_predictor.cpp
