@@ -156,6 +156,7 @@ struct Arena::Impl {
   std::vector<uint8_t> inside;             // per slot
   std::vector<uint8_t> killed_now;         // per slot
   std::vector<float> raw;                  // per slot
+  std::vector<float> potential;            // per slot: reward shaping Phi(s) (sim/rewards.h)
   std::vector<float> jam;                  // per slot: EW factor on its radar
   std::vector<int16_t> jam_by;             // per slot: slot of the strongest jammer
   std::vector<double> cos_h, sin_h;        // per slot: heading direction this step
@@ -183,6 +184,14 @@ struct Arena::Impl {
   void finish_step();
   void kill(int slot);
   void push(EventType type, int slot, int target_slot_or_unit, float value, bool target_is_slot);
+  RewardInputs reward_inputs() {
+    RewardInputs in;
+    in.has_objective = objective >= 0;
+    in.objective = objective_center;
+    in.diagonal = std::max(1.0, std::hypot(sc.map_size.x, sc.map_size.y));
+    in.potential = std::span<float>(potential);
+    return in;
+  }
   ObjectiveView objective_view() const {
     return {objective >= 0, objective_center, std::span<const uint8_t>(inside)};
   }
@@ -222,6 +231,7 @@ Arena::Impl::Impl(const Scenario& s) : sc(s) {
   inside.assign(size_t(n_uavs), 0);
   killed_now.assign(size_t(n_uavs), 0);
   raw.assign(size_t(n_uavs), 0.0f);
+  potential.assign(size_t(n_uavs), 0.0f);
   jam.assign(size_t(n_uavs), 1.0f);
   jam_by.assign(size_t(n_uavs), -1);
   cos_h.assign(size_t(n_uavs), 1.0);
@@ -395,6 +405,7 @@ void Arena::Impl::reset(uint64_t episode_seed) {
   build_world();
   int in_count[2];
   count_inside(in_count);  // inside flags for the first observation; no progress yet
+  reset_potential(sc.rewards, ws, reward_inputs(), std::span<float>(potential));
 }
 
 void Arena::Impl::push(EventType type, int slot, int target, float value, bool target_is_slot) {
@@ -719,7 +730,7 @@ void Arena::Impl::finish_step() {
     ws.end_reason = EndReason::TimeLimit;
     ws.winner = alive0 > alive1 ? 0 : (alive1 > alive0 ? 1 : -1);
   }
-  RewardInputs in;
+  RewardInputs in = reward_inputs();
   in.events = std::span<const Event>(ws.events);
   in.episode_end = ws.done();
   in.detected = std::span<const uint8_t>(det_prev);

@@ -2,8 +2,35 @@
 #include "sim/rewards.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace skyisle::sim {
+
+namespace {
+
+bool shaping_on(const RewardParams& p, const RewardInputs& in) {
+  return p.profile == RewardProfile::Mission && in.has_objective && !in.potential.empty() &&
+         (p.approach != 0.0 || p.hold != 0.0);
+}
+
+float unit_potential(const RewardParams& p, const WorldState& ws, const RewardInputs& in, int s) {
+  const UavState& u = ws.uavs[size_t(s)];
+  if (!u.alive) return 0.0f;
+  const double d = std::hypot(double(u.x) - in.objective.x, double(u.y) - in.objective.y);
+  const double close = 1.0 - std::min(d, in.diagonal) / in.diagonal;
+  const double progress = ws.capture_holder == int(u.team) ? double(ws.capture_progress) : 0.0;
+  return float(p.approach * close + p.hold * progress);
+}
+
+}  // namespace
+
+void reset_potential(const RewardParams& p, const WorldState& ws, const RewardInputs& in,
+                     std::span<float> potential) {
+  const int n = int(ws.uavs.size());
+  const bool on = shaping_on(p, in);
+  for (int s = 0; s < n && s < int(potential.size()); ++s)
+    potential[size_t(s)] = on ? unit_potential(p, ws, in, s) : 0.0f;
+}
 
 void compute_rewards(const RewardParams& p, const WorldState& ws, const RewardInputs& in,
                      std::span<float> raw, std::span<float> out) {
@@ -22,10 +49,14 @@ void compute_rewards(const RewardParams& p, const WorldState& ws, const RewardIn
       default: break;
     }
   }
+  const bool mission = p.profile == RewardProfile::Mission;
   for (int s = 0; s < n; ++s) {
     const UavState& u = ws.uavs[size_t(s)];
+    if (mission && in.episode_end && ws.winner >= 0)
+      raw[size_t(s)] += float(int(u.team) == ws.winner ? p.win : p.loss);
     if (!u.alive) continue;
-    if (in.episode_end) raw[size_t(s)] += float(p.survive);
+    const bool lost = ws.winner >= 0 && ws.winner != int(u.team);
+    if (in.episode_end && !(mission && lost)) raw[size_t(s)] += float(p.survive);
     if (u.team == captured_team) raw[size_t(s)] += float(p.capture);
   }
 
@@ -70,6 +101,14 @@ void compute_rewards(const RewardParams& p, const WorldState& ws, const RewardIn
         if (inside == 1) out[size_t(last)] += float(p.capture * (alive - 1));
       }
       break;
+    }
+  }
+
+  if (shaping_on(p, in)) {
+    for (int s = 0; s < n; ++s) {
+      const float next = ws.terminated ? 0.0f : unit_potential(p, ws, in, s);
+      out[size_t(s)] += float(p.shaping_gamma) * next - in.potential[size_t(s)];
+      in.potential[size_t(s)] = next;
     }
   }
 }

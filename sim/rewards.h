@@ -8,6 +8,17 @@
 //   +destroyed      when i is Destroyed (combat or crash)
 //   +survive        when the episode ends (terminated or truncated) and i is alive
 //   +capture        per alive unit of the capturing team on the Captured step
+// Profile `mission` (docs/training.md) changes and adds, with W = ws.winner set
+// on the last step (capture, elimination, or the time limit's alive count):
+//   +survive        only when i is alive at the end AND i's side did not lose
+//   +win / +loss    every unit of the winning / losing side (alive or not) at the end
+// and, after allocation, adds to every unit its own potential-based shaping
+//   F_i = shaping_gamma * Phi_i(s') - Phi_i(s)   (Ng, Harada & Russell 1999)
+//   Phi_i(s) = approach * (1 - min(d_i, D) / D) + hold * progress_i   for alive i,
+//   Phi_i = 0 for a dead unit and in a terminal state (terminated, not truncated),
+// where d_i = distance of i to the objective's centroid, D = the map diagonal and
+// progress_i = the capture progress when i's side holds the objective, else 0.
+// Phi(s) is carried in RewardInputs::potential between steps (see reset_potential).
 // Allocation:
 //   individual: R_i = r_i
 //   team:       R_i = (1/M) sum_{j in team} r_j        (M = team size)
@@ -39,7 +50,18 @@ struct RewardInputs {
   int stride = 0;
   // inside[slot]: the uav is inside the objective zone this step (dynamic mode).
   std::span<const uint8_t> inside;
+  // Shaping (profile `mission`): the objective's centroid and the map diagonal;
+  // potential[slot] holds Phi_i(s) on entry and gets Phi_i(s') on return.
+  bool has_objective = false;
+  Vec2 objective{};
+  double diagonal = 1.0;
+  std::span<float> potential;
 };
+
+// Phi_i of the current state for every slot (0 outside `mission` or without an
+// objective). Call at episode reset so the first step's shaping is exact.
+void reset_potential(const RewardParams& p, const WorldState& ws, const RewardInputs& in,
+                     std::span<float> potential);
 
 // raw: scratch of num_uavs floats (gets r_i); out: num_uavs allocated rewards.
 void compute_rewards(const RewardParams& p, const WorldState& ws, const RewardInputs& in,

@@ -257,6 +257,12 @@ std::vector<Problem> validate_scenario(const Scenario& s) {
   c.finite("rewards.survive", r.survive);
   c.finite("rewards.capture", r.capture);
   c.finite("rewards.assist", r.assist);
+  c.finite("rewards.win", r.win);
+  c.finite("rewards.loss", r.loss);
+  c.finite("rewards.approach", r.approach);
+  c.finite("rewards.hold", r.hold);
+  if (c.finite("rewards.shaping_gamma", r.shaping_gamma) && (r.shaping_gamma < 0.0 || r.shaping_gamma > 1.0))
+    c.add("rewards.shaping_gamma", "must be in [0, 1], got " + num(r.shaping_gamma));
   return out;
 }
 

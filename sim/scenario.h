@@ -80,19 +80,30 @@ struct CaptureParams {
   int decay_steps = 400;            // steps for progress to decay from full to 0 when nobody holds
 };
 
-enum class RewardProfile : uint8_t { Default, Table1 };
+// Reward profiles (docs/training.md): `table1` = paper Table 1 exactly; `default` =
+// Table 1 + the capture bonus; `mission` (the default) = `default` + a terminal
+// win/loss reward for every unit of the side, survival paid only to a side that
+// did not lose, and potential-based shaping toward the objective (Ng, Harada &
+// Russell 1999). The mission-only fields (win, loss, approach, hold) are 0 in the
+// other profiles unless a file sets them.
+enum class RewardProfile : uint8_t { Default, Table1, Mission };
 enum class RewardAllocation : uint8_t { Individual, Team, Dynamic };
 
 struct RewardParams {
-  RewardProfile profile = RewardProfile::Default;
+  RewardProfile profile = RewardProfile::Mission;
   RewardAllocation allocation = RewardAllocation::Individual;
   double kill = 1.0;                // paper Table 1
   double failed_attack = -1.0;      // paper Table 1
   double detect = 1.0;              // paper Table 1
   double destroyed = -14.0;         // paper Table 1
-  double survive = 14.0;            // paper Table 1 (at episode end)
+  double survive = 14.0;            // paper Table 1 (at episode end); `mission`: only if the side did not lose
   double capture = 14.0;            // ours, per alive unit of the capturer; 0 in `table1`
   double assist = 0.5;              // dynamic mode: credit to detectors of a kill's target
+  double win = 20.0;                // `mission`: every unit of the winning side, at episode end
+  double loss = -20.0;              // `mission`: every unit of the losing side, at episode end
+  double approach = 10.0;           // `mission`: potential weight of closeness to the objective
+  double hold = 10.0;               // `mission`: potential weight of the own side's capture progress
+  double shaping_gamma = 0.99;      // gamma of the shaping term gamma*Phi(s') - Phi(s); = train gamma
 };
 
 enum class Formation : uint8_t { Wedge, Line, Circle };

@@ -37,7 +37,8 @@ const Names<IslandShape> kShapeNames = {{"ellipse", IslandShape::Ellipse},
                                         {"polygon", IslandShape::Polygon}};
 const Names<Formation> kFormationNames = {
     {"wedge", Formation::Wedge}, {"line", Formation::Line}, {"circle", Formation::Circle}};
-const Names<RewardProfile> kProfileNames = {{"default", RewardProfile::Default}, {"table1", RewardProfile::Table1}};
+const Names<RewardProfile> kProfileNames = {
+    {"default", RewardProfile::Default}, {"table1", RewardProfile::Table1}, {"mission", RewardProfile::Mission}};
 const Names<RewardAllocation> kAllocationNames = {{"individual", RewardAllocation::Individual},
                                                   {"team", RewardAllocation::Team},
                                                   {"dynamic", RewardAllocation::Dynamic}};
@@ -428,7 +429,7 @@ void read_document(Reader& r, const Json& doc, Scenario& s) {
   }
   if (const Json* w = r.section(doc, "", "rewards",
                                 {"profile", "allocation", "kill", "failed_attack", "detect", "destroyed", "survive",
-                                 "capture", "assist"})) {
+                                 "capture", "assist", "win", "loss", "approach", "hold", "shaping_gamma"})) {
     RewardParams& rw = s.rewards;
     r.enumeration(*w, "rewards", "profile", rw.profile, kProfileNames);
     r.enumeration(*w, "rewards", "allocation", rw.allocation, kAllocationNames);
@@ -442,6 +443,14 @@ void read_document(Reader& r, const Json& doc, Scenario& s) {
     // unless the file sets it explicitly.
     if (rw.profile == RewardProfile::Table1) rw.capture = 0.0;
     r.number(*w, "rewards", "capture", rw.capture);
+    // The outcome and shaping terms belong to `mission` (docs/training.md): the
+    // other profiles zero them unless the file sets them explicitly.
+    if (rw.profile != RewardProfile::Mission) rw.win = rw.loss = rw.approach = rw.hold = 0.0;
+    r.number(*w, "rewards", "win", rw.win);
+    r.number(*w, "rewards", "loss", rw.loss);
+    r.number(*w, "rewards", "approach", rw.approach);
+    r.number(*w, "rewards", "hold", rw.hold);
+    r.number(*w, "rewards", "shaping_gamma", rw.shaping_gamma);
   }
 }
 
@@ -732,6 +741,11 @@ std::string scenario_to_json(const Scenario& s) {
   w["survive"] = rw.survive;
   w["capture"] = rw.capture;
   w["assist"] = rw.assist;
+  w["win"] = rw.win;
+  w["loss"] = rw.loss;
+  w["approach"] = rw.approach;
+  w["hold"] = rw.hold;
+  w["shaping_gamma"] = rw.shaping_gamma;
   j["rewards"] = std::move(w);
   // `replace`: a name typed in the editor with broken UTF-8 must not make saving throw.
   return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";

@@ -2,6 +2,8 @@
 // metrics (average reward, preservation) and termination vs truncation.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "sim/rewards.h"
@@ -122,8 +124,119 @@ TEST(Rewards, DynamicModeCreditsSoleDetectorAndAssists) {
   EXPECT_FLOAT_EQ(out[0], 14.0f);
 }
 
+// The profile of the paper's reward (plus the capture bonus): no outcome terms, no shaping.
+RewardParams default_profile() {
+  RewardParams p;
+  p.profile = RewardProfile::Default;
+  p.win = p.loss = p.approach = p.hold = 0.0;
+  return p;
+}
+
+TEST(Rewards, MissionPaysTheOutcomeToEveryUnitAndSurvivalOnlyToTheWinner) {
+  WorldState ws = three_v_three();
+  ws.uavs[1].alive = false;  // a dead red unit
+  ws.uavs[5].alive = false;  // a dead blue unit
+  ws.winner = 0;
+  ws.terminated = true;
+  RewardParams p;            // mission: win +20, loss -20, survive +14
+  ASSERT_EQ(p.profile, RewardProfile::Mission);
+  std::vector<float> raw(6), out(6);
+  RewardInputs in;
+  in.episode_end = true;
+  compute_rewards(p, ws, in, raw, out);
+  EXPECT_FLOAT_EQ(out[0], 34.0f);   // alive winner: survive + win
+  EXPECT_FLOAT_EQ(out[1], 20.0f);   // dead winner: win only
+  EXPECT_FLOAT_EQ(out[3], -20.0f);  // alive loser: loss, no survival
+  EXPECT_FLOAT_EQ(out[5], -20.0f);  // dead loser: loss
+  ws.winner = -1;                   // a draw: survival for both, no outcome term
+  compute_rewards(p, ws, in, raw, out);
+  EXPECT_FLOAT_EQ(out[0], 14.0f);
+  EXPECT_FLOAT_EQ(out[1], 0.0f);
+  EXPECT_FLOAT_EQ(out[3], 14.0f);
+  ws.winner = 0;                    // the other profiles keep the paper's survival for all
+  compute_rewards(default_profile(), ws, in, raw, out);
+  EXPECT_FLOAT_EQ(out[0], 14.0f);
+  EXPECT_FLOAT_EQ(out[1], 0.0f);
+  EXPECT_FLOAT_EQ(out[3], 14.0f);
+}
+
+TEST(Rewards, MissionShapingIsGammaPhiNextMinusPhi) {
+  WorldState ws = three_v_three();
+  for (auto& u : ws.uavs) u.x = u.y = 0;
+  ws.uavs[0].x = 300;               // red 0: 300 from the objective at (0, 0)
+  ws.uavs[3].y = 500;               // blue 0: 500 away
+  ws.uavs[5].alive = false;         // blue 2 dead: Phi = 0
+  ws.capture_holder = 0;
+  ws.capture_progress = 0.5f;
+  RewardParams p;
+  p.approach = 10;
+  p.hold = 10;
+  p.shaping_gamma = 0.5;
+  std::vector<float> potential = {4, 0, 0, 1, 0, 3};
+  std::vector<float> raw(6), out(6);
+  RewardInputs in;
+  in.has_objective = true;
+  in.diagonal = 1000;
+  in.potential = potential;
+  compute_rewards(p, ws, in, raw, out);
+  // red 0: Phi' = 10 (1 - 0.3) + 10 * 0.5 = 12 -> 0.5 * 12 - 4 = 2
+  EXPECT_FLOAT_EQ(out[0], 2.0f);
+  EXPECT_FLOAT_EQ(potential[0], 12.0f);
+  // red 1 at the centre: Phi' = 10 + 5 = 15 -> 7.5
+  EXPECT_FLOAT_EQ(out[1], 7.5f);
+  // blue 0: Phi' = 10 (1 - 0.5) = 5, no progress (red holds) -> 2.5 - 1
+  EXPECT_FLOAT_EQ(out[3], 1.5f);
+  // blue 2 died: Phi' = 0 -> -3
+  EXPECT_FLOAT_EQ(out[5], -3.0f);
+  EXPECT_FLOAT_EQ(potential[5], 0.0f);
+  // A terminal state has Phi = 0: the whole stored potential is given back.
+  ws.terminated = true;
+  compute_rewards(p, ws, in, raw, out);
+  EXPECT_FLOAT_EQ(out[0], -12.0f);
+  EXPECT_FLOAT_EQ(potential[0], 0.0f);
+  // Outside `mission` there is no shaping even with weights set.
+  potential = {4, 0, 0, 1, 0, 3};
+  ws.terminated = false;
+  RewardParams d = p;
+  d.profile = RewardProfile::Default;
+  compute_rewards(d, ws, in, raw, out);
+  EXPECT_FLOAT_EQ(out[0], 0.0f);
+  EXPECT_FLOAT_EQ(potential[0], 4.0f);
+}
+
+TEST(Rewards, MissionShapingTelescopesOverAnArenaEpisode) {
+  // With gamma = 1 and only the approach term, the rewards of an episode that
+  // ends by the time limit sum to Phi(s_T) - Phi(s_0): nothing else is paid.
+  Scenario s = duel_scenario();
+  s.max_steps = 40;
+  RewardParams& p = s.rewards;
+  p.kill = p.failed_attack = p.detect = p.destroyed = p.survive = p.capture = 0.0;
+  p.win = p.loss = p.hold = 0.0;
+  p.approach = 10.0;
+  p.shaping_gamma = 1.0;
+  Arena a(s);
+  a.reset(3);
+  auto acts = idle_actions(a);
+  for (auto& x : acts) x.thrust = 1.0f;
+  const Vec2 c{s.islands[0].center};
+  const double D = std::hypot(s.map_size.x, s.map_size.y);
+  auto phi = [&](const UavState& u) {
+    return u.alive ? 10.0 * (1.0 - std::min(std::hypot(u.x - c.x, u.y - c.y), D) / D) : 0.0;
+  };
+  std::vector<double> phi0;
+  for (const auto& u : a.state().uavs) phi0.push_back(phi(u));
+  while (!a.state().done()) a.step(acts);
+  ASSERT_TRUE(a.state().truncated);
+  for (size_t i = 0; i < phi0.size(); ++i) {
+    const double expect = phi(a.state().uavs[i]) - phi0[i];
+    EXPECT_NEAR(a.state().episode_reward[i], expect, 1e-4) << "uav " << i;
+    EXPECT_GT(std::abs(expect), 0.01) << "the unit must have moved relative to the objective";
+  }
+}
+
 TEST(Rewards, TruncationAtMaxStepsIsNotTermination) {
   Scenario s = duel_scenario();
+  s.rewards = default_profile();
   s.max_steps = 5;
   Arena a(s);
   a.reset(1);
@@ -151,6 +264,7 @@ TEST(Rewards, TruncationAtMaxStepsIsNotTermination) {
 
 TEST(Rewards, EliminationTerminatesAndPreservationCounts) {
   Scenario s = duel_scenario(2, 1);
+  s.rewards = default_profile();
   s.max_steps = 100;
   Arena a(s);
   a.reset(1);
