@@ -14,7 +14,27 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(SKYISLE_BUILD_TESTS "Build GoogleTest suites" ON)
 option(SKYISLE_BUILD_BENCH "Build Google Benchmark suites" ON)
 option(SKYISLE_GUI_WINDOW "Build the GLFW window mode (skyisle gui)" ON)
-option(SKYISLE_MPI "Distributed rollouts over OpenMPI (not built yet)" OFF)
+# `skyisle experiment` under mpirun (docs/distributed.md): AUTO builds it when
+# OpenMPI (libopenmpi-dev) is found; ON requires it; OFF leaves --jobs only.
+get_property(_skyisle_mpi_type CACHE SKYISLE_MPI PROPERTY TYPE)
+if(_skyisle_mpi_type STREQUAL "BOOL")   # a build folder from when this was an OFF option
+  set(SKYISLE_MPI AUTO CACHE STRING "Spread experiment runs over MPI ranks: AUTO, ON or OFF" FORCE)
+endif()
+set(SKYISLE_MPI AUTO CACHE STRING "Spread experiment runs over MPI ranks: AUTO, ON or OFF")
+set(SKYISLE_HAVE_MPI OFF)
+if(NOT SKYISLE_MPI STREQUAL "OFF")
+  if(SKYISLE_MPI STREQUAL "ON")
+    find_package(MPI REQUIRED COMPONENTS C)
+  else()
+    find_package(MPI QUIET COMPONENTS C)
+  endif()
+  if(MPI_C_FOUND)
+    set(SKYISLE_HAVE_MPI ON)
+    message(STATUS "MPI: skyisle experiment runs under mpirun (${MPI_C_LIBRARIES})")
+  else()
+    message(STATUS "MPI: not found; skyisle experiment runs in one process (--jobs)")
+  endif()
+endif()
 
 set(SKYISLE_WARNINGS -Wall -Wextra)
 
@@ -42,4 +62,18 @@ endif()
 if(SKYISLE_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
+endif()
+# libFuzzer harnesses (tests/fuzz/): only with a clang that links -fsanitize=fuzzer;
+# scripts/fuzz.sh configures such a build (clang-19) and runs them.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  include(CheckCXXSourceCompiles)
+  set(CMAKE_REQUIRED_FLAGS "-fsanitize=fuzzer")
+  check_cxx_source_compiles([[
+    #include <cstddef>
+    #include <cstdint>
+    extern "C" int LLVMFuzzerTestOneInput(const uint8_t*, size_t) { return 0; }]] SKYISLE_HAVE_LIBFUZZER)
+  unset(CMAKE_REQUIRED_FLAGS)
+  if(SKYISLE_HAVE_LIBFUZZER)
+    add_subdirectory(tests/fuzz)
+  endif()
 endif()

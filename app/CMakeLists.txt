@@ -21,6 +21,7 @@ set(APP_SOURCES
   experiment_runner.cpp
   experiment_report.cpp
   cmd_experiment.cpp
+  experiment_mpi.cpp
 )
 add_executable(skyisle ${APP_SOURCES})
 target_compile_options(skyisle PRIVATE ${SKYISLE_WARNINGS})
@@ -28,5 +29,9 @@ target_link_libraries(skyisle PRIVATE skyisle_sim CLI11::CLI11)
 target_link_libraries(skyisle PRIVATE skyisle_rl)
 target_link_libraries(skyisle PRIVATE skyisle_render)
 target_link_libraries(skyisle PRIVATE skyisle_ui)
+if(SKYISLE_HAVE_MPI)   # top-level CMakeLists.txt: SKYISLE_MPI
+  target_link_libraries(skyisle PRIVATE MPI::MPI_C)
+  target_compile_definitions(skyisle PRIVATE SKYISLE_HAVE_MPI=1)
+endif()
 # `build/skyisle`, as the README and scripts/run-main.sh call it.
 set_target_properties(skyisle PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -1,6 +1,8 @@
-// app/cmd_experiment.cpp — `skyisle experiment PLAN.json [--budget B] [--jobs J]
-// [--out DIR] [--resume] [--report-only]`: reproduce the paper's experiments
-// (issue 6) and write OUT/REPORT.md with tables and plots.
+// app/cmd_experiment.cpp — `skyisle experiment PLAN.json [--setting S] [--budget B]
+// [--jobs J] [--out DIR] [--resume] [--report-only]`: reproduce the paper's
+// experiments (README "Experiments") and write OUT/REPORT.md with tables and
+// plots. Under `mpirun -np N [--hostfile H]` the runs are spread over the ranks
+// (docs/distributed.md).
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -8,6 +10,7 @@
 #include <memory>
 
 #include "app/commands.h"
+#include "app/experiment_mpi.h"
 #include "app/experiment_plan.h"
 #include "app/experiment_report.h"
 #include "app/experiment_runner.h"
@@ -18,8 +21,9 @@ namespace fs = std::filesystem;
 namespace {
 
 struct ExperimentArgs {
-  std::string plan, out, budget = "smoke";
+  std::string plan, out, budget = "smoke", setting;
   int jobs = 2;
+  bool jobs_given = false;
   bool resume = false, report_only = false;
 };
 
@@ -33,6 +37,10 @@ std::string repo_root_for(const std::string& plan_path) {
   return dir.string();
 }
 
+struct MpiFinalizer {
+  ~MpiFinalizer() { mpi_finalize(); }
+};
+
 void run(const ExperimentArgs& a, CommandResult& result) {
   ExperimentPlan plan;
   try {
@@ -45,37 +53,68 @@ void run(const ExperimentArgs& a, CommandResult& result) {
     for (const auto& [k, v] : plan.budgets) names += (names.empty() ? "" : ", ") + k;
     throw CliError("--budget: plan " + a.plan + " has no budget '" + a.budget + "' (it has: " + names + ")");
   }
-  if (a.jobs < 1) throw CliError("--jobs: must be >= 1, got " + std::to_string(a.jobs));
-  const std::string out = a.out.empty() ? "out/experiments/" + plan.name + "_" + a.budget : a.out;
+  const ExperimentSetting* setting = nullptr;
+  try {
+    setting = &plan_setting(plan, a.setting);
+  } catch (const std::exception& e) {
+    throw CliError(e.what());
+  }
+  const bool mpi = launched_by_mpirun() && !a.report_only;
+  if (mpi && !built_with_mpi())
+    throw CliError("started by mpirun, but this skyisle was built without MPI (SKYISLE_MPI=OFF; docs/distributed.md)");
+  // Under MPI every rank is one process: one run at a time per rank unless asked.
+  const int jobs = mpi && !a.jobs_given ? 1 : a.jobs;
+  if (jobs < 1) throw CliError("--jobs: must be >= 1, got " + std::to_string(jobs));
+  const std::string out = a.out.empty()
+                              ? "out/experiments/" + plan.name + "_" + setting->name + "_" + a.budget
+                              : a.out;
   ExperimentOptions o;
   o.out_dir = out;
   o.budget = a.budget;
-  o.jobs = a.jobs;
+  o.setting = setting->name;
+  o.jobs = jobs;
   o.resume = a.resume;
   o.repo_root = repo_root_for(a.plan);
-  for (const auto& r : plan.runs)
-    if (!fs::exists(fs::path(o.repo_root) / r.scenario))
-      throw CliError(a.plan + ": runs: scenario " + r.scenario + " not found under " + o.repo_root);
+  for (size_t i = 0; i < plan.runs.size(); ++i)
+    if (!fs::exists(fs::path(o.repo_root) / plan.runs[i].scenario))
+      throw CliError(a.plan + ": runs[" + std::to_string(i) + "].scenario: " + plan.runs[i].scenario +
+                     " not found under " + o.repo_root);
 
-  std::string command = "skyisle experiment " + a.plan + " --budget " + a.budget + " --jobs " +
-                        std::to_string(a.jobs) + " --out " + out;
-  int failed = 0;
-  if (!a.report_only) {
+  // The command as a reader would retype it; how the runs were spread is left out
+  // so that a report does not depend on it.
+  std::string command = "skyisle experiment " + a.plan + " --setting " + setting->name + " --budget " + a.budget +
+                        " --out " + out;
+  const auto precheck = [&]() -> std::string {
     if (!a.resume && fs::exists(fs::path(out) / "runs") && !fs::is_empty(fs::path(out) / "runs"))
-      throw CliError("--out: " + out + " already holds runs; pass --resume to continue them, or choose another --out");
-    const auto jobs = expand_jobs(plan);
-    std::printf("experiment %s: %zu runs (budget %s, %d at a time) -> %s\n", plan.name.c_str(), jobs.size(),
-                a.budget.c_str(), a.jobs, out.c_str());
+      return "--out: " + out + " already holds runs; pass --resume to continue them, or choose another --out";
+    return "";
+  };
+  auto say = [](const std::string& s) {
+    std::printf("%s\n", s.c_str());
     std::fflush(stdout);
-    auto outcomes = run_experiment(plan, o, [](const std::string& s) {
-      std::printf("%s\n", s.c_str());
-      std::fflush(stdout);
-    });
-    for (const auto& oc : outcomes) failed += (!oc.skipped && oc.exit_code != 0) ? 1 : 0;
-  } else if (!fs::exists(out)) {
-    throw CliError("--out: " + out + " does not exist (nothing to report)");
+  };
+  int failed = 0;
+  MpiFinalizer finalizer;
+  if (a.report_only) {
+    if (!fs::exists(out)) throw CliError("--out: " + out + " does not exist (nothing to report)");
+  } else if (mpi) {
+    MpiRun r = run_experiment_mpi(plan, o, precheck, say);
+    if (!r.error.empty()) {
+      if (r.rank == 0) throw CliError(r.error);
+      result.exit_code = 1;
+      return;
+    }
+    if (r.rank != 0) return;   // rank 0 writes the report
+    failed = r.failed;
+  } else {
+    if (const std::string err = precheck(); !err.empty()) throw CliError(err);
+    const auto jobs_list = expand_jobs(plan);
+    std::printf("experiment %s (setting %s): %zu runs (budget %s, %d at a time) -> %s\n", plan.name.c_str(),
+                setting->name.c_str(), jobs_list.size(), a.budget.c_str(), jobs, out.c_str());
+    std::fflush(stdout);
+    for (const auto& oc : run_experiment(plan, o, say)) failed += (!oc.skipped && oc.exit_code != 0) ? 1 : 0;
   }
-  const auto plots = write_report(plan, out, a.budget, command);
+  const auto plots = write_report(plan, *setting, out, a.budget, command);
   std::printf("report: %s/REPORT.md (%zu plots)\n", out.c_str(), plots.size());
   if (failed) {
     std::fprintf(stderr, "skyisle: experiment %s: %d run(s) failed; their logs are named above\n", plan.name.c_str(), failed);
@@ -87,12 +126,22 @@ void run(const ExperimentArgs& a, CommandResult& result) {
 
 void add_experiment_command(CLI::App& app, CommandResult& result) {
   auto a = std::make_shared<ExperimentArgs>();
-  CLI::App* cmd = app.add_subcommand("experiment", "run an experiment plan (train + evaluate every run) and write REPORT.md");
+  CLI::App* cmd = app.add_subcommand(
+      "experiment",
+      "run an experiment plan (train + evaluate every run) and write REPORT.md\n"
+      "  e.g. skyisle experiment experiments/ablation.json --budget smoke --out out/abl\n"
+      "       mpirun -np 4 --hostfile hosts skyisle experiment experiments/ablation.json --budget paper "
+      "--out /shared/abl   (docs/distributed.md)");
   cmd->add_option("plan", a->plan, "plan JSON (experiments/table5.json, ablation.json, shapes.json)")->required();
+  cmd->add_option("--setting", a->setting,
+                  "paper (blue = co-trained MADDPG, Table 1 rewards) | rule-blue | mission (default: the plan's "
+                  "default_setting)");
   cmd->add_option("--budget", a->budget, "smoke | short | paper (episodes and steps per run)")->capture_default_str();
-  cmd->add_option("--jobs", a->jobs, "runs trained at the same time")->capture_default_str();
-  cmd->add_option("--out", a->out, "output folder (default out/experiments/NAME_BUDGET)");
-  cmd->add_flag("--resume", a->resume, "skip finished runs, resume unfinished ones");
+  cmd->add_option("--jobs", a->jobs, "runs trained at the same time (per MPI rank; default 1 under mpirun)")
+      ->capture_default_str()
+      ->each([a](const std::string&) { a->jobs_given = true; });
+  cmd->add_option("--out", a->out, "output folder (default out/experiments/NAME_SETTING_BUDGET)");
+  cmd->add_flag("--resume", a->resume, "skip finished runs, resume unfinished ones from their last checkpoint");
   cmd->add_flag("--report-only", a->report_only, "only (re)write REPORT.md and the plots");
   cmd->callback([a, &result] { run(*a, result); });
 }

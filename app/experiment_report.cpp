@@ -68,6 +68,20 @@ std::string fmt_ci(const MeanCi& m, int digits = 2) {
   return buf;
 }
 
+// A rate with its Wilson interval: "0.75 [0.41, 0.93]" (n = missions).
+std::string fmt_rate(const MeanCi& m) {
+  if (m.n == 0) return "–";
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%.2f [%.2f, %.2f]", m.mean, std::clamp(m.lo, 0.0, 1.0), std::clamp(m.hi, 0.0, 1.0));
+  return buf;
+}
+
+std::string blue_label(const std::string& blue) {
+  if (blue == "maddpg") return "blue = its co-trained MADDPG side";
+  if (blue == "rule") return "blue = the rule expert";
+  return "blue = " + blue;
+}
+
 std::string fmt(double v, int digits = 2) {
   if (std::isnan(v)) return "–";
   char buf[48];
@@ -128,7 +142,8 @@ double episodes_to_90(const std::vector<double>& c) {
   return double(n);
 }
 
-std::vector<RunResult> collect_results(const ExperimentPlan& plan, const std::string& out_dir) {
+std::vector<RunResult> collect_results(const ExperimentPlan& plan, const ExperimentSetting& setting,
+                                       const std::string& out_dir) {
   std::vector<RunResult> out;
   for (const ExperimentJob& job : expand_jobs(plan)) {
     RunResult r;
@@ -142,47 +157,83 @@ std::vector<RunResult> collect_results(const ExperimentPlan& plan, const std::st
       if (!cols["wall_s"].empty()) r.train_wall_s = cols["wall_s"].back();
       r.trained = !r.episode_reward.empty();
     }
-    const fs::path ev = dir / "eval.json";
-    if (fs::exists(ev)) {
-      try {
-        const json j = json::parse(read_text(ev));
-        r.eval_reward = metric_mean(j, "average_reward");
-        r.eval_preservation = metric_mean(j, "preservation");
-        r.eval_win = metric_mean(j, "win_rate");
-        r.eval_capture = metric_mean(j, "capture_rate");
-        r.eval_missions = j.value("episodes", 0);
-        r.evaluated = !std::isnan(r.eval_reward);
-      } catch (const std::exception&) {
-        r.evaluated = false;  // reported as missing below
+    r.evaluated = true;
+    for (const std::string& blue : setting.eval_blue) {
+      EvalFigures f;
+      const fs::path ev = dir / eval_file_name(blue);
+      if (fs::exists(ev)) {
+        try {
+          const json j = json::parse(read_text(ev));
+          f.reward = metric_mean(j, "average_reward");
+          f.preservation = metric_mean(j, "preservation");
+          f.win = metric_mean(j, "win_rate");
+          f.capture = metric_mean(j, "capture_rate");
+          f.missions = j.value("episodes", 0);
+          // Counts when `eval` wrote them, else from the rates.
+          f.wins = j.contains("wins") && j["wins"].is_number_integer() ? j["wins"].get<int>()
+                                                                       : int(std::lround(f.win * f.missions));
+          f.captures = j.contains("captures") && j["captures"].is_number_integer()
+                           ? j["captures"].get<int>()
+                           : int(std::lround(f.capture * f.missions));
+          f.ok = !std::isnan(f.reward) && f.missions > 0;
+        } catch (const std::exception&) {
+          f.ok = false;  // reported as missing below
+        }
       }
+      r.evaluated &= f.ok;
+      r.evals.push_back(f);
+    }
+    if (!r.evals.empty() && r.evals[0].ok) {
+      r.eval_reward = r.evals[0].reward;
+      r.eval_preservation = r.evals[0].preservation;
+      r.eval_win = r.evals[0].win;
+      r.eval_capture = r.evals[0].capture;
+      r.eval_missions = r.evals[0].missions;
     }
     out.push_back(std::move(r));
   }
   return out;
 }
 
-std::vector<GroupResult> aggregate(const ExperimentPlan& plan, const std::vector<RunResult>& runs) {
+std::vector<GroupResult> aggregate(const ExperimentPlan& plan, const ExperimentSetting& setting,
+                                   const std::vector<RunResult>& runs) {
   std::vector<GroupResult> groups;
   for (const auto& spec : plan.runs) {
     GroupResult g;
     g.group = spec.group;
     g.variant = spec.variant;
     g.key = job_key(spec);
-    std::vector<double> rw, pr, wn, cp, cv;
+    std::vector<double> cv;
     for (const RunResult& r : runs) {
       if (job_key(r.job.spec) != g.key || !r.evaluated) continue;
       g.runs.push_back(&r);
-      rw.push_back(r.eval_reward);
-      pr.push_back(r.eval_preservation);
-      wn.push_back(r.eval_win);
-      cp.push_back(r.eval_capture);
       const double e90 = episodes_to_90(r.episode_reward);
       if (!std::isnan(e90)) cv.push_back(e90);
     }
-    g.reward = mean_ci95(rw);
-    g.preservation = mean_ci95(pr);
-    g.win = mean_ci95(wn);
-    g.capture = mean_ci95(cp);
+    for (size_t b = 0; b < setting.eval_blue.size(); ++b) {
+      std::vector<double> rw, pr;
+      int wins = 0, captures = 0, missions = 0;
+      for (const RunResult* r : g.runs) {
+        const EvalFigures& f = r->evals[b];
+        rw.push_back(f.reward);
+        pr.push_back(f.preservation);
+        wins += f.wins;
+        captures += f.captures;
+        missions += f.missions;
+      }
+      GroupEval ge;
+      ge.reward = mean_ci95(rw);
+      ge.preservation = mean_ci95(pr);
+      ge.win = wilson_ci95(wins, missions);
+      ge.capture = wilson_ci95(captures, missions);
+      g.by_blue.push_back(ge);
+    }
+    if (!g.by_blue.empty()) {
+      g.reward = g.by_blue[0].reward;
+      g.preservation = g.by_blue[0].preservation;
+      g.win = g.by_blue[0].win;
+      g.capture = g.by_blue[0].capture;
+    }
     g.episodes_to_90 = mean_ci95(cv);
     auto it = plan.paper_values.find(g.key);
     if (it != plan.paper_values.end()) g.paper = it->second;
@@ -191,34 +242,49 @@ std::vector<GroupResult> aggregate(const ExperimentPlan& plan, const std::vector
   return groups;
 }
 
-std::vector<std::string> write_report(const ExperimentPlan& plan, const std::string& out_dir,
-                                      const std::string& budget, const std::string& command) {
-  const std::vector<RunResult> runs = collect_results(plan, out_dir);
-  const std::vector<GroupResult> groups = aggregate(plan, runs);
+std::vector<std::string> write_report(const ExperimentPlan& plan, const ExperimentSetting& setting,
+                                      const std::string& out_dir, const std::string& budget,
+                                      const std::string& command) {
+  const std::vector<RunResult> runs = collect_results(plan, setting, out_dir);
+  const std::vector<GroupResult> groups = aggregate(plan, setting, runs);
   const bool paper_is_pres = plan.paper_metric == "preservation";
   std::ostringstream md;
-  md << "# Experiment `" << plan.name << "` — budget `" << budget << "`\n\n" << plan.description << "\n\n";
+  md << "# Experiment `" << plan.name << "` — setting `" << setting.name << "`, budget `" << budget << "`\n\n"
+     << plan.description << "\n\n";
+  md << "Setting `" << setting.name << "`: " << setting.description << " Blue while red trains: `" << setting.blue
+     << "`; reward profile: `" << (setting.reward_profile.empty() ? "as in each scenario" : setting.reward_profile)
+     << "`; evaluated against:";
+  for (const auto& b : setting.eval_blue) md << " `" << b << "`";
+  md << ".\n\n";
   md << "Produced by:\n\n```sh\n" << command << "\n```\n\n";
   const auto bud = plan.budgets.at(budget);
   int evaluated = 0;
   for (const auto& r : runs) evaluated += r.evaluated ? 1 : 0;
   md << "Budget: " << bud.episodes << " training episodes of at most " << bud.max_steps
      << " steps per run; evaluation over " << bud.eval_episodes << " missions of at most "
-     << bud.eval_max_steps << " steps; seeds";
+     << bud.eval_max_steps << " steps against each opponent; seeds";
   for (int s : plan.seeds) md << " " << s;
   md << ". Runs evaluated: " << evaluated << " of " << runs.size() << ".\n\n";
-  md << "Figures are means over seeds with 95 % Student-t confidence intervals (± half-width); "
-        "each seed's figure is itself the mean over its evaluation missions. "
+  md << "Average reward and preservation are means over seeds with 95 % Student-t confidence intervals "
+        "(± half-width); each seed's figure is itself the mean over its evaluation missions. Win and "
+        "capture rates pool the missions of all seeds: rate [95 % Wilson interval]. "
         "\"to 90 %\" = training episodes until the 5-episode moving average of the average reward "
         "first covers 90 % of the way from its start to its final level.\n\n";
-  md << "| group | variant | seeds | average reward | preservation | win rate | capture rate | paper ("
-     << (paper_is_pres ? "preservation" : "average reward") << ") | episodes to 90 % |\n";
-  md << "|---|---|---|---|---|---|---|---|---|\n";
-  for (const auto& g : groups)
-    md << "| " << g.group << " | " << g.variant << " | " << g.reward.n << " | " << fmt_ci(g.reward) << " | "
-       << fmt_ci(g.preservation) << " | " << fmt_ci(g.win) << " | " << fmt_ci(g.capture) << " | "
-       << fmt(g.paper, paper_is_pres ? 2 : 1) << " | " << fmt_ci(g.episodes_to_90, 1) << " |\n";
-  md << "\n";
+  for (size_t b = 0; b < setting.eval_blue.size(); ++b) {
+    md << "## Evaluation against " << blue_label(setting.eval_blue[b]) << (b == 0 ? " (headline)" : "") << "\n\n";
+    md << "| group | variant | seeds | average reward | preservation | win rate | capture rate | paper ("
+       << (paper_is_pres ? "preservation" : "average reward") << ") | episodes to 90 % |\n";
+    md << "|---|---|---|---|---|---|---|---|---|\n";
+    for (const auto& g : groups) {
+      const GroupEval& e = g.by_blue[b];
+      md << "| " << g.group << " | " << g.variant << " | " << e.reward.n << " | " << fmt_ci(e.reward) << " | "
+         << fmt_ci(e.preservation) << " | " << fmt_rate(e.win) << " | " << fmt_rate(e.capture) << " | "
+         << fmt(g.paper, paper_is_pres ? 2 : 1) << " | " << fmt_ci(g.episodes_to_90, 1) << " |\n";
+    }
+    md << "\n";
+  }
+  if (setting.eval_blue.size() > 1)
+    md << "The comparisons below use the headline opponent (" << blue_label(setting.eval_blue[0]) << ").\n\n";
 
   // Improvement factors (paper Table 5) wherever a group has both maddpg and rainbow.
   // In the plan's order; only groups where both variants have evaluated runs.
@@ -327,11 +393,18 @@ std::vector<std::string> write_report(const ExperimentPlan& plan, const std::str
   }
   md << "## Plots\n\n";
   for (const auto& p : plots) md << "![" << p << "](" << p << ")\n\n";
-  md << "## Runs\n\n| run | trained episodes | training wall s | eval missions | eval average reward | eval preservation |\n|---|---|---|---|---|---|\n";
-  for (const auto& r : runs)
-    md << "| " << r.job.id << " | " << r.episode_reward.size() << " | " << fmt(r.train_wall_s, 1) << " | "
-       << r.eval_missions << " | " << (r.evaluated ? fmt(r.eval_reward) : "missing") << " | "
-       << (r.evaluated ? fmt(r.eval_preservation) : "missing") << " |\n";
+  md << "## Runs\n\n| run | trained episodes | training wall s |";
+  for (const auto& b : setting.eval_blue) md << " missions v " << b << " | average reward v " << b << " | preservation v " << b << " |";
+  md << "\n|---|---|---|";
+  for (size_t b = 0; b < setting.eval_blue.size(); ++b) md << "---|---|---|";
+  md << "\n";
+  for (const auto& r : runs) {
+    md << "| " << r.job.id << " | " << r.episode_reward.size() << " | " << fmt(r.train_wall_s, 1) << " |";
+    for (const EvalFigures& f : r.evals)
+      md << " " << f.missions << " | " << (f.ok ? fmt(f.reward) : "missing") << " | "
+         << (f.ok ? fmt(f.preservation) : "missing") << " |";
+    md << "\n";
+  }
   rl::write_file_atomic(fs::path(out_dir) / "REPORT.md", md.str());
   return plots;
 }

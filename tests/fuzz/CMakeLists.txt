@@ -1,0 +1,35 @@
+# tests/fuzz/ — libFuzzer + ASan/UBSan harnesses for the readers of untrusted
+# files: scenario JSON, .skyrep replays, safetensors checkpoints, and scenario ->
+# arena. Added by the top-level CMakeLists.txt only when the C++ compiler is a
+# clang with libFuzzer (Debian 12: clang-19 + libclang-rt-19-dev; clang-14 cannot
+# compile sim/scenario_json.cpp). scripts/fuzz.sh configures such a build and runs
+# each harness on its seed corpus for a while (README "Fuzzing").
+set(SKYISLE_FUZZ_FLAGS -O1 -g -fno-omit-frame-pointer -fsanitize=fuzzer-no-link,address,undefined
+                       -fno-sanitize-recover=undefined)
+
+# sim/ and the safetensors reader again, instrumented for coverage and sanitizers.
+get_target_property(_sim_sources skyisle_sim SOURCES)
+set(FUZZ_SIM_SOURCES)
+foreach(src ${_sim_sources})
+  list(APPEND FUZZ_SIM_SOURCES ${CMAKE_SOURCE_DIR}/sim/${src})
+endforeach()
+add_library(skyisle_sim_fuzz STATIC ${FUZZ_SIM_SOURCES})
+target_compile_options(skyisle_sim_fuzz PUBLIC ${SKYISLE_FUZZ_FLAGS})
+target_link_libraries(skyisle_sim_fuzz PUBLIC box2d::box2d glm::glm nlohmann_json::nlohmann_json Threads::Threads)
+
+add_library(skyisle_safetensors_fuzz STATIC ${CMAKE_SOURCE_DIR}/rl/safetensors.cpp)
+target_compile_options(skyisle_safetensors_fuzz PUBLIC ${SKYISLE_FUZZ_FLAGS})
+target_link_libraries(skyisle_safetensors_fuzz PUBLIC nlohmann_json::nlohmann_json)
+
+set(SKYISLE_FUZZERS)
+foreach(h scenario_json replay scenario_arena safetensors)
+  add_executable(fuzz_${h} fuzz_${h}.cpp)
+  target_link_options(fuzz_${h} PRIVATE -fsanitize=fuzzer,address,undefined)
+  if(h STREQUAL "safetensors")
+    target_link_libraries(fuzz_${h} PRIVATE skyisle_safetensors_fuzz)
+  else()
+    target_link_libraries(fuzz_${h} PRIVATE skyisle_sim_fuzz)
+  endif()
+  list(APPEND SKYISLE_FUZZERS fuzz_${h})
+endforeach()
+add_custom_target(fuzzers DEPENDS ${SKYISLE_FUZZERS})
