@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """bench/peer/maddpg_update_torch.py — the PyTorch CPU peer of `skyisle bench train`
-(SPEC 7: our update throughput must be >= 3x this). Same networks and the same
+(README: Performance). Run it through bench/peer/run-peer.sh, which selects
+Debian's OpenBLAS and the best thread count. Same networks and the same
 update as rl/maddpg.cpp: per agent an actor obs->64->64->act and a centralized
 critic (all obs + all actions)->64->64->1, ReLU, Adam (critic 1e-3, actor 1e-4),
 grad-norm clip 0.5, target networks with soft update tau 0.01; critic loss
@@ -8,7 +9,9 @@ IS-weighted MSE against r + disc * Q'(o', mu'(o')); actor loss -Q with the
 agent's discrete heads as straight-through Gumbel-softmax plus the 1e-3 logit
 regulariser. One "update" = every agent's critic and actor step on one batch.
 Usage: python3 maddpg_update_torch.py --obs-dims 118,... --act-dims 33,... [--batch 256]
-(the dims are printed by `skyisle bench train`). Prints updates/s (median).
+(the dims are printed by `skyisle bench train`). Prints updates/s (median) and
+PEER_UPDATES_PER_S=... ; --check-blas first prints the BLAS library this process
+mapped (/proc/self/maps) and the GFLOP/s of a 1024^3 torch.mm.
 """
 import argparse, statistics, time
 import torch
@@ -35,8 +38,21 @@ def main():
     ap.add_argument("--updates", type=int, default=20)
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--temperature", type=float, default=1.0)
+    ap.add_argument("--check-blas", action="store_true")
     a = ap.parse_args()
     torch.set_num_threads(a.threads)
+    if a.check_blas:
+        x, y = torch.rand(1024, 1024), torch.rand(1024, 1024)
+        torch.mm(x, y)  # loads the BLAS
+        with open("/proc/self/maps") as f:
+            libs = sorted({l.split()[-1] for l in f if "blas" in l.lower() and ".so" in l})
+        t0 = time.perf_counter()
+        for _ in range(5):
+            torch.mm(x, y)
+        g = 5 * 2 * 1024 ** 3 / (time.perf_counter() - t0) / 1e9
+        print(f"BLAS loaded: {', '.join(libs) or 'none found'}; torch.mm 1024^3: {g:.1f} GFLOP/s "
+              f"({a.threads} threads)")
     obs = [int(x) for x in a.obs_dims.split(",")]
     act = [int(x) for x in a.act_dims.split(",")]
     N, B = len(obs), a.batch
@@ -64,7 +80,7 @@ def main():
             if hard_only:
                 y = F.one_hot(l.argmax(1), k).float()
             else:
-                y = F.gumbel_softmax(l, tau=1.0, hard=True)
+                y = F.gumbel_softmax(l, tau=a.temperature, hard=True)
             out.append(y)
             off += k
         return torch.cat(out, 1)
@@ -104,7 +120,8 @@ def main():
             one_update()
         rates.append(a.updates / (time.perf_counter() - t0))
     print(f"torch {torch.__version__} CPU, {N} agents, critic input {D}, batch {B}, {a.threads} threads: "
-          f"{statistics.median(rates):.1f} updates/s (median of {a.repeats})")
+          f"{statistics.median(rates):.2f} updates/s (median of {a.repeats})")
+    print(f"PEER_UPDATES_PER_S={statistics.median(rates):.3f}")
 
 
 if __name__ == "__main__":
