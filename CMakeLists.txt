@@ -35,6 +35,9 @@ if(NOT SKYISLE_MPI STREQUAL "OFF")
     message(STATUS "MPI: not found; skyisle experiment runs in one process (--jobs)")
   endif()
 endif()
+# Python module `skyisle` (python/, README "Python"): AUTO builds it when pybind11
+# and the system Python 3 with numpy are found; ON requires them; OFF skips it.
+set(SKYISLE_PYTHON AUTO CACHE STRING "Build the skyisle Python module: AUTO, ON or OFF")
 
 set(SKYISLE_WARNINGS -Wall -Wextra)
 
@@ -76,4 +79,7 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   if(SKYISLE_HAVE_LIBFUZZER)
     add_subdirectory(tests/fuzz)
   endif()
+endif()
+if(NOT SKYISLE_PYTHON STREQUAL "OFF")
+  add_subdirectory(python)
 endif()

@@ -1,0 +1,87 @@
+// python/src/convert.cpp
+#include "python/src/convert.h"
+
+#include <cstddef>
+#include <type_traits>
+
+namespace skyisle::py {
+
+static_assert(std::is_standard_layout_v<sim::UavAction> && std::is_trivially_copyable_v<sim::UavAction>,
+              "the numpy action dtype maps sim::UavAction byte for byte");
+
+sim::Scenario scenario_or_raise(const std::string& json_text, const std::string& source) {
+  sim::ScenarioLoad l = sim::parse_scenario(json_text, source);
+  if (l.problems.empty() && l.scenario) return *l.scenario;
+  std::string msg;
+  for (const sim::Problem& p : l.problems) {
+    if (!msg.empty()) msg += "\n";
+    msg += sim::format_problem(source, p);
+  }
+  if (msg.empty()) msg = source + ": invalid scenario";
+  throw pyb::value_error(msg);
+}
+
+const char* outcome_name(sim::Outcome o) {
+  return o == sim::Outcome::Win ? "win" : o == sim::Outcome::Loss ? "loss" : "draw";
+}
+
+const char* end_reason_name(sim::EndReason r) {
+  switch (r) {
+    case sim::EndReason::None: return "none";
+    case sim::EndReason::Elimination: return "elimination";
+    case sim::EndReason::Capture: return "capture";
+    case sim::EndReason::TimeLimit: return "time_limit";
+  }
+  return "none";
+}
+
+const char* event_name(sim::EventType t) {
+  switch (t) {
+    case sim::EventType::Detect: return "detect";
+    case sim::EventType::Shot: return "shot";
+    case sim::EventType::Hit: return "hit";
+    case sim::EventType::Miss: return "miss";
+    case sim::EventType::InvalidAttack: return "invalid_attack";
+    case sim::EventType::Kill: return "kill";
+    case sim::EventType::Destroyed: return "destroyed";
+    case sim::EventType::Crash: return "crash";
+    case sim::EventType::Jam: return "jam";
+    case sim::EventType::Captured: return "captured";
+  }
+  return "unknown";
+}
+
+const char* team_name(int team) { return team == 0 ? "red" : "blue"; }
+
+pyb::dict metrics_dict(const sim::EpisodeMetrics& m) {
+  pyb::dict d;
+  d["average_reward"] = m.average_reward;
+  d["preservation"] = m.preservation;
+  d["outcome"] = outcome_name(m.outcome);
+  d["captured"] = m.captured;
+  d["kills"] = m.kills;
+  d["losses"] = m.losses;
+  d["shots"] = m.shots;
+  d["hits"] = m.hits;
+  d["failed_attacks"] = m.failed_attacks;
+  d["detections"] = m.detections;
+  d["length"] = m.length;
+  d["end_reason"] = end_reason_name(m.end_reason);
+  return d;
+}
+
+pyb::dtype action_dtype() { return pyb::dtype::of<sim::UavAction>(); }
+
+const sim::UavAction* action_pointer(const pyb::array& a, size_t count, const char* what) {
+  if (!a.dtype().is(action_dtype()))
+    throw pyb::value_error(std::string(what) + ": expected an array of skyisle.ACTION_DTYPE, got dtype " +
+                           std::string(pyb::str(a.dtype())));
+  if (!(a.flags() & pyb::array::c_style))
+    throw pyb::value_error(std::string(what) + ": the action array must be C-contiguous");
+  if (size_t(a.size()) != count)
+    throw pyb::value_error(std::string(what) + ": expected " + std::to_string(count) + " actions, got " +
+                           std::to_string(a.size()));
+  return static_cast<const sim::UavAction*>(a.data());
+}
+
+}  // namespace skyisle::py
