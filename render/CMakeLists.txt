@@ -1,10 +1,13 @@
 # render/ — off-screen drawing (issue 4). Scene builder (no GL) -> thin GL 3.3 pass
 # on an OSMesa context; PNG / video output; image comparison for snapshot tests.
-# Depends on sim, OSMesa, GLU (tessellator only), GLM, stb (ARCHITECTURE.md).
+# Depends on sim, OSMesa, GLU (tessellator only), GLM, libpng + zlib (writing PNGs),
+# stb_image (reading them back).
 
 find_path(SKYISLE_OSMESA_INCLUDE GL/osmesa.h REQUIRED)
 find_library(SKYISLE_OSMESA_LIB OSMesa REQUIRED)
 find_library(SKYISLE_GLU_LIB GLU REQUIRED)
+find_package(PNG REQUIRED)
+find_package(Threads REQUIRED)
 find_path(SKYISLE_STB_INCLUDE stb_image_write.h PATH_SUFFIXES stb REQUIRED)
 
 # Assets embedded at build time (palette, font): regenerated when the file changes.
@@ -37,6 +40,7 @@ set(RENDER_SOURCES
   png_writer.cpp
   image_compare.cpp
   video_writer.cpp
+  frame_pipeline.cpp
   replay_renderer.cpp
   chart.cpp
 )
@@ -47,4 +51,5 @@ target_include_directories(skyisle_render PUBLIC ${SKYISLE_OSMESA_INCLUDE}
                            PRIVATE ${SKYISLE_STB_INCLUDE})
 # OSMesa before GLU: libGLU pulls in glvnd's libOpenGL, and our gl* calls must
 # resolve into OSMesa (we also fetch them through OSMesaGetProcAddress).
-target_link_libraries(skyisle_render PUBLIC skyisle_sim glm::glm ${SKYISLE_OSMESA_LIB} ${SKYISLE_GLU_LIB})
+target_link_libraries(skyisle_render PUBLIC skyisle_sim glm::glm ${SKYISLE_OSMESA_LIB} ${SKYISLE_GLU_LIB}
+                      PRIVATE PNG::PNG Threads::Threads)

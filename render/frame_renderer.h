@@ -10,6 +10,19 @@
 
 namespace skyisle::render {
 
+// Seconds spent in each stage of turning frames into files, summed over the
+// frames (stages on other threads overlap the GL thread's, so the sum can
+// exceed the wall time). `write` is file writes and the video pipe; `finish`
+// is waiting for the video encoder to end after the last frame.
+struct StageTimes {
+  double build = 0, draw = 0, readback = 0, encode = 0, write = 0, finish = 0;
+  StageTimes& operator+=(const StageTimes& o) {
+    build += o.build, draw += o.draw, readback += o.readback, encode += o.encode, write += o.write,
+        finish += o.finish;
+    return *this;
+  }
+};
+
 class FrameRenderer {
  public:
   // `shared` (optional) must outlive this object; otherwise one is created.
@@ -19,6 +32,8 @@ class FrameRenderer {
   const DrawList& draw_list() const { return list_; }
   // Builds and draws `frame` (does not feed the trail history: call scene().observe).
   void render(const FrameView& frame, const Camera& camera, Image& out);
+  // Same, adding the build / draw / readback seconds to `times`.
+  void render(const FrameView& frame, const Camera& camera, Image& out, StageTimes& times);
 
  private:
   std::unique_ptr<GlRenderer> owned_;

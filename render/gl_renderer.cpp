@@ -144,6 +144,11 @@ GlRenderer::~GlRenderer() {
 }
 
 void GlRenderer::draw(const DrawList& list, Image& out) {
+  draw_only(list);
+  read_into(out);
+}
+
+void GlRenderer::draw_only(const DrawList& list) {
   if (list.width <= 0 || list.height <= 0) throw std::invalid_argument("GlRenderer::draw: empty frame size");
   Gl& g = *gl_;
   if (ctx_->width() != list.width || ctx_->height() != list.height)
@@ -167,7 +172,10 @@ void GlRenderer::draw(const DrawList& list, Image& out) {
   }
   g.Finish();
   if (GLenum e = g.GetError(); e != GL_NO_ERROR) throw std::runtime_error("GL: error " + std::to_string(e) + " while drawing");
-  if (out.width != list.width || out.height != list.height) out = Image(list.width, list.height);
+}
+
+void GlRenderer::read_into(Image& out) const {
+  if (out.width != ctx_->width() || out.height != ctx_->height()) out = Image(ctx_->width(), ctx_->height());
   std::memcpy(out.rgba.data(), ctx_->pixels(), out.rgba.size());
 }
 

@@ -23,6 +23,10 @@ class GlRenderer {
   // Draws `list` at list.width x list.height and reads the frame into `out`
   // (resized only when the size changes). Throws on a GL error.
   void draw(const DrawList& list, Image& out);
+  // The two halves of draw(): render and wait for the frame (glFinish), then
+  // copy it into `out` (timed separately by the replay renderer).
+  void draw_only(const DrawList& list);
+  void read_into(Image& out) const;
   const OsmesaContext& context() const { return *ctx_; }
   // The atlas uploaded as the text texture; scene builders must lay text out with it.
   const FontAtlas& font() const { return font_; }

@@ -9,7 +9,9 @@
 #include <filesystem>
 #include <memory>
 #include <stdexcept>
+#include <thread>
 
+#include "render/frame_pipeline.h"
 #include "render/frame_renderer.h"
 #include "render/png_writer.h"
 #include "render/video_writer.h"
@@ -72,35 +74,71 @@ RenderReport render_replay_to_frames(const sim::Replay& replay, const RenderOpti
   Camera cam = opt.zoom ? scene.region_camera(*opt.zoom, opt.width, opt.height)
                         : scene.default_camera(opt.width, opt.height);
   std::unique_ptr<VideoWriter> video;
-  if (!opt.video_path.empty()) video = std::make_unique<VideoWriter>(opt.video_path, opt.width, opt.height, opt.fps);
+  if (!opt.video_path.empty())
+    video = std::make_unique<VideoWriter>(opt.video_path, opt.width, opt.height, opt.fps, opt.x264_preset);
 
   RenderReport rep;
   rep.gl = "OSMesa";
   const int total = (last - opt.from) / opt.every + 1;
   const int trail = int(scene.palette().trail_length);
+  int threads = opt.encode_threads;
+  if (threads < 0) threads = std::clamp(int(std::thread::hardware_concurrency()), 1, 4);
+  std::unique_ptr<FramePipeline> pipeline;
+  if (threads > 0) {
+    FramePipelineOptions po;
+    po.frames_dir = opt.frames_dir;
+    po.video = video.get();
+    po.png = opt.png;
+    po.png_threads = threads;
+    pipeline = std::make_unique<FramePipeline>(po);
+  }
   double score[2] = {0, 0};
-  Image img;
+  Image serial_img;
+  std::vector<unsigned char> png;
   char name[64];
+  using clock = std::chrono::steady_clock;
+  auto seconds_since = [](clock::time_point t) { return std::chrono::duration<double>(clock::now() - t).count(); };
   for (int i = 0; i <= last; ++i) {
     const sim::ReplayFrame& f = replay.frames[size_t(i)];
     FrameView v = replay_view(replay, i, score);
     if (i < opt.from - trail) continue;  // trails need only the last few frames before `from`
     scene.observe(v);
     if (i < opt.from || (i - opt.from) % opt.every != 0) continue;
-    fr.render(v, cam, img);
     ++rep.frames;
-    if (!opt.frames_dir.empty()) {
-      std::snprintf(name, sizeof name, "/frame_%06d.png", f.step);
-      write_png(opt.frames_dir + name, img);
-      ++rep.pngs;
-    }
-    if (video) {
-      video->add_frame(img);
-      ++rep.video_frames;
+    if (pipeline) {
+      fr.render(v, cam, pipeline->acquire(), rep.stages);
+      pipeline->submit(f.step);
+    } else {
+      fr.render(v, cam, serial_img, rep.stages);
+      if (!opt.frames_dir.empty()) {
+        std::snprintf(name, sizeof name, "/frame_%06d.png", f.step);
+        auto t1 = clock::now();
+        encode_png_into(serial_img, png, opt.png);
+        rep.stages.encode += seconds_since(t1);
+        auto t2 = clock::now();
+        write_file_atomic(opt.frames_dir + name, png);
+        rep.stages.write += seconds_since(t2);
+        ++rep.pngs;
+      }
+      if (video) {
+        auto t1 = clock::now();
+        video->add_frame(serial_img);
+        rep.stages.write += seconds_since(t1);
+      }
     }
     if (progress) progress(rep.frames, total);
   }
-  if (video) video->finish();
+  if (pipeline) {
+    pipeline->finish();
+    rep.stages += pipeline->times();
+    rep.pngs = pipeline->pngs_written();
+  }
+  if (video) {
+    auto t1 = clock::now();
+    video->finish();
+    rep.stages.finish += seconds_since(t1);
+    rep.video_frames = video->frames();
+  }
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return rep;
 }

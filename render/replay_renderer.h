@@ -6,8 +6,11 @@
 #include <string>
 
 #include "render/camera.h"
+#include "render/frame_renderer.h"
 #include "render/image.h"
 #include "render/palette.h"
+#include "render/png_writer.h"
+#include "render/video_writer.h"
 #include "sim/replay.h"
 
 namespace skyisle::render {
@@ -22,6 +25,12 @@ struct RenderOptions {
   std::string video_path;        // .mp4 or .gif; "" = no video
   double fps = 30;
   std::optional<Palette> palette;  // default: the embedded palette
+  // Threads that encode and write PNGs while the GL thread draws the next
+  // frames (the video pipe always gets a thread of its own then); -1: one per
+  // core (at most 4); 0: everything on the GL thread, one frame after another.
+  int encode_threads = -1;
+  PngOptions png = PngOptions::fast();
+  std::string x264_preset = kFastX264Preset;  // .mp4 only
 };
 
 struct RenderReport {
@@ -30,6 +39,7 @@ struct RenderReport {
   int video_frames = 0;
   double seconds = 0;            // wall time of the whole job
   std::string gl;                // GL version / renderer used
+  StageTimes stages;             // seconds per stage, summed over frames
 };
 
 // done, total (frames to draw)

@@ -44,7 +44,8 @@ bool ends_with(const std::string& s, const std::string& suffix) {
 }
 }  // namespace
 
-VideoWriter::VideoWriter(const std::string& path, int width, int height, double fps)
+VideoWriter::VideoWriter(const std::string& path, int width, int height, double fps,
+                         const std::string& x264_preset)
     : path_(path), part_(path + ".part"), log_(path + ".ffmpeg.log"), width_(width), height_(height) {
   bool mp4 = ends_with(path, ".mp4"), gif = ends_with(path, ".gif");
   if (!mp4 && !gif) throw std::runtime_error(path + ": video must end in .mp4 or .gif");
@@ -60,10 +61,11 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, double 
                                    "-f", "rawvideo", "-pix_fmt", "rgba", "-s", size, "-r", rate,
                                    "-i", "pipe:0"};
   if (mp4) {
-    // yuv420p needs even dimensions: pad by one pixel when odd.
-    args.insert(args.end(), {"-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v", "libx264", "-preset",
-                             "veryfast", "-crf", "20", "-pix_fmt", "yuv420p", "-movflags",
-                             "+faststart", "-f", "mp4", part_});
+    // yuv420p needs even dimensions: pad by one pixel when odd (only then: the
+    // filter costs a frame copy).
+    if (width % 2 || height % 2) args.insert(args.end(), {"-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2"});
+    args.insert(args.end(), {"-c:v", "libx264", "-preset", x264_preset, "-crf", "20", "-pix_fmt", "yuv420p",
+                             "-movflags", "+faststart", "-f", "mp4", part_});
   } else {
     args.insert(args.end(), {"-vf", "split[a][b];[a]palettegen=stats_mode=diff[p];[b][p]paletteuse=dither=bayer",
                              "-f", "gif", part_});

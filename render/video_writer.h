@@ -11,6 +11,10 @@
 
 namespace skyisle::render {
 
+// x264's speed/size presets (ultrafast .. veryslow): faster presets give larger
+// files at the same quality (-crf 20). `render` uses kFastX264Preset.
+inline constexpr const char* kFastX264Preset = "superfast";
+
 // Full path of an executable found on PATH, or "" when absent.
 std::string find_on_path(const std::string& program);
 
@@ -19,7 +23,8 @@ class VideoWriter {
   // Throws std::runtime_error when ffmpeg is not on PATH ("ffmpeg not found on
   // PATH: install ffmpeg to write OUT.mp4"), the extension is neither .mp4 nor
   // .gif, or ffmpeg cannot be started.
-  VideoWriter(const std::string& path, int width, int height, double fps);
+  VideoWriter(const std::string& path, int width, int height, double fps,
+              const std::string& x264_preset = kFastX264Preset);
   ~VideoWriter();  // abandons an unfinished video (kills ffmpeg, removes OUT.part)
   VideoWriter(const VideoWriter&) = delete;
   VideoWriter& operator=(const VideoWriter&) = delete;

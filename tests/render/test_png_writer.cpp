@@ -35,6 +35,25 @@ TEST(PngWriter, RoundTripsPixelsExactly) {
   EXPECT_EQ(a.rgba, b.rgba);
 }
 
+TEST(PngWriter, EveryFilterAndLevelRoundTripsAndIsRepeatable) {
+  Image a = gradient(53, 31);
+  for (PngFilter f : {PngFilter::None, PngFilter::Sub, PngFilter::Up, PngFilter::Paeth, PngFilter::Adaptive})
+    for (int level : {0, 1, 6, 9})
+      for (bool rle : {false, true}) {
+        PngOptions o;
+        o.filter = f, o.zlib_level = level, o.rle = rle;
+        std::vector<unsigned char> bytes = encode_png(a, false, o), again;
+        encode_png_into(a, again, o);
+        EXPECT_EQ(bytes, again);
+        std::string path = out_dir() + "/options.png";
+        write_file_atomic(path, bytes);
+        EXPECT_EQ(read_png(path).rgba, a.rgba) << int(f) << " " << level << " " << rle;
+      }
+  PngOptions bad;
+  bad.zlib_level = 10;
+  EXPECT_THROW(encode_png(a, false, bad), std::invalid_argument);
+}
+
 TEST(PngWriter, FlipsBottomUpRows) {
   Image a = gradient(8, 5);
   std::string path = out_dir() + "/flipped.png";

@@ -3,8 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 
 #include "render/frame_renderer.h"
+#include "render/video_writer.h"
 #include "render/png_writer.h"
 #include "render/replay_renderer.h"
 #include "tests/render/fixtures.h"
@@ -95,6 +98,72 @@ TEST(ReplayRenderer, OneContextServesManySizes) {
     EXPECT_EQ(p[0], default_palette().background.r);
     EXPECT_EQ(p[2], default_palette().background.b);
   }
+}
+
+std::string file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// Encoders on other threads must not change a byte: two pipelined renders and
+// one on the GL thread alone give identical PNG files.
+TEST(ReplayRenderer, TwoRendersGiveIdenticalPngBytes) {
+  const sim::Replay r = tiny_replay();
+  std::vector<std::string> dirs;
+  for (int threads : {3, 3, 0, 1}) {
+    RenderOptions o;
+    o.width = 320, o.height = 200, o.encode_threads = threads;
+    o.frames_dir = fresh_dir("same_bytes_" + std::to_string(dirs.size()));
+    RenderReport rep = render_replay_to_frames(r, o);
+    EXPECT_EQ(rep.pngs, 6);
+    dirs.push_back(o.frames_dir);
+  }
+  for (int k = 0; k < 6; ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "/frame_%06d.png", k);
+    const std::string first = file_bytes(dirs[0] + name);
+    ASSERT_GT(first.size(), 100u) << name;
+    for (size_t d = 1; d < dirs.size(); ++d) EXPECT_EQ(first, file_bytes(dirs[d] + name)) << dirs[d] << name;
+    // And the pixels are the frame `render_replay_frame` draws.
+    EXPECT_EQ(read_png(dirs[0] + name).rgba, render_replay_frame(r, k, 320, 200).rgba) << name;
+  }
+}
+
+// The video thread gets the frames in order: the pipelined .mp4 is byte for
+// byte the one written from the GL thread (H.264 is deterministic for the same
+// input frames in the same order), and has every frame.
+TEST(ReplayRenderer, PipelinedVideoIsTheSerialVideo) {
+  if (find_on_path("ffmpeg").empty()) GTEST_SKIP() << "ffmpeg not on PATH";
+  const sim::Replay r = tiny_replay();
+  std::string dir = fresh_dir("video_order");
+  std::vector<std::string> bytes;
+  for (int threads : {0, 3}) {
+    RenderOptions o;
+    o.width = 160, o.height = 100, o.encode_threads = threads;
+    o.video_path = dir + "/t" + std::to_string(threads) + ".mp4";
+    o.frames_dir = dir + "/frames" + std::to_string(threads);  // PNGs and video at once
+    RenderReport rep = render_replay_to_frames(r, o);
+    EXPECT_EQ(rep.video_frames, 6);
+    EXPECT_EQ(rep.pngs, 6);
+    bytes.push_back(file_bytes(o.video_path));
+  }
+  ASSERT_GT(bytes[0].size(), 100u);
+  EXPECT_EQ(bytes[0], bytes[1]);
+}
+
+// A write failing on an encoder thread stops the job with the file's name.
+TEST(ReplayRenderer, EncoderThreadErrorsReachTheCaller) {
+  RenderOptions o;
+  o.width = 160, o.height = 100, o.encode_threads = 2;
+  o.frames_dir = fresh_dir("thread_error");
+  fs::create_directories(o.frames_dir + "/frame_000003.png.tmp");  // fopen of the temp file fails
+  try {
+    render_replay_to_frames(tiny_replay(), o);
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("frame_000003.png"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(o.frames_dir + "/frame_000003.png"));
 }
 
 TEST(ReplayRenderer, BadOptionsAreClearErrorsBeforeAnythingIsWritten) {
