@@ -15,7 +15,7 @@ PKGS=(
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # render/ (OSMesa) and the window mode (GLFW + X11 headers glfw3native.h needs)
-  libosmesa6-dev libglu1-mesa-dev libstb-dev libimgui-dev libglfw3-dev
+  libosmesa6-dev libglu1-mesa-dev libstb-dev libpng-dev libimgui-dev libglfw3-dev
   libx11-dev libxrandr-dev
   # headless window test, video output
   xvfb xauth ffmpeg

@@ -7,7 +7,9 @@ frames) so the timing is the environment's, not the generator's. Repeats
 alternate C++ and Python; medians are reported with their ratio.
 
   PYTHONPATH=build/python /usr/bin/python3 bench/python/bench_vec_env.py \
-      --skyisle build/skyisle [--envs 2 --threads 2 --steps 5000 --repeat 5]
+      --skyisle build/skyisle [--envs 1 --threads 0 --steps 5000 --repeat 5]
+
+Defaults are those of `skyisle bench sim` (1 env; --threads 0 = min(envs, 2)).
 """
 import argparse
 import os
@@ -53,12 +55,14 @@ def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--skyisle", default=os.path.join(SOURCE_DIR, "build", "skyisle"))
     p.add_argument("--scenario", default=os.path.join(SOURCE_DIR, "scenarios", "10v10_rectangle.json"))
-    p.add_argument("--envs", type=int, default=2)
-    p.add_argument("--threads", type=int, default=2)
+    p.add_argument("--envs", type=int, default=1)
+    p.add_argument("--threads", type=int, default=0, help="0: min(envs, 2), as skyisle bench sim")
     p.add_argument("--steps", type=int, default=5000, help="steps per env per repeat")
     p.add_argument("--repeat", type=int, default=5)
     p.add_argument("--seed", type=int, default=1)
     args = p.parse_args()
+    if args.threads == 0:
+        args.threads = min(args.envs, 2)
 
     env = skyisle.VecEnv(args.scenario, num_envs=args.envs, seed=args.seed, threads=args.threads)
     rng = np.random.default_rng(args.seed)

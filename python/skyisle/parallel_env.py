@@ -109,6 +109,11 @@ class ParallelEnv:
         if options:
             raise ValueError(f"reset options: unknown {', '.join(map(repr, options))} (known: 'replay_path')")
         path = "" if path is None else os.fspath(path).format(episode=self._episode)
+        if path and os.path.dirname(path):
+            try:
+                os.makedirs(os.path.dirname(path), exist_ok=True)
+            except OSError as e:
+                raise ValueError(f"replay_path: {path}: cannot create its folder: {e.strerror}") from None
         self._battle.reset(self._base_seed, self._episode, path)
         self._episode += 1
         if self.render_mode == "rgb_array" and not self._renderer_ready:

@@ -37,7 +37,16 @@ def data_path(*parts):
     return os.path.join(SOURCE_DIR, "tests", "data", *parts)
 
 
-CHECKPOINT = data_path("runs", "maddpg_7v7", "checkpoints", "checkpoint_000040.safetensors")
+@pytest.fixture(scope="session")
+def checkpoint(tmp_path_factory):
+    """A real (briefly trained) 5 v 5 MADDPG run folder, made with `skyisle train`."""
+    out = tmp_path_factory.mktemp("train") / "run"
+    run_cli("train", scenario_path("5v5_rectangle.json"), "--variant", "maddpg", "--blue", "rule",
+            "--episodes", 1, "--max-steps", 40, "--seed", 3, "--threads", 1, "--out", out,
+            "--set", "bc_episodes=0")
+    ckpts = sorted((out / "checkpoints").glob("*.safetensors"))
+    assert ckpts, f"skyisle train wrote no checkpoint into {out}"
+    return str(ckpts[-1])
 
 
 @pytest.fixture

@@ -7,11 +7,11 @@ import numpy as np
 import pytest
 
 import skyisle
-from conftest import CHECKPOINT, run_cli, scenario_path
+from conftest import run_cli, scenario_path
 
 
-def observations_of_7v7(n_steps=30):
-    env = skyisle.parallel_env(scenario_path("7v7_rectangle.json"), blue="rule", max_steps=500)
+def observations_of_5v5(n_steps=30):
+    env = skyisle.parallel_env(scenario_path("5v5_rectangle.json"), blue="rule", max_steps=500)
     rows = {a: [] for a in env.possible_agents}
     obs, _ = env.reset(seed=4)
     for _ in range(n_steps):
@@ -21,14 +21,14 @@ def observations_of_7v7(n_steps=30):
     return {a: np.array(r, dtype=np.float32) for a, r in rows.items() if r}
 
 
-@pytest.mark.parametrize("unit", [0, 6])
-def test_act_equals_policy_act_cli(tmp_path, unit):
-    policy = skyisle.Policy(CHECKPOINT)
-    assert policy.num_agents == 7
-    obs = observations_of_7v7()[f"red_{unit}"][::5]
+@pytest.mark.parametrize("unit", [0, 4])  # a fighter and a recon
+def test_act_equals_policy_act_cli(tmp_path, checkpoint, unit):
+    policy = skyisle.Policy(checkpoint)
+    assert policy.num_agents == 5
+    obs = observations_of_5v5()[f"red_{unit}"][::5]
     obs_file = tmp_path / "obs.json"
     obs_file.write_text(json.dumps({"obs": obs.tolist()}))
-    cli = json.loads(run_cli("policy", "act", CHECKPOINT, "--agent", f"red/{unit}", "--obs", obs_file).stdout)
+    cli = json.loads(run_cli("policy", "act", checkpoint, "--agent", f"red/{unit}", "--obs", obs_file).stdout)
     # Rows read back from JSON are the same float32 values.
     got = policy.act(np.array([[np.float32(x) for x in row] for row in obs.tolist()]), agent=f"red/{unit}")
     assert len(cli) == len(obs)
@@ -43,9 +43,9 @@ def test_act_equals_policy_act_cli(tmp_path, unit):
             assert np.array_equal(got[h]["probabilities"][r], np.array(row[h]["probabilities"], dtype=np.float32))
 
 
-def test_policy_flies_the_parallel_env():
-    policy = skyisle.Policy(CHECKPOINT)
-    env = skyisle.parallel_env(scenario_path("7v7_rectangle.json"), blue="rule", max_steps=60)
+def test_policy_flies_the_parallel_env(checkpoint):
+    policy = skyisle.Policy(checkpoint)
+    env = skyisle.parallel_env(scenario_path("5v5_rectangle.json"), blue="rule", max_steps=60)
     obs, _ = env.reset(seed=1)
     while env.agents:
         acts = policy.actions(obs)
@@ -55,22 +55,22 @@ def test_policy_flies_the_parallel_env():
         obs, *_ = env.step(acts)
 
 
-def test_checkpoint_as_blue_side():
-    env = skyisle.parallel_env(scenario_path("7v7_rectangle.json"), blue=CHECKPOINT, max_steps=20)
+def test_checkpoint_as_blue_side(checkpoint):
+    env = skyisle.parallel_env(scenario_path("5v5_rectangle.json"), blue=checkpoint, max_steps=20)
     env.reset(seed=1)
     while env.agents:
         env.step({a: env.action_space(a).sample() for a in env.agents})
 
 
-def test_bad_checkpoints_raise_value_error(tmp_path):
+def test_bad_checkpoints_raise_value_error(tmp_path, checkpoint):
     with pytest.raises(ValueError, match="missing.safetensors"):
         skyisle.Policy(tmp_path / "missing.safetensors")
     cut = tmp_path / "cut.safetensors"
-    with open(CHECKPOINT, "rb") as f:
+    with open(checkpoint, "rb") as f:
         cut.write_bytes(f.read()[:1000])
     with pytest.raises(ValueError, match="cut.safetensors"):
         skyisle.Policy(cut)
-    policy = skyisle.Policy(CHECKPOINT)
+    policy = skyisle.Policy(checkpoint)
     with pytest.raises(ValueError, match="observes"):
         policy.act(np.zeros(5, np.float32), agent=0)
     with pytest.raises(ValueError, match="does not exist"):
