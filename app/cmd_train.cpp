@@ -1,8 +1,10 @@
 // app/cmd_train.cpp — `skyisle train SCENARIO ...`: the headless Rainbow-MADDPG
 // trainer (rl/trainer.h). A progress bar on a terminal, plain lines otherwise.
 #include <CLI/CLI.hpp>
+#include <signal.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -27,6 +29,21 @@ struct TrainArgs {
   CLI::Option *o_variant = nullptr, *o_blue = nullptr, *o_episodes = nullptr, *o_max_steps = nullptr,
               *o_seed = nullptr, *o_threads = nullptr;
 };
+
+// Set by SIGINT/SIGTERM; the trainer stops after the current round, checkpoints
+// it and writes summary.json. A second signal ends the process at once.
+std::atomic<bool> g_stop{false};
+
+extern "C" void on_stop_signal(int) { g_stop.store(true); }
+
+void install_stop_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESETHAND;  // the second Ctrl-C uses the default action
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
 
 std::string format_eta(double s) {
   char buf[32];
@@ -68,6 +85,8 @@ void run_train(const TrainArgs& a) {
                (unsigned long long)cfg.seed, out.c_str());
   try {
     rl::Trainer trainer(scenario, cfg, out);
+    trainer.stop_when(&g_stop);
+    install_stop_handlers();
     auto on_episode = [&](const rl::EpisodeRow& r, const rl::TrainProgress& p) {
       if (tty) {
         const int width = 30;
@@ -93,6 +112,10 @@ void run_train(const TrainArgs& a) {
                 "preservation %.3f, win rate %.2f\ncheckpoint: %s\n",
                 s.episodes, (long long)s.env_steps, (long long)s.updates, s.wall_s, s.recent_reward,
                 s.recent_preservation, s.win_rate, s.last_checkpoint.c_str());
+    if (s.interrupted)
+      throw CliError("interrupted by a signal after episode " + std::to_string(s.episodes) +
+                         "; continue with --resume --out " + out,
+                     130);
   } catch (const rl::ConfigError& e) {
     throw CliError(e.what(), 2);
   } catch (const rl::CheckpointError& e) {

@@ -11,6 +11,26 @@
 
 namespace skyisle::rl {
 
+const char* head_kind_name(int kind) {
+  static const char* names[kHeadKinds] = {"radar", "jammer", "attack"};
+  return kind >= 0 && kind < kHeadKinds ? names[kind] : "?";
+}
+
+void append_demonstrations(Demonstrations& into, const Demonstrations& more) {
+  if (into.obs.empty()) {
+    into = more;
+    return;
+  }
+  for (size_t u = 0; u < into.obs.size() && u < more.obs.size(); ++u) {
+    into.obs[u].insert(into.obs[u].end(), more.obs[u].begin(), more.obs[u].end());
+    into.target[u].insert(into.target[u].end(), more.target[u].begin(), more.target[u].end());
+    into.labels[u].insert(into.labels[u].end(), more.labels[u].begin(), more.labels[u].end());
+  }
+  into.episodes_run += more.episodes_run;
+  into.episodes_kept += more.episodes_kept;
+  into.steps += more.steps;
+}
+
 Demonstrations collect_demonstrations(const sim::Scenario& s, sim::Policy& expert, sim::Policy& blue,
                                       const DemoOptions& opt, PrioritizedReplay* replay) {
   sim::Arena arena(s);
@@ -27,6 +47,8 @@ Demonstrations collect_demonstrations(const sim::Scenario& s, sim::Policy& exper
     tot_act += a.action_dim();
   }
   std::vector<sim::UavAction> actions(static_cast<size_t>(total));
+  std::vector<sim::UavAction> driven(static_cast<size_t>(total));
+  sim::Rng mix_rng(sim::mix_seed(opt.seed, 0xda66e7));
   // One episode is buffered so it can be dropped when its success is too low.
   std::vector<float> ep_obs, ep_act, ep_rew, final_obs(static_cast<size_t>(tot_obs));
   std::vector<uint8_t> ep_alive;
@@ -35,6 +57,7 @@ Demonstrations collect_demonstrations(const sim::Scenario& s, sim::Policy& exper
     arena.reset(seed);
     expert.reset(arena, 0, sim::mix_seed(seed, 1));
     blue.reset(arena, 1, sim::mix_seed(seed, 2));
+    if (opt.driver) opt.driver->reset(arena, 0, sim::mix_seed(seed, 3));
     ep_obs.clear();
     ep_act.clear();
     ep_rew.clear();
@@ -57,6 +80,13 @@ Demonstrations collect_demonstrations(const sim::Scenario& s, sim::Policy& exper
         from_uav_action(d.spec.heads[size_t(u)], actions[size_t(u)], a);
         a += d.spec.agents[size_t(u)].action_dim();
         ep_alive.push_back(arena.state().uav(0, u).alive ? 1 : 0);
+      }
+      if (opt.driver) {
+        // DAgger: the labels above are the expert's; some units fly the driver.
+        std::span<sim::UavAction> mine(driven);
+        opt.driver->act(arena, 0, mine.subspan(0, size_t(N)));
+        for (int u = 0; u < N; ++u)
+          if (!(mix_rng.uniform() < opt.expert_share)) actions[size_t(u)] = driven[size_t(u)];
       }
       arena.step(actions);
       for (int u = 0; u < N; ++u) ep_rew.push_back(arena.state().reward[size_t(arena.state().slot(0, u))]);
@@ -102,8 +132,10 @@ Demonstrations collect_demonstrations(const sim::Scenario& s, sim::Policy& exper
   return d;
 }
 
-void imitation_scores(Maddpg& m, const Demonstrations& d, double* accuracy, double* mse) {
+void imitation_scores(Maddpg& m, const Demonstrations& d, double* accuracy, double* mse,
+                      double* head_accuracy) {
   int64_t hits = 0, count = 0;
+  int64_t khits[kHeadKinds] = {0, 0, 0}, kcount[kHeadKinds] = {0, 0, 0};
   double se = 0;
   int64_t cn = 0;
   const int N = int(d.spec.agents.size());
@@ -125,14 +157,22 @@ void imitation_scores(Maddpg& m, const Demonstrations& d, double* accuracy, doub
         }
         for (int k = 0; k < h.num_discrete; ++k) {
           const HeadBlock& b = h.discrete[size_t(k)];
-          hits += argmax(x + b.offset, b.size) == d.labels[size_t(u)][(s0 + size_t(r)) * size_t(h.num_discrete) + size_t(k)];
+          const bool hit =
+              argmax(x + b.offset, b.size) == d.labels[size_t(u)][(s0 + size_t(r)) * size_t(h.num_discrete) + size_t(k)];
+          const int kind = b.offset == h.radar.offset ? 0 : (b.offset == h.jammer.offset ? 1 : 2);
+          hits += hit;
           ++count;
+          khits[kind] += hit;
+          ++kcount[kind];
         }
       }
     }
   }
   if (accuracy) *accuracy = count ? double(hits) / double(count) : 0.0;
   if (mse) *mse = cn ? se / double(cn) : 0.0;
+  if (head_accuracy)
+    for (int k = 0; k < kHeadKinds; ++k)
+      head_accuracy[k] = kcount[k] ? double(khits[k]) / double(kcount[k]) : -1.0;
 }
 
 BcReport behaviour_clone(Maddpg& m, const Demonstrations& d, const BcOptions& opt) {
@@ -211,7 +251,7 @@ BcReport behaviour_clone(Maddpg& m, const Demonstrations& d, const BcOptions& op
     rep.epoch_loss.push_back(nb ? loss_sum / double(nb) : 0.0);
   }
   for (int u = 0; u < N; ++u) m.nets(u).target_actor.copy_params_from(m.nets(u).actor);
-  imitation_scores(m, d, &rep.accuracy_after, &rep.mse_after);
+  imitation_scores(m, d, &rep.accuracy_after, &rep.mse_after, rep.head_accuracy);
   return rep;
 }
 

@@ -5,6 +5,13 @@
 //   L_i = mean (tanh(x_cont) - a*_cont)^2  +  sum_heads CE(logits_head, a*_head)
 // (paper eq. BC loss: MSE on the continuous commands; cross-entropy on the
 // discrete heads). Samples of dead units are skipped (their action is meaningless).
+//
+// DAgger (Ross, Gordon & Bagnell 2011; docs/training.md): the rule expert keeps
+// memory (tracks, a frequency model, a per-episode plan) that a memoryless actor
+// cannot see, so states the clone reaches on its own drift away from the
+// expert's. collect_demonstrations can therefore let a `driver` (the clone) fly
+// a share of the units' steps while the expert still labels every state; the
+// labelled states are aggregated and the actors re-trained on all of them.
 #pragma once
 #include <cstdint>
 #include <string>
@@ -34,7 +41,20 @@ struct DemoOptions {
   // Episodes kept when success >= min_success; success of an episode = its
   // preservation rate, and 0 for a lost battle (ours: the paper does not define it).
   double min_success = 0.0;   // 0 keeps everything (the rule expert); 0.75 for checkpoints
+  // DAgger: when `driver` is set, each unit's executed action each step is the
+  // expert's with probability expert_share, else the driver's (labels are
+  // always the expert's). Draws come from a stream seeded by `seed`.
+  sim::Policy* driver = nullptr;
+  double expert_share = 1.0;
 };
+
+// Discrete heads by kind, for per-head imitation accuracy.
+enum class HeadKind : int { Radar = 0, Jammer = 1, Attack = 2 };
+inline constexpr int kHeadKinds = 3;
+const char* head_kind_name(int kind);
+
+// Appends the samples of `more` to `into` (same team spec).
+void append_demonstrations(Demonstrations& into, const Demonstrations& more);
 
 // Runs `expert` for red against `blue` on the scenario (its max_steps applies).
 // When `replay` is given, every step of kept episodes is also stored there as
@@ -46,6 +66,8 @@ struct BcReport {
   std::vector<double> epoch_loss;  // mean loss per epoch, over units
   double accuracy_before = 0;      // discrete-head imitation accuracy before training
   double accuracy_after = 0;
+  // Per head kind (radar, jammer, attack), after training; -1 when absent.
+  double head_accuracy[kHeadKinds] = {-1, -1, -1};
   double mse_before = 0, mse_after = 0;  // continuous heads
 };
 
@@ -62,6 +84,8 @@ BcReport behaviour_clone(Maddpg& m, const Demonstrations& d, const BcOptions& op
 
 // Fraction of discrete-head choices of the deterministic actors that match the
 // expert labels, and the MSE of the continuous commands, over all samples.
-void imitation_scores(Maddpg& m, const Demonstrations& d, double* accuracy, double* mse);
+// head_accuracy (optional, kHeadKinds entries) gets the accuracy of each head kind.
+void imitation_scores(Maddpg& m, const Demonstrations& d, double* accuracy, double* mse,
+                      double* head_accuracy = nullptr);
 
 }  // namespace skyisle::rl

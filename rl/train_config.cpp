@@ -59,6 +59,10 @@ const std::vector<Field>& fields() {
       {"bc_lr", &TrainConfig::bc_lr},
       {"bc_min_success", &TrainConfig::bc_min_success},
       {"bc_max_steps", &TrainConfig::bc_max_steps},
+      {"bc_dagger_iters", &TrainConfig::bc_dagger_iters},
+      {"bc_dagger_episodes", &TrainConfig::bc_dagger_episodes},
+      {"bc_dagger_expert_share", &TrainConfig::bc_dagger_expert_share},
+      {"bc_checkpoint", &TrainConfig::bc_checkpoint},
       {"reward_allocation", &TrainConfig::reward_allocation},
       {"checkpoint_every", &TrainConfig::checkpoint_every},
       {"keep_checkpoints", &TrainConfig::keep_checkpoints},
@@ -237,6 +241,11 @@ void validate_config(const TrainConfig& c) {
   require(c.bc_lr > 0, "bc_lr", "must be > 0");
   require(c.bc_min_success >= 0 && c.bc_min_success <= 1, "bc_min_success", "must be in [0, 1]");
   require(c.bc_max_steps >= 0, "bc_max_steps", "must be >= 0");
+  require(c.bc_dagger_iters >= 0 && c.bc_dagger_iters <= 100, "bc_dagger_iters", "must be in [0, 100]");
+  require(c.bc_checkpoint == 0 || c.bc_checkpoint == 1, "bc_checkpoint", "must be 0 or 1");
+  require(c.bc_dagger_episodes >= 0, "bc_dagger_episodes", "must be >= 0");
+  require(c.bc_dagger_expert_share >= 0 && c.bc_dagger_expert_share <= 1, "bc_dagger_expert_share",
+          "must be in [0, 1]");
   const auto& ra = c.reward_allocation;
   require(ra == "auto" || ra == "scenario" || ra == "individual" || ra == "team" || ra == "dynamic",
           "reward_allocation", "must be auto, scenario, individual, team or dynamic, got '" + ra + "'");

@@ -64,6 +64,13 @@ struct TrainConfig {
   double bc_lr = 1e-3;
   double bc_min_success = 0.75;     // paper 2.2: keep checkpoint episodes with success >= 75 %
   int bc_max_steps = 0;             // steps per demonstration episode; 0 = max_steps
+  // DAgger after the first cloning (docs/training.md): iteration i lets the clone
+  // fly each unit-step with probability 1 - share^i, the rule expert labels every
+  // state, the samples are aggregated and the actors re-trained (rule source only).
+  int bc_dagger_iters = 0;
+  int bc_dagger_episodes = 8;       // episodes per DAgger iteration
+  double bc_dagger_expert_share = 0.5;
+  int bc_checkpoint = 0;            // 1: also checkpoint right after the warm start (episode 0 = the BC-only policy)
   // --- reward allocation: auto = dynamic for rainbow (paper 2.1.3), the scenario's otherwise ---
   std::string reward_allocation = "auto";  // auto | scenario | individual | team | dynamic
   // --- checkpoints ---

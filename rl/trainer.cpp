@@ -24,6 +24,7 @@
 #include "rl/worker_pool.h"
 #include "sim/arena.h"
 #include "sim/policy.h"
+#include "sim/side_frame.h"
 
 namespace skyisle::rl {
 namespace fs = std::filesystem;
@@ -58,12 +59,58 @@ constexpr const char* kCsvHeader =
     "episode,env_steps,avg_reward,preservation,win,captured,kills,losses,actor_loss,critic_loss,"
     "mean_q,beta,wall_s\n";
 
+// Losses are left empty (not 0) for rounds without an update (warm-up).
 std::string csv_row(const EpisodeRow& r) {
+  char loss[128] = "";
+  if (r.updated) std::snprintf(loss, sizeof loss, "%.6g,%.6g,%.6g", r.actor_loss, r.critic_loss, r.mean_q);
+  else std::snprintf(loss, sizeof loss, ",,");
   char buf[512];
-  std::snprintf(buf, sizeof buf, "%d,%lld,%.6f,%.6f,%d,%d,%d,%d,%.6g,%.6g,%.6g,%.4f,%.3f\n", r.episode,
-                (long long)r.env_steps, r.avg_reward, r.preservation, r.win, r.captured, r.kills, r.losses,
-                r.actor_loss, r.critic_loss, r.mean_q, r.beta, r.wall_s);
+  std::snprintf(buf, sizeof buf, "%d,%lld,%.6f,%.6f,%d,%d,%d,%d,%s,%.4f,%.3f\n", r.episode, (long long)r.env_steps,
+                r.avg_reward, r.preservation, r.win, r.captured, r.kills, r.losses, loss, r.beta, r.wall_s);
   return buf;
+}
+
+// Rough resident size of a run: replay slots (rl/prioritized_replay.h layout),
+// networks with targets, gradients and Adam moments, and the batch buffers.
+struct MemoryEstimate {
+  double buffer = 0, nets = 0, batch = 0;
+  double total() const { return buffer + nets + batch; }
+};
+
+MemoryEstimate estimate_side(const std::vector<AgentSpec>& agents, const TrainConfig& c, bool per) {
+  double tot_obs = 0, tot_act = 0, heads = 0, cont = 0;
+  for (const auto& a : agents) {
+    tot_obs += a.obs_dim;
+    tot_act += a.action_dim();
+    cont += a.continuous;
+    heads += double(a.discrete_heads.size());
+  }
+  const double N = double(agents.size()), H = c.hidden;
+  MemoryEstimate m;
+  const double slot = 2 * tot_obs + 2 * cont + heads + 4 * N + 4 + 1 + 2 + 8 + (per ? 16 : 0);
+  m.buffer = double(c.buffer_size) * slot;
+  double params = 0;
+  for (const auto& a : agents) {
+    params += a.obs_dim * H + H + H * H + H + H * a.action_dim() + a.action_dim();  // actor
+    params += (tot_obs + tot_act) * H + H + H * H + H + H + 1;                       // critic
+  }
+  m.nets = params * 4.0 * 6.0;  // params, targets, grads, Adam m and v, scratch
+  const double B = std::max(c.batch_size, c.envs);
+  m.batch = B * 4.0 * (2 * tot_obs + 2 * tot_act + 4 * N) * 3.0 + B * 4.0 * H * 8.0 * N;
+  return m;
+}
+
+double available_memory_bytes() {
+  std::ifstream in("/proc/meminfo");
+  std::string key;
+  double kb = 0;
+  while (in >> key >> kb) {
+    if (key == "MemAvailable:") return kb * 1024.0;
+    std::string unit;
+    in >> unit;
+  }
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && page > 0 ? double(pages) * double(page) : 0.0;
 }
 
 sim::RewardAllocation allocation_for(const TrainConfig& c, sim::RewardAllocation scenario_alloc) {
@@ -143,11 +190,15 @@ struct Trainer::Impl {
   std::string last_ckpt;
   std::deque<EpisodeRow> recent;
   int stop_after = -1;
+  const std::atomic<bool>* stop_flag = nullptr;
 
   Impl(const sim::Scenario& s, const TrainConfig& c, fs::path dir) : scenario(s), cfg(c), run_dir(std::move(dir)) {
     validate_config(cfg);
     scenario.max_steps = cfg.max_steps;
     scenario.rewards.allocation = allocation_for(cfg, s.rewards.allocation);
+    // Potential-based shaping is policy-invariant only with the learner's own
+    // discount (Ng, Harada & Russell 1999): the run's gamma replaces the file's.
+    scenario.rewards.shaping_gamma = cfg.gamma;
     pool = std::make_unique<WorkerPool>(cfg.threads);
     for (int k = 0; k < cfg.envs; ++k) arenas.emplace_back(scenario);
     const int E = cfg.envs;
@@ -155,6 +206,7 @@ struct Trainer::Impl {
     active.assign(size_t(E), 0);
     active_list.reserve(size_t(E));
     ep_metrics.resize(size_t(E));
+    check_memory();
     setup_learner(red, 0, cfg.variant, 101);
     const std::string& b = cfg.blue;
     if (b == "maddpg") {
@@ -174,6 +226,30 @@ struct Trainer::Impl {
       throw ConfigError("config key 'blue': '" + b + "' is neither a policy (" +
                         std::string(sim::scripted_policy_names()) + ", maddpg) nor a checkpoint file");
     }
+  }
+
+  // Refuses a run whose buffer and networks would not fit in the machine's
+  // available memory, before anything big is allocated.
+  void check_memory() {
+    MemoryEstimate m = estimate_side(make_team_spec(arenas[0], 0).agents, cfg, cfg.uses_per());
+    if (cfg.blue == "maddpg") {
+      TrainConfig bc = cfg;
+      bc.variant = "maddpg";
+      MemoryEstimate b = estimate_side(make_team_spec(arenas[0], 1).agents, bc, false);
+      m.buffer += b.buffer;
+      m.nets += b.nets;
+      m.batch += b.batch;
+    }
+    const double avail = available_memory_bytes();
+    if (avail <= 0 || m.total() <= 0.8 * avail) return;
+    char buf[512];
+    std::snprintf(buf, sizeof buf,
+                  "this run needs about %.2f GB (replay buffer %.2f GB at buffer_size=%lld, networks and "
+                  "optimiser %.2f GB at hidden=%d, batches %.2f GB at batch_size=%d) but only %.2f GB of memory "
+                  "is available; lower buffer_size (or hidden / batch_size)",
+                  m.total() / 1e9, m.buffer / 1e9, (long long)cfg.buffer_size, m.nets / 1e9, cfg.hidden,
+                  m.batch / 1e9, cfg.batch_size, avail / 1e9);
+    throw ConfigError(buf);
   }
 
   void setup_learner(NetSide& s, int team, const std::string& variant, uint64_t salt) {
@@ -262,7 +338,8 @@ struct Trainer::Impl {
                              float(cfg.explore_random), s.explore[size_t(i)], av);
         else
           deterministic_action(h, raw + size_t(j) * A, av);
-        actions[size_t(k) * U + size_t(team_base + i)] = to_uav_action(h, av);
+        // Nets see their side in the team-relative frame; blue's command is mirrored back.
+        actions[size_t(k) * U + size_t(team_base + i)] = sim::to_world_action(to_uav_action(h, av), s.team);
       }
     });
   }
@@ -479,15 +556,36 @@ struct Trainer::Impl {
     bo.lr = float(cfg.bc_lr);
     bo.seed = cfg.seed;
     BcReport rep = behaviour_clone(*red.m, d, bo);
-    if (msg) {
-      char buf[256];
-      std::snprintf(buf, sizeof buf,
-                    "behaviour cloning: %d/%d episodes, %lld steps; discrete accuracy %.3f -> %.3f, "
-                    "command MSE %.3f -> %.3f",
-                    d.episodes_kept, d.episodes_run, (long long)d.steps, rep.accuracy_before, rep.accuracy_after,
-                    rep.mse_before, rep.mse_after);
-      msg(buf);
+    report_bc(msg, "behaviour cloning", d, rep);
+    // DAgger (behaviour_cloning.h): the clone flies, the expert labels, aggregate, re-train.
+    if (cfg.bc_source != "rule") return;
+    for (int it = 1; it <= cfg.bc_dagger_iters && cfg.bc_dagger_episodes > 0; ++it) {
+      ActorPolicy clone(*red.m, red.spec, "clone");
+      DemoOptions dopt;
+      dopt.episodes = cfg.bc_dagger_episodes;
+      dopt.seed = sim::mix_seed(cfg.seed, 0xda0 + uint64_t(it));
+      dopt.driver = &clone;
+      dopt.expert_share = std::pow(cfg.bc_dagger_expert_share, double(it));
+      Demonstrations more = collect_demonstrations(demo_s, *expert, *blue_demo, dopt, nullptr);
+      append_demonstrations(d, more);
+      bo.seed = sim::mix_seed(cfg.seed, uint64_t(it));
+      rep = behaviour_clone(*red.m, d, bo);
+      report_bc(msg, "DAgger " + std::to_string(it) + " (expert share " + std::to_string(dopt.expert_share).substr(0, 5) + ")", d, rep);
     }
+  }
+
+  static void report_bc(const MessageCallback& msg, const std::string& what, const Demonstrations& d,
+                        const BcReport& rep) {
+    if (!msg) return;
+    char buf[512];
+    int n = std::snprintf(buf, sizeof buf,
+                          "%s: %d/%d episodes, %lld steps; discrete accuracy %.3f -> %.3f, command MSE %.3f -> %.3f;",
+                          what.c_str(), d.episodes_kept, d.episodes_run, (long long)d.steps, rep.accuracy_before,
+                          rep.accuracy_after, rep.mse_before, rep.mse_after);
+    for (int k = 0; k < kHeadKinds && n > 0 && n < int(sizeof buf); ++k)
+      if (rep.head_accuracy[k] >= 0)
+        n += std::snprintf(buf + n, sizeof buf - size_t(n), " %s %.3f", head_kind_name(k), rep.head_accuracy[k]);
+    msg(buf);
   }
 
   void rewrite_metrics_for_resume() {
@@ -496,10 +594,26 @@ struct Trainer::Impl {
     std::ifstream in(p);
     std::string line;
     int kept = 0;
+    recent.clear();
     if (in && std::getline(in, line)) {
       while (kept < episodes_done && std::getline(in, line)) {
         out += line + "\n";
         ++kept;
+        // Columns: episode, env_steps, avg_reward, preservation, win (kCsvHeader).
+        EpisodeRow r;
+        std::istringstream ls(line);
+        std::string f[5];
+        for (auto& x : f) std::getline(ls, x, ',');
+        try {
+          r.episode = std::stoi(f[0]);
+          r.avg_reward = std::stod(f[2]);
+          r.preservation = std::stod(f[3]);
+          r.win = std::stoi(f[4]);
+        } catch (const std::exception&) {
+          throw TrainError(p.string() + ": row " + std::to_string(kept) + " is not a metrics row");
+        }
+        recent.push_back(r);
+        if (recent.size() > 10) recent.pop_front();
       }
     }
     if (kept < episodes_done)
@@ -513,6 +627,7 @@ Trainer::Trainer(const sim::Scenario& scenario, const TrainConfig& cfg, fs::path
     : impl_(std::make_unique<Impl>(scenario, cfg, std::move(run_dir))) {}
 Trainer::~Trainer() = default;
 void Trainer::stop_after(int episodes) { impl_->stop_after = episodes; }
+void Trainer::stop_when(const std::atomic<bool>* flag) { impl_->stop_flag = flag; }
 
 TrainSummary Trainer::run(bool resume, const EpisodeCallback& on_episode, const MessageCallback& on_message) {
   Impl& m = *impl_;
@@ -541,6 +656,7 @@ TrainSummary Trainer::run(bool resume, const EpisodeCallback& on_episode, const 
     write_file_atomic(m.run_dir / "config.json", config_to_json(m.cfg));
     write_file_atomic(m.run_dir / "metrics.csv", kCsvHeader);
     m.warm_start(on_message);
+    if (m.cfg.bc_checkpoint == 1 && m.cfg.uses_bc()) m.save_checkpoint();  // episode 0: BC only
   }
   write_file_atomic(m.run_dir / "config.json", config_to_json(m.cfg));
   std::FILE* csv = std::fopen((m.run_dir / "metrics.csv").c_str(), "a");
@@ -550,6 +666,7 @@ TrainSummary Trainer::run(bool resume, const EpisodeCallback& on_episode, const 
   const int64_t start_steps = m.env_steps;
   int next_ckpt = (m.episodes_done / m.cfg.checkpoint_every + 1) * m.cfg.checkpoint_every;
   TrainSummary sum;
+  bool interrupted = false;
   try {
     while (m.episodes_done < m.cfg.episodes) {
       const int R = std::min(m.cfg.envs, m.cfg.episodes - m.episodes_done);
@@ -572,6 +689,7 @@ TrainSummary Trainer::run(bool resume, const EpisodeCallback& on_episode, const 
         row.critic_loss = m.red.closs / nu;
         row.mean_q = m.red.q / nu;
         row.beta = beta;
+        row.updated = m.red.n_upd > 0;
         row.wall_s = wall;
         std::string line = csv_row(row);
         std::fputs(line.c_str(), csv);
@@ -595,12 +713,26 @@ TrainSummary Trainer::run(bool resume, const EpisodeCallback& on_episode, const 
       }
       std::fflush(csv);
       m.episodes_done += R;
+      bool saved_now = false;
       if (m.episodes_done >= next_ckpt || m.episodes_done >= m.cfg.episodes) {
         ::fsync(fileno(csv));
         m.save_checkpoint();
+        saved_now = true;
         next_ckpt = (m.episodes_done / m.cfg.checkpoint_every + 1) * m.cfg.checkpoint_every;
       }
       if (m.stop_after >= 0 && m.episodes_done >= m.stop_after) break;
+      if (m.stop_flag && m.stop_flag->load()) {
+        // Interrupted (SIGINT/SIGTERM): the round is complete, so checkpoint it.
+        if (!saved_now) {
+          ::fsync(fileno(csv));
+          m.save_checkpoint();
+        }
+        interrupted = true;
+        if (on_message)
+          on_message("interrupted: stopped after episode " + std::to_string(m.episodes_done) + ", checkpoint " +
+                     m.last_ckpt);
+        break;
+      }
     }
   } catch (...) {
     std::fclose(csv);
@@ -621,6 +753,15 @@ TrainSummary Trainer::run(bool resume, const EpisodeCallback& on_episode, const 
   sum.resumed = m.resumed;
   sum.bit_exact_resume = m.bit_exact;
   sum.last_checkpoint = m.last_ckpt;
+  sum.interrupted = interrupted;
+  std::string warning;
+  if (sum.updates == 0 && m.cfg.episodes > 0) {
+    warning = "0 updates: warm-up never reached (" + std::to_string(m.red.replay->steps_added()) +
+              " transitions stored, warmup_steps=" + std::to_string(m.cfg.warmup_steps) +
+              ", batch_size=" + std::to_string(m.cfg.batch_size) +
+              "); the networks did not learn. Lower warmup_steps or run more/longer episodes";
+    if (on_message) on_message("warning: " + warning);
+  }
   nlohmann::ordered_json j;
   j["format"] = "skyisle.train_summary";
   j["variant"] = m.cfg.variant;
@@ -636,6 +777,8 @@ TrainSummary Trainer::run(bool resume, const EpisodeCallback& on_episode, const 
   j["resumed"] = sum.resumed;
   j["resume_bit_exact"] = sum.bit_exact_resume;
   j["last_checkpoint"] = sum.last_checkpoint;
+  j["interrupted"] = sum.interrupted;
+  if (!warning.empty()) j["warning"] = warning;
   write_file_atomic(m.run_dir / "summary.json", j.dump(2) + "\n");
   return sum;
 }

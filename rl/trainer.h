@@ -19,6 +19,7 @@
 // Every file is written atomically (temp file + rename); metrics.csv is appended
 // and, on resume, cut back to the checkpoint's episode count.
 #pragma once
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -43,6 +44,7 @@ struct EpisodeRow {
   int win = 0, captured = 0, kills = 0, losses = 0;
   double actor_loss = 0, critic_loss = 0, mean_q = 0;  // means over the round's updates
   double beta = 0;
+  bool updated = false;         // an update happened in this episode's round (else losses are empty)
   double wall_s = 0;            // seconds since the run (or resume) started — the only
                                 // column that differs between identical runs
 };
@@ -61,6 +63,7 @@ struct TrainSummary {
   double wall_s = 0;
   double recent_reward = 0, recent_preservation = 0, win_rate = 0;
   bool resumed = false, bit_exact_resume = true;
+  bool interrupted = false;     // stopped early by stop_when's flag
   std::string last_checkpoint;
 };
 
@@ -83,6 +86,10 @@ class Trainer {
   // Stops run() after the round that reaches `episodes` (and its checkpoint, if
   // one falls there), as if the process had been killed then. For tests.
   void stop_after(int episodes);
+  // Stops run() after the current round when *flag becomes true (a signal
+  // handler sets it): the round is checkpointed, metrics.csv and latest agree,
+  // and summary.json says "interrupted". The flag must outlive run().
+  void stop_when(const std::atomic<bool>* flag);
 
  private:
   struct Impl;

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
+#include <vector>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -220,6 +222,105 @@ TEST(Trainer, BlueMaddpgLearnsAlongside) {
   TrainConfig bad = c;
   bad.blue = "no_such_policy";
   EXPECT_THROW(Trainer(s, bad, fresh_dir("blue_bad")), ConfigError);
+}
+
+}  // namespace
+}  // namespace skyisle::rl
+
+namespace skyisle::rl {
+namespace {
+
+// A run that never reaches the warm-up: empty loss cells, a warning in summary.json.
+TEST(TrainerRunFolder, NoUpdateLeavesLossesEmptyAndWarns) {
+  const sim::Scenario s = load("5v5_rectangle.json");
+  fs::path d = fresh_dir("no_update");
+  TrainConfig c = tiny("maddpg");
+  c.episodes = 2;
+  c.warmup_steps = 1000000;
+  std::vector<std::string> msgs;
+  TrainSummary sum = Trainer(s, c, d).run(false, {}, [&](const std::string& m) { msgs.push_back(m); });
+  EXPECT_EQ(sum.updates, 0);
+  std::istringstream in(read(d / "metrics.csv"));
+  std::string line;
+  std::getline(in, line);
+  ASSERT_TRUE(std::getline(in, line));
+  EXPECT_NE(line.find(",,,"), std::string::npos) << line;  // actor_loss, critic_loss, mean_q empty
+  EXPECT_NE(read(d / "summary.json").find("\"warning\""), std::string::npos);
+  bool warned = false;
+  for (const auto& m : msgs) warned |= m.find("0 updates") != std::string::npos;
+  EXPECT_TRUE(warned);
+}
+
+// After --resume the recent-10 figures cover the true last ten episodes.
+TEST(TrainerRunFolder, ResumedRecentTenCoversEpisodesBeforeTheResume) {
+  const sim::Scenario s = load("5v5_rectangle.json");
+  fs::path a = fresh_dir("recent_a"), b = fresh_dir("recent_b");
+  TrainConfig c = tiny("maddpg");
+  c.episodes = 12;
+  c.checkpoint_every = 6;
+  TrainSummary full = Trainer(s, c, a).run(false);
+  {
+    Trainer t(s, c, b);
+    t.stop_after(6);
+    t.run(false);
+  }
+  TrainSummary resumed = Trainer(s, c, b).run(true);
+  EXPECT_DOUBLE_EQ(resumed.recent_reward, full.recent_reward);
+  EXPECT_DOUBLE_EQ(resumed.recent_preservation, full.recent_preservation);
+}
+
+// A stop flag set (as the SIGINT handler does) ends the run at a round with a checkpoint.
+TEST(TrainerRunFolder, StopFlagCheckpointsTheRoundAndWritesTheSummary) {
+  const sim::Scenario s = load("5v5_rectangle.json");
+  fs::path d = fresh_dir("stop_flag");
+  TrainConfig c = tiny("maddpg");
+  c.checkpoint_every = 100;
+  std::atomic<bool> stop{false};
+  Trainer t(s, c, d);
+  t.stop_when(&stop);
+  TrainSummary sum = t.run(false, [&](const EpisodeRow& r, const TrainProgress&) {
+    if (r.episode == 2) stop = true;
+  });
+  EXPECT_TRUE(sum.interrupted);
+  EXPECT_EQ(sum.episodes, 2);
+  EXPECT_EQ(read(d / "checkpoints" / "latest"), "ckpt_000002.safetensors\n");
+  EXPECT_EQ(rows(read(d / "metrics.csv")), 2);
+  EXPECT_NE(read(d / "summary.json").find("\"interrupted\": true"), std::string::npos);
+}
+
+// Settings that cannot fit in memory are refused before allocating, with the figure.
+TEST(TrainerRunFolder, RefusesABufferThatCannotFit) {
+  const sim::Scenario s = load("5v5_rectangle.json");
+  TrainConfig c = tiny("maddpg");
+  c.buffer_size = int64_t(1) << 40;
+  try {
+    Trainer t(s, c, fresh_dir("memory"));
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    const std::string w = e.what();
+    EXPECT_NE(w.find("GB"), std::string::npos) << w;
+    EXPECT_NE(w.find("buffer_size"), std::string::npos) << w;
+  }
+}
+
+// DAgger aggregates the clone's own states; accuracy is reported per head kind.
+TEST(TrainerRunFolder, DaggerReportsPerHeadAccuracy) {
+  const sim::Scenario s = load("5v5_rectangle.json");
+  TrainConfig c = tiny("rainbow");
+  c.episodes = 2;
+  c.bc_dagger_iters = 1;
+  c.bc_dagger_episodes = 1;
+  std::vector<std::string> msgs;
+  Trainer(s, c, fresh_dir("dagger")).run(false, {}, [&](const std::string& m) { msgs.push_back(m); });
+  bool dagger = false;
+  for (const auto& m : msgs)
+    if (m.rfind("DAgger 1", 0) == 0) {
+      dagger = true;
+      EXPECT_NE(m.find("radar"), std::string::npos) << m;
+      EXPECT_NE(m.find("attack"), std::string::npos) << m;
+      EXPECT_NE(m.find("3/3 episodes"), std::string::npos) << m;  // 2 demos + 1 DAgger, aggregated
+    }
+  EXPECT_TRUE(dagger);
 }
 
 }  // namespace
