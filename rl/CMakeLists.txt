@@ -18,7 +18,6 @@ set(RL_CORE_SOURCES
 set(RL_TRAINER_SOURCES
   train_config.cpp
   env_adapter.cpp
-  worker_pool.cpp
   maddpg.cpp
   actor_policy.cpp
   behaviour_cloning.cpp

@@ -14,6 +14,7 @@ set(SIM_SCENARIO_SOURCES
 set(SIM_WORLD_SOURCES
   arena.cpp
   vec_env.cpp
+  worker_pool.cpp
   flight.cpp
   sensing.cpp
   electronic_warfare.cpp

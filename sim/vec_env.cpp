@@ -1,195 +1,175 @@
 // sim/vec_env.cpp — E independent arenas stepped over caller-owned buffers
 // (PufferLib style). Env k's episode e is seeded mix_seed(mix_seed(seed, k), e),
-// so results depend on (scenario, seed, num_envs) only. With threads > 1 a
-// persistent pool (created once, woken per call) splits the envs into fixed
-// contiguous ranges; every env is touched by exactly one thread per call and
-// envs share nothing, so the bytes are identical to threads = 1.
+// so results depend on (scenario, seed, num_envs) only. The envs are split
+// into fixed contiguous ranges, one per pool worker; every env is created and
+// touched by exactly one thread and envs share nothing, so the bytes are
+// identical for any thread count and for step() versus run_steps().
 #include "sim/vec_env.h"
 
 #include <algorithm>
-#include <atomic>
-#include <condition_variable>
-#include <memory>
-#include <mutex>
+#include <new>
 #include <stdexcept>
 #include <string>
-#include <thread>
 
 namespace skyisle::sim {
 
+namespace {
+
+// Everything of one env, allocated by the worker that owns it (its Box2D world
+// and scratch come from that thread's malloc arena) and aligned to its own
+// cache lines so neighbouring envs of different workers never share one.
+struct alignas(64) EnvSlot {
+  explicit EnvSlot(const Scenario& s) : arena(s), actions(size_t(arena.num_uavs())) {}
+  Arena arena;
+  uint64_t episode = 0;
+  EpisodeMetrics last[2];
+  std::vector<UavAction> actions;  // run_steps scratch, one step of this env
+};
+
+}  // namespace
+
 struct VecEnv::Impl {
-  std::vector<Arena> arenas;
-  std::vector<uint64_t> episode;               // episode index per env
-  std::vector<EpisodeMetrics> last[2];
+  std::vector<std::unique_ptr<EnvSlot>> envs;
   std::vector<int> offsets, sizes;             // per slot, inside one env block
-  int stride = 0, n_uavs = 0;
+  int stride = 0, n_uavs = 0, n_red = 0;
   uint64_t seed = 0;
   VecEnvBuffers buf;
-  bool bound = false;
+  std::unique_ptr<WorkerPool> own_pool;
+  WorkerPool* pool = nullptr;
 
-  // Pool: worker w (1..T-1) runs env range w; the caller runs range 0.
-  int threads = 1;
-  std::vector<std::thread> workers;
-  std::mutex mu;
-  std::condition_variable cv_go, cv_done;
-  // Atomics so both sides can spin briefly before blocking: one env step is
-  // ~10 us, less than a futex wake-up on a busy machine.
-  std::atomic<uint64_t> generation{0};
-  std::atomic<int> pending{0};
-  std::atomic<bool> quit{false};
-  static constexpr int kSpins = 4000;
-  enum class Job { Reset, Step } job = Job::Step;
-  std::span<const UavAction> actions;
-
-  uint64_t env_seed(int k) const { return mix_seed(mix_seed(seed, uint64_t(k)), episode[size_t(k)]); }
-  void range(int part, int* lo, int* hi) const {
-    const int E = int(arenas.size());
-    *lo = int(int64_t(E) * part / threads);
-    *hi = int(int64_t(E) * (part + 1) / threads);
+  int E() const { return int(envs.size()); }
+  int begin(int w) const { return int(int64_t(E()) * w / pool->size()); }
+  int end(int w) const { return int(int64_t(E()) * (w + 1) / pool->size()); }
+  uint64_t env_seed(int k) const {
+    return mix_seed(mix_seed(seed, uint64_t(k)), envs[size_t(k)]->episode);
   }
   void write_obs(int k) {
-    Arena& a = arenas[size_t(k)];
+    const Arena& a = envs[size_t(k)]->arena;
     float* base = buf.obs + size_t(k) * size_t(stride);
     for (int s = 0; s < n_uavs; ++s) {
-      const int t = s < a.team_size(0) ? 0 : 1;
-      const int u = t == 0 ? s : s - a.team_size(0);
-      a.observe(t, u, base + offsets[size_t(s)]);
+      const int t = s < n_red ? 0 : 1;
+      a.observe(t, t == 0 ? s : s - n_red, base + offsets[size_t(s)]);
     }
   }
   void reset_env(int k) {
-    arenas[size_t(k)].reset(env_seed(k));
+    envs[size_t(k)]->arena.reset(env_seed(k));
     if (buf.obs) write_obs(k);
   }
-  void step_env(int k) {
-    Arena& a = arenas[size_t(k)];
-    a.step(actions.subspan(size_t(k) * size_t(n_uavs), size_t(n_uavs)));
-    const WorldState& ws = a.state();
+  void step_env(int k, std::span<const UavAction> actions) {
+    EnvSlot& e = *envs[size_t(k)];
+    e.arena.step(actions);
+    const WorldState& ws = e.arena.state();
     if (buf.rewards)
       std::copy(ws.reward.begin(), ws.reward.end(), buf.rewards + size_t(k) * size_t(n_uavs));
     if (buf.terminated) buf.terminated[k] = ws.terminated ? 1 : 0;
     if (buf.truncated) buf.truncated[k] = ws.truncated ? 1 : 0;
     if (ws.done()) {
-      last[0][size_t(k)] = a.metrics(0);
-      last[1][size_t(k)] = a.metrics(1);
-      episode[size_t(k)]++;
+      e.last[0] = e.arena.metrics(0);
+      e.last[1] = e.arena.metrics(1);
+      e.episode++;
       reset_env(k);  // auto-reset: the obs written is the new episode's first
     } else if (buf.obs) {
       write_obs(k);
     }
   }
-  void run_part(int part) {
-    int lo, hi;
-    range(part, &lo, &hi);
-    for (int k = lo; k < hi; ++k) {
-      if (job == Job::Reset) reset_env(k);
-      else step_env(k);
-    }
-  }
-  void worker(int part) {
-    uint64_t seen = 0;
-    for (;;) {
-      for (int i = 0; i < kSpins && generation.load(std::memory_order_acquire) == seen && !quit; ++i) {
-      }
-      if (generation.load(std::memory_order_acquire) == seen && !quit) {
-        std::unique_lock<std::mutex> lk(mu);
-        cv_go.wait(lk, [&] { return quit || generation.load() != seen; });
-      }
-      if (quit) return;
-      seen = generation.load(std::memory_order_acquire);
-      run_part(part);
-      if (pending.fetch_sub(1, std::memory_order_acq_rel) == 1) {
-        std::lock_guard<std::mutex> lk(mu);
-        cv_done.notify_one();
-      }
-    }
-  }
-  void run(Job j) {
-    job = j;
-    if (threads == 1) {
-      run_part(0);
-      return;
-    }
-    pending.store(threads - 1, std::memory_order_release);
-    {
-      std::lock_guard<std::mutex> lk(mu);  // pairs with the workers' cv wait
-      generation.fetch_add(1, std::memory_order_acq_rel);
-    }
-    cv_go.notify_all();
-    run_part(0);
-    for (int i = 0; i < kSpins && pending.load(std::memory_order_acquire) != 0; ++i) {
-    }
-    if (pending.load(std::memory_order_acquire) != 0) {
-      std::unique_lock<std::mutex> lk(mu);
-      cv_done.wait(lk, [&] { return pending.load() == 0; });
+  void init(const Scenario& s, int num_envs, uint64_t sd) {
+    if (num_envs < 1)
+      throw std::invalid_argument("VecEnv: num_envs must be >= 1, got " + std::to_string(num_envs));
+    seed = sd;
+    envs.resize(size_t(num_envs));
+    // Each worker builds its own envs (first touch on the thread that steps them).
+    pool->for_each_worker([&](int w) {
+      for (int k = begin(w); k < end(w); ++k) envs[size_t(k)] = std::make_unique<EnvSlot>(s);
+    });
+    const Arena& a = envs[0]->arena;
+    n_uavs = a.num_uavs();
+    n_red = a.team_size(0);
+    for (int slot = 0; slot < n_uavs; ++slot) {
+      const int t = slot < n_red ? 0 : 1;
+      offsets.push_back(stride);
+      sizes.push_back(a.obs_size(t, t == 0 ? slot : slot - n_red));
+      stride += sizes.back();
     }
   }
 };
 
-VecEnv::VecEnv(const Scenario& s, int num_envs, uint64_t seed, int threads) : impl_(new Impl) {
-  if (num_envs < 1) {
-    delete impl_;
-    throw std::invalid_argument("VecEnv: num_envs must be >= 1, got " + std::to_string(num_envs));
-  }
-  Impl& m = *impl_;
-  try {
-    m.seed = seed;
-    m.arenas.reserve(size_t(num_envs));
-    for (int k = 0; k < num_envs; ++k) m.arenas.emplace_back(s);
-    m.episode.assign(size_t(num_envs), 0);
-    m.last[0].assign(size_t(num_envs), EpisodeMetrics{});
-    m.last[1].assign(size_t(num_envs), EpisodeMetrics{});
-    const Arena& a = m.arenas[0];
-    m.n_uavs = a.num_uavs();
-    for (int slot = 0; slot < m.n_uavs; ++slot) {
-      const int t = slot < a.team_size(0) ? 0 : 1;
-      const int u = t == 0 ? slot : slot - a.team_size(0);
-      m.offsets.push_back(m.stride);
-      m.sizes.push_back(a.obs_size(t, u));
-      m.stride += m.sizes.back();
-    }
-    m.threads = std::clamp(threads, 1, num_envs);
-    for (int w = 1; w < m.threads; ++w) m.workers.emplace_back([this, w] { impl_->worker(w); });
-  } catch (...) {
-    delete impl_;
-    throw;
-  }
+VecEnv::VecEnv(const Scenario& s, int num_envs, uint64_t seed, int threads)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->own_pool = std::make_unique<WorkerPool>(std::clamp(threads, 1, std::max(1, num_envs)));
+  impl_->pool = impl_->own_pool.get();
+  impl_->init(s, num_envs, seed);
+}
+
+VecEnv::VecEnv(const Scenario& s, int num_envs, uint64_t seed, WorkerPool& pool)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->pool = &pool;
+  impl_->init(s, num_envs, seed);
 }
 
 VecEnv::~VecEnv() {
-  {
-    std::lock_guard<std::mutex> lk(impl_->mu);
-    impl_->quit.store(true);
-  }
-  impl_->cv_go.notify_all();
-  for (auto& t : impl_->workers) t.join();
-  delete impl_;
+  if (!impl_) return;
+  // Each worker frees the envs it allocated.
+  Impl& m = *impl_;
+  m.pool->for_each_worker([&](int w) {
+    for (int k = m.begin(w); k < m.end(w); ++k) m.envs[size_t(k)].reset();
+  });
 }
 
-int VecEnv::num_envs() const { return int(impl_->arenas.size()); }
+int VecEnv::num_envs() const { return impl_->E(); }
 int VecEnv::num_uavs() const { return impl_->n_uavs; }
 int VecEnv::obs_stride() const { return impl_->stride; }
 int VecEnv::obs_offset(int slot) const { return impl_->offsets.at(size_t(slot)); }
 int VecEnv::obs_size(int slot) const { return impl_->sizes.at(size_t(slot)); }
-void VecEnv::bind(const VecEnvBuffers& b) {
-  impl_->buf = b;
-  impl_->bound = true;
-}
+int VecEnv::threads() const { return std::min(impl_->pool->size(), impl_->E()); }
+int VecEnv::env_begin(int w) const { return impl_->begin(w); }
+int VecEnv::env_end(int w) const { return impl_->end(w); }
+WorkerPool& VecEnv::pool() { return *impl_->pool; }
+void VecEnv::bind(const VecEnvBuffers& b) { impl_->buf = b; }
+
 void VecEnv::reset() {
-  std::fill(impl_->episode.begin(), impl_->episode.end(), 0);
-  impl_->run(Impl::Job::Reset);
+  Impl& m = *impl_;
+  m.pool->for_each_worker([&](int w) {
+    for (int k = m.begin(w); k < m.end(w); ++k) {
+      m.envs[size_t(k)]->episode = 0;
+      m.reset_env(k);
+    }
+  });
 }
+
 void VecEnv::step(std::span<const UavAction> actions) {
-  const size_t need = size_t(num_envs()) * size_t(impl_->n_uavs);
+  Impl& m = *impl_;
+  const size_t n = size_t(m.n_uavs);
+  const size_t need = size_t(m.E()) * n;
   if (actions.size() < need)
     throw std::invalid_argument("VecEnv::step: " + std::to_string(actions.size()) +
                                 " actions, need " + std::to_string(need));
-  impl_->actions = actions;
-  impl_->run(Impl::Job::Step);
+  m.pool->for_each_worker([&](int w) {
+    for (int k = m.begin(w); k < m.end(w); ++k) m.step_env(k, actions.subspan(size_t(k) * n, n));
+  });
 }
-Arena& VecEnv::arena(int k) { return impl_->arenas.at(size_t(k)); }
-const Arena& VecEnv::arena(int k) const { return impl_->arenas.at(size_t(k)); }
+
+void VecEnv::run_steps_impl(int steps, ActFn act, void* act_ctx, AfterFn after, void* after_ctx) {
+  if (steps <= 0) return;
+  Impl& m = *impl_;
+  m.pool->for_each_worker([&](int w) {
+    // Env by env: one Box2D world stays hot in cache for the whole batch.
+    for (int k = m.begin(w); k < m.end(w); ++k) {
+      EnvSlot& e = *m.envs[size_t(k)];
+      const std::span<UavAction> out(e.actions);
+      for (int i = 0; i < steps; ++i) {
+        std::fill(out.begin(), out.end(), UavAction{});
+        act(act_ctx, k, i, out);
+        m.step_env(k, out);
+        after(after_ctx, k, i);
+      }
+    }
+  });
+}
+
+Arena& VecEnv::arena(int k) { return impl_->envs.at(size_t(k))->arena; }
+const Arena& VecEnv::arena(int k) const { return impl_->envs.at(size_t(k))->arena; }
 const EpisodeMetrics& VecEnv::last_metrics(int k, int team) const {
-  return impl_->last[team].at(size_t(k));
+  return impl_->envs.at(size_t(k))->last[team];
 }
 
 }  // namespace skyisle::sim

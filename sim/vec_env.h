@@ -1,13 +1,27 @@
 // sim/vec_env.h — many independent arenas stepped in one call over contiguous
 // buffers owned by the caller (PufferLib style). Arena k is seeded from
 // mix_seed(seed, k) and re-seeded per episode, so results depend only on
-// (scenario, seed, num_envs), never on the thread count.
+// (scenario, seed, num_envs), never on the thread count or the batching.
+//
+// Threads: the envs are split statically into contiguous ranges, one per
+// worker of a sim::WorkerPool (owned, or shared with the trainer); worker w
+// creates, resets and steps only its own envs, so each Box2D world lives in
+// memory its thread allocated and no two threads write the same env's data.
+// step() hands off once per step (a policy outside picks every step's
+// actions); run_steps() hands off once per batch of many steps with the
+// actions chosen per env on the env's own thread — use it whenever the
+// actions can be computed per env (scripted policies, per-env inference,
+// benchmarks): a per-step hand-off costs more than a 10 v 10 step on a busy
+// machine (see `skyisle bench sim --sweep`).
 #pragma once
 #include <cstdint>
+#include <memory>
 #include <span>
+#include <type_traits>
 #include <vector>
 
 #include "sim/arena.h"
+#include "sim/worker_pool.h"
 
 namespace skyisle::sim {
 
@@ -21,16 +35,28 @@ struct VecEnvBuffers {
 
 class VecEnv {
  public:
+  // Owns a pool of `threads` workers (clamped to [1, num_envs]).
   VecEnv(const Scenario& s, int num_envs, uint64_t seed, int threads = 1);
+  // Runs on a pool shared with other users (it must outlive the VecEnv and
+  // must not be running another job while this VecEnv steps).
+  VecEnv(const Scenario& s, int num_envs, uint64_t seed, WorkerPool& pool);
   ~VecEnv();
+  VecEnv(const VecEnv&) = delete;
+  VecEnv& operator=(const VecEnv&) = delete;
 
   int num_envs() const;
   int num_uavs() const;
   int obs_stride() const;                 // floats per env (all uavs concatenated)
   int obs_offset(int slot) const;         // start of slot's obs inside one env's block
   int obs_size(int slot) const;
+  int threads() const;                    // workers stepping envs
+  // Envs of worker w: [env_begin(w), env_end(w)).
+  int env_begin(int w) const;
+  int env_end(int w) const;
+  WorkerPool& pool();
 
-  // Caller-owned buffers, borrowed for the lifetime of the VecEnv.
+  // Caller-owned buffers, borrowed for the lifetime of the VecEnv. Any pointer
+  // may be null (that output is then not written).
   void bind(const VecEnvBuffers& b);
   // Resets every env and writes initial observations.
   void reset();
@@ -38,14 +64,42 @@ class VecEnv {
   // rewards/flags, then auto-resets and writes the new episode's observation.
   void step(std::span<const UavAction> actions);
 
+  // Steps every env `steps` times with one hand-off to the workers. Before
+  // each step of env k, act(k, i, out) fills out (num_uavs actions, zeroed);
+  // at that moment the bound buffers hold env k's current observation and the
+  // rewards/flags of its previous step. after(k, i), when given, runs after
+  // step i of env k (rewards/flags of that step in the buffers; the obs is the
+  // next one, after an auto-reset the new episode's first). Both run on env
+  // k's worker thread, env by env (each env's steps in order), so they must
+  // touch only env k's data. The bytes equal `steps` calls of step() with the
+  // same actions.
+  template <typename Act>
+  void run_steps(int steps, Act&& act) {
+    auto none = [](int, int) {};
+    run_steps(steps, act, none);
+  }
+  template <typename Act, typename After>
+  void run_steps(int steps, Act&& act, After&& after) {
+    using A = std::remove_reference_t<Act>;
+    using B = std::remove_reference_t<After>;
+    run_steps_impl(steps,
+                   [](void* c, int k, int i, std::span<UavAction> out) { (*static_cast<A*>(c))(k, i, out); },
+                   const_cast<void*>(static_cast<const void*>(&act)),
+                   [](void* c, int k, int i) { (*static_cast<B*>(c))(k, i); },
+                   const_cast<void*>(static_cast<const void*>(&after)));
+  }
+
   Arena& arena(int k);
   const Arena& arena(int k) const;
   // Metrics of the last finished episode of env k (valid after a done flag).
   const EpisodeMetrics& last_metrics(int k, int team) const;
 
  private:
+  using ActFn = void (*)(void*, int, int, std::span<UavAction>);
+  using AfterFn = void (*)(void*, int, int);
+  void run_steps_impl(int steps, ActFn act, void* act_ctx, AfterFn after, void* after_ctx);
   struct Impl;
-  Impl* impl_;
+  std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace skyisle::sim

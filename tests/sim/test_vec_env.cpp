@@ -2,6 +2,8 @@
 // independence (sim/vec_env.h).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <stdexcept>
 #include <vector>
 
 #include "sim/vec_env.h"
@@ -88,6 +90,119 @@ TEST(VecEnv, AutoResetStartsTheNextEpisodeWithTheNextSeed) {
   EXPECT_EQ(v.last_metrics(0, 0).length, 3);
   EXPECT_EQ(v.arena(0).state().step, 0);
   EXPECT_EQ(v.arena(0).episode_seed(), mix_seed(mix_seed(5, 0), 1));
+}
+
+// run_steps (one hand-off per batch, actions chosen per env on its worker)
+// gives the bytes of step() called with the same actions, for 1 and 2 threads.
+TEST(VecEnv, RunStepsEqualsStepByStepForAnyThreadCount) {
+  Scenario s = testing::duel_scenario(3, 1);
+  s.max_steps = 50;  // auto-resets inside a batch
+  const int envs = 5, steps = 130;
+  auto action_of = [](int k, int i, int slot) {
+    Rng r(mix_seed(mix_seed(uint64_t(k), uint64_t(i)), uint64_t(slot)));
+    UavAction a;
+    a.roll_rate = r.uniform(-1.0f, 1.0f);
+    a.thrust = r.uniform(-1.0f, 1.0f);
+    a.radar = int16_t(r.below(11));
+    a.attack = int16_t(r.below(4));
+    return a;
+  };
+  struct Out {
+    std::vector<float> obs, rew;
+    std::vector<double> reward_sum;
+    std::vector<int> ends;
+    uint64_t state = 0;
+  };
+  auto make = [&](VecEnv& v, Out& o, std::vector<uint8_t>& term, std::vector<uint8_t>& trunc) {
+    o.obs.assign(size_t(envs) * size_t(v.obs_stride()), 0.0f);
+    o.rew.assign(size_t(envs) * size_t(v.num_uavs()), 0.0f);
+    o.reward_sum.assign(size_t(envs), 0.0);
+    o.ends.assign(size_t(envs), 0);
+    term.assign(size_t(envs), 0);
+    trunc.assign(size_t(envs), 0);
+    v.bind({o.obs.data(), o.rew.data(), term.data(), trunc.data()});
+    v.reset();
+  };
+  auto finish = [&](VecEnv& v, Out& o) {
+    for (int k = 0; k < envs; ++k) o.state ^= testing::state_hash(v.arena(k).state()) * uint64_t(k + 1);
+  };
+  // Reference: step() every step, one thread.
+  Out ref;
+  {
+    VecEnv v(s, envs, 3, 1);
+    std::vector<uint8_t> term, trunc;
+    make(v, ref, term, trunc);
+    std::vector<UavAction> acts(size_t(envs) * size_t(v.num_uavs()));
+    for (int i = 0; i < steps; ++i) {
+      for (int k = 0; k < envs; ++k)
+        for (int u = 0; u < v.num_uavs(); ++u) acts[size_t(k * v.num_uavs() + u)] = action_of(k, i, u);
+      v.step(acts);
+      for (int k = 0; k < envs; ++k) {
+        for (int u = 0; u < v.num_uavs(); ++u) ref.reward_sum[size_t(k)] += ref.rew[size_t(k * v.num_uavs() + u)];
+        ref.ends[size_t(k)] += term[size_t(k)] | trunc[size_t(k)];
+      }
+    }
+    finish(v, ref);
+  }
+  for (int threads : {1, 2}) {
+    for (int batch : {1, 7, 130}) {
+      VecEnv v(s, envs, 3, threads);
+      Out o;
+      std::vector<uint8_t> term, trunc;
+      make(v, o, term, trunc);
+      for (int done = 0; done < steps; done += batch) {
+        const int b = std::min(batch, steps - done);
+        v.run_steps(
+            b,
+            [&](int k, int i, std::span<UavAction> out) {
+              for (int u = 0; u < v.num_uavs(); ++u) out[size_t(u)] = action_of(k, done + i, u);
+            },
+            [&](int k, int) {
+              for (int u = 0; u < v.num_uavs(); ++u) o.reward_sum[size_t(k)] += o.rew[size_t(k * v.num_uavs() + u)];
+              o.ends[size_t(k)] += term[size_t(k)] | trunc[size_t(k)];
+            });
+      }
+      finish(v, o);
+      EXPECT_EQ(o.obs, ref.obs) << threads << " threads, batch " << batch;
+      EXPECT_EQ(o.reward_sum, ref.reward_sum) << threads << " threads, batch " << batch;
+      EXPECT_EQ(o.ends, ref.ends);
+      EXPECT_EQ(o.state, ref.state);
+    }
+  }
+  EXPECT_GE(ref.ends[0], 2);
+}
+
+TEST(VecEnv, RunsOnASharedPoolWithAStaticSplit) {
+  Scenario s = testing::duel_scenario(2, 1);
+  WorkerPool pool(2);
+  VecEnv v(s, 5, 1, pool);
+  EXPECT_EQ(&v.pool(), &pool);
+  EXPECT_EQ(v.threads(), 2);
+  EXPECT_EQ(v.env_begin(0), 0);
+  EXPECT_EQ(v.env_end(0), v.env_begin(1));
+  EXPECT_EQ(v.env_end(1), 5);
+  std::vector<int> seen(5, -1);
+  v.run_steps(3, [&](int k, int, std::span<UavAction>) { seen[size_t(k)]++; });
+  for (int k : seen) EXPECT_EQ(k, 2);
+  EXPECT_EQ(v.arena(4).state().step, 3);
+  // The pool still serves other parallel loops afterwards.
+  std::vector<int> hits(7, 0);
+  pool.parallel_for(7, [&](int t) { hits[size_t(t)]++; });
+  for (int h : hits) EXPECT_EQ(h, 1);
+}
+
+TEST(WorkerPool, ForEachWorkerRunsOncePerWorkerAndRethrows) {
+  WorkerPool pool(2);
+  std::vector<int> ran(2, 0);
+  for (int rep = 0; rep < 100; ++rep) pool.for_each_worker([&](int w) { ran[size_t(w)]++; });
+  EXPECT_EQ(ran[0], 100);
+  EXPECT_EQ(ran[1], 100);
+  EXPECT_THROW(pool.for_each_worker([&](int w) {
+    if (w == 1) throw std::runtime_error("worker 1");
+  }),
+               std::runtime_error);
+  pool.for_each_worker([&](int w) { ran[size_t(w)]++; });  // usable after an exception
+  EXPECT_EQ(ran[1], 101);
 }
 
 }  // namespace
