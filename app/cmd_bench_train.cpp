@@ -1,14 +1,22 @@
-// app/cmd_bench_train.cpp — `skyisle bench train`: the training figures of SPEC 7:
+// app/cmd_bench_train.cpp — `skyisle bench train`: the training figures of the README's Performance table:
 // gradient updates/s at a batch size (one update = every agent's critic and actor
 // step, PER sampling and priority write-back included), env steps/s of rollouts
 // with the actors acting, the projection for the paper's budget (100 episodes x
 // 13,000 steps, one update round every train_every steps), and the peak RSS with
 // a full-size replay buffer allocated (VmHWM from /proc/self/status).
+// GFLOP/s of the update = 2 x the multiply-adds of its network passes
+// (rl::Maddpg::update_macs) x updates/s, beside the machine's fp32 GEMM peak
+// measured in the same run: an Eigen 1024^3 SGEMM (the same kernels the update
+// uses) on one thread and on every worker thread at once. --peer runs the
+// PyTorch peer (bench/peer/run-peer.sh) on the same shapes right after.
 #include <CLI/CLI.hpp>
+#include <Eigen/Core>
 
 #include <algorithm>
 #include <chrono>
+#include <cstring>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <memory>
 #include <string>
@@ -30,6 +38,7 @@ struct BenchTrainArgs {
   int agents = 7, batch = 256, repeats = 5, threads = 2, updates = 40, train_every = 100;
   long long buffer = 500000;
   std::string scenario;
+  bool peer = false;
 };
 
 double peak_rss_mb() {
@@ -45,13 +54,59 @@ double median(std::vector<double> v) {
   return v.empty() ? 0 : v[v.size() / 2];
 }
 
+// fp32 GEMM peak probe: C = A B at n x n x n with Eigen, once per worker thread
+// concurrently (each worker its own matrices); returns the aggregate GFLOP/s,
+// median over `repeats`.
+double sgemm_probe(rl::WorkerPool& pool, int workers, int n, int repeats) {
+  struct Mats {
+    Eigen::MatrixXf a, b, c;
+  };
+  std::vector<Mats> m(static_cast<size_t>(workers));
+  for (int w = 0; w < workers; ++w) {
+    m[size_t(w)].a = Eigen::MatrixXf::Random(n, n);
+    m[size_t(w)].b = Eigen::MatrixXf::Random(n, n);
+    m[size_t(w)].c = Eigen::MatrixXf::Zero(n, n);
+  }
+  auto run = [&](int w) {
+    if (w < workers) m[size_t(w)].c.noalias() = m[size_t(w)].a * m[size_t(w)].b;
+  };
+  std::vector<double> rates;
+  for (int r = 0; r < repeats + 1; ++r) {
+    auto t0 = std::chrono::steady_clock::now();
+    if (workers == 1) run(0);
+    else pool.parallel_for(pool.size(), run);
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (r > 0) rates.push_back(workers * 2.0 * double(n) * n * n / s / 1e9);  // first: warm-up
+  }
+  return median(rates);
+}
+
+// Runs the PyTorch peer script on the same shapes; returns its updates/s (0 if it failed).
+double run_peer(const std::string& dims_o, const std::string& dims_a, int batch) {
+  const std::string cmd = std::string("sh '") + SKYISLE_SOURCE_DIR + "/bench/peer/run-peer.sh' --obs-dims " + dims_o +
+                          " --act-dims " + dims_a + " --batch " + std::to_string(batch) + " 2>&1";
+  std::printf("  peer: %s\n", cmd.c_str());
+  std::fflush(stdout);
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return 0;
+  char line[1024];
+  double best = 0;
+  while (std::fgets(line, sizeof line, p)) {
+    std::printf("  | %s", line);
+    const char* key = std::strstr(line, "PEER_BEST_UPDATES_PER_S=");
+    if (key) best = std::atof(key + std::strlen("PEER_BEST_UPDATES_PER_S="));
+  }
+  const int rc = pclose(p);
+  return rc == 0 ? best : 0;
+}
+
 void run_bench_train(const BenchTrainArgs& a) {
   std::string path = a.scenario.empty() ? std::string(SKYISLE_SOURCE_DIR) + "/scenarios/" + std::to_string(a.agents) +
                                               "v" + std::to_string(a.agents) + "_rectangle.json"
                                         : a.scenario;
   sim::Scenario s = load_scenario_or_throw(path);
   if (a.batch < 1 || a.repeats < 1 || a.updates < 1 || a.buffer < a.batch)
-    throw CliError("bench train: --batch, --repeats, --updates must be >= 1 and --buffer >= --batch", 2);
+    throw CliError("bench train: --batch, --repeat, --updates must be >= 1 and --buffer >= --batch", 2);
   sim::Arena arena(s);
   rl::TeamSpec spec = rl::make_team_spec(arena, 0);
   rl::WorkerPool pool(a.threads);
@@ -126,26 +181,47 @@ void run_bench_train(const BenchTrainArgs& a) {
     if (r > 0) upd_rates.push_back(rate);  // the first repeat warms caches and pages
   }
   const double ups = median(upd_rates), sps = median(step_rates);
+  // Peak probe right after the updates, so both see the same machine load.
+  const double peak1 = sgemm_probe(pool, 1, 1024, a.repeats);
+  const double peakN = a.threads > 1 ? sgemm_probe(pool, a.threads, 1024, a.repeats) : peak1;
+  const double gflop = 2.0 * m.update_macs(a.batch) / 1e9;
   const double budget_steps = 100.0 * 13000.0;
   const double projected = budget_steps / sps + budget_steps / a.train_every / ups;
   std::printf("  gradient updates/s (batch %d): %.1f  (median of %d repeats of %d updates)\n", a.batch, ups,
               a.repeats, a.updates);
   std::printf("  agent-updates/s:               %.1f\n", ups * m.num_agents());
+  std::printf("  update work: %.4f GFLOP (2 x multiply-adds of its network passes) -> %.1f GFLOP/s\n", gflop,
+              gflop * ups);
+  std::printf("  fp32 SGEMM peak (Eigen 1024^3): %.1f GFLOP/s on 1 thread, %.1f GFLOP/s on %d threads at once\n",
+              peak1, peakN, a.threads);
+  std::printf("  update / SGEMM peak at %d threads: %.1f %%\n", a.threads, 100.0 * gflop * ups / peakN);
   std::printf("  env steps/s with actors acting: %.0f (median of %d repeats)\n", sps, a.repeats);
   std::printf("  paper budget 100 x 13000 steps, one update every %d steps: %.1f min projected\n", a.train_every,
               projected / 60.0);
   std::printf("  replay memory %.1f MB, peak RSS %.1f MB\n", replay.memory_bytes() / 1048576.0, peak_rss_mb());
+  if (a.peer) {
+    std::fflush(stdout);
+    const double peer = run_peer(dims_o, dims_a, a.batch);
+    if (peer > 0)
+      std::printf("  skyisle %.1f updates/s vs PyTorch peer %.2f updates/s (best thread count): %.1f x\n", ups, peer,
+                  ups / peer);
+    else
+      throw CliError("bench train --peer: the peer script failed (output above)", 1);
+  }
 }
 
 }  // namespace
 
 void add_bench_train_command(CLI::App& bench, CommandResult&) {
   auto a = std::make_shared<BenchTrainArgs>();
-  CLI::App* c = bench.add_subcommand("train", "MADDPG update throughput, rollout speed, memory (SPEC 7)");
+  CLI::App* c = bench.add_subcommand("train", "MADDPG update throughput and GFLOP/s beside an SGEMM peak, rollout speed, memory (README: Performance)");
   c->add_option("--agents", a->agents, "Team size N of the N v N rectangle scenario (default 7)");
   c->add_option("--batch", a->batch, "Batch size (default 256)");
   c->add_option("--scenario", a->scenario, "Scenario file instead of --agents");
-  c->add_option("--repeats", a->repeats, "Repeats for the medians (default 5)");
+  c->add_option("--repeat", a->repeats, "Repeats for the medians (default 5)");
+  c->add_option("--repeats", a->repeats)->group("");  // older spelling, hidden
+  c->add_flag("--peer", a->peer,
+              "Also run the PyTorch peer (bench/peer/run-peer.sh, OpenBLAS) on the same shapes and print the ratio");
   c->add_option("--updates", a->updates, "Updates per repeat (default 40)");
   c->add_option("--threads", a->threads, "Worker threads (default 2)");
   c->add_option("--buffer", a->buffer, "Replay capacity allocated (default 5e5)");

@@ -11,12 +11,18 @@
 namespace skyisle::rl {
 namespace {
 
-AdamConfig adam_config(float lr, float clip) {
+AdamConfig adam_config(float lr, float clip, ClipMode mode) {
   AdamConfig c;
   c.lr = lr;
-  c.clip = clip > 0 ? ClipMode::GlobalNorm : ClipMode::None;
+  c.clip = clip > 0 ? mode : ClipMode::None;
   c.clip_norm = clip;
   return c;
+}
+
+std::vector<size_t> tensor_sizes(const Mlp& m) {
+  std::vector<size_t> s;
+  for (const MlpTensor& t : m.tensors()) s.push_back(t.size);
+  return s;
 }
 
 // Discrete head blocks of an agent: [offset, size) after the continuous floats.
@@ -59,8 +65,12 @@ Maddpg::Maddpg(std::vector<AgentSpec> agents, const MaddpgConfig& cfg, WorkerPoo
     n->critic.init(init_rng);
     n->target_actor.copy_params_from(n->actor);
     n->target_critic.copy_params_from(n->critic);
-    n->actor_opt = Adam(n->actor.num_params(), adam_config(cfg_.actor_lr, cfg_.grad_clip));
-    n->critic_opt = Adam(n->critic.num_params(), adam_config(cfg_.critic_lr, cfg_.grad_clip));
+    n->actor_opt = Adam(n->actor.num_params(), adam_config(cfg_.actor_lr, cfg_.grad_clip, cfg_.clip_mode));
+    n->critic_opt = Adam(n->critic.num_params(), adam_config(cfg_.critic_lr, cfg_.grad_clip, cfg_.clip_mode));
+    if (cfg_.clip_mode == ClipMode::PerTensor) {
+      n->actor_opt.set_segments(tensor_sizes(n->actor));
+      n->critic_opt.set_segments(tensor_sizes(n->critic));
+    }
     n->rng = sim::Rng(sim::mix_seed(cfg_.seed, uint64_t(3 * i + 1)));
     nets_.push_back(std::move(n));
 
@@ -72,7 +82,6 @@ Maddpg::Maddpg(std::vector<AgentSpec> agents, const MaddpgConfig& cfg, WorkerPoo
     w.raw.assign(B * A, 0.0f);
     w.soft.assign(B * A, 0.0f);
     w.d_raw.assign(B * A, 0.0f);
-    w.d_act.assign(B * A, 0.0f);
     w.dq.assign(B, 0.0f);
     w.td.assign(B, 0.0f);
     work_.push_back(std::move(w));
@@ -92,6 +101,28 @@ void Maddpg::sync_targets() {
     n->target_actor.copy_params_from(n->actor);
     n->target_critic.copy_params_from(n->critic);
   }
+}
+
+double Maddpg::update_macs(int B) const {
+  auto layer_sum = [](const std::vector<int>& d, int from) {
+    double s = 0;
+    for (size_t l = size_t(from); l + 1 < d.size(); ++l) s += double(d[l]) * d[l + 1];
+    return s;
+  };
+  const int H = cfg_.hidden, D = critic_input();
+  const std::vector<int> critic = {D, H, H, 1};
+  double macs = 0;
+  for (const AgentSpec& a : agents_) {
+    const std::vector<int> actor = {a.obs_dim, H, H, a.action_dim()};
+    const double c_all = layer_sum(critic, 0), c_hidden = layer_sum(critic, 1);
+    const double a_all = layer_sum(actor, 0), a_hidden = layer_sum(actor, 1);
+    macs += a_all;                                   // target actor forward
+    macs += c_all;                                   // target critic forward
+    macs += c_all + c_all + c_hidden;                // critic forward, dW, dX of hidden layers
+    macs += c_all + c_hidden + double(a.action_dim()) * H;  // actor-loss critic pass, dQ/d(a_i)
+    macs += a_all + a_all + a_hidden;                // actor forward, dW, dX of hidden layers
+  }
+  return macs * B;
 }
 
 void Maddpg::target_pass(int j, const MaddpgBatch& b) {
@@ -123,19 +154,16 @@ void Maddpg::target_pass(int j, const MaddpgBatch& b) {
   }
 }
 
-void Maddpg::update_agent(int i, const MaddpgBatch& b) {
-  const AgentSpec& a = agents_[size_t(i)];
+void Maddpg::critic_gradients(int i, const MaddpgBatch& b) {
   AgentNets& n = *nets_[size_t(i)];
   AgentWork& w = work_[size_t(i)];
-  const int B = b.size, A = a.action_dim(), D = critic_input(), N = num_agents();
-  const int ao = act_off_[size_t(i)];
+  const int B = b.size, N = num_agents();
   const float invB = 1.0f / float(B);
-
-  // ---- critic: y = R^(m) + gamma^m Q'(o', a'), weighted MSE ----
-  const float* qn = n.target_critic.forward(crit_next_in_.data(), B);
+  // y = R^(m) + gamma^m Q'(o', a'), weighted MSE.
+  const float* qn = n.target_critic.forward_in_place(crit_next_in_.data(), B);
   for (int r = 0; r < B; ++r) w.td[size_t(r)] = b.returns[size_t(r) * N + i] + b.discount[r] * qn[r];
   n.critic.zero_grad();
-  const float* q = n.critic.forward(crit_in_.data(), B);
+  const float* q = n.critic.forward_in_place(crit_in_.data(), B);
   double closs = 0, qsum = 0;
   for (int r = 0; r < B; ++r) {
     const float wt = b.weights ? b.weights[r] : 1.0f;
@@ -145,12 +173,20 @@ void Maddpg::update_agent(int i, const MaddpgBatch& b) {
     qsum += q[r];
     w.dq[size_t(r)] = -2.0f * wt * delta * invB;  // d/dQ of mean w (Q - y)^2
   }
-  n.critic.backward(w.dq.data(), B, true);
-  n.critic_opt.step(n.critic.params(), n.critic.grads());
+  // The critic's input is data (observations and stored actions): no dL/dInput.
+  n.critic.backward(w.dq.data(), B, true, false);
   w.critic_loss = closs / B;
   w.mean_q = qsum / B;
+}
 
-  // ---- actor: -Q_i(o, a_1..mu_i(o_i)..a_N) + logit regulariser ----
+void Maddpg::actor_gradients(int i, const MaddpgBatch& b) {
+  const AgentSpec& a = agents_[size_t(i)];
+  AgentNets& n = *nets_[size_t(i)];
+  AgentWork& w = work_[size_t(i)];
+  const int B = b.size, A = a.action_dim(), D = critic_input();
+  const int ao = act_off_[size_t(i)];
+  const float invB = 1.0f / float(B);
+  // -Q_i(o, a_1..mu_i(o_i)..a_N) + logit regulariser.
   const float* raw = n.actor.forward(w.obs.data(), B);
   std::memcpy(w.raw.data(), raw, sizeof(float) * size_t(B) * A);
   tanh_forward(w.raw.data(), B, a.continuous, A, w.soft.data(), A);
@@ -169,39 +205,57 @@ void Maddpg::update_agent(int i, const MaddpgBatch& b) {
       dst[off + m] = 1.0f;
     });
   }
-  const float* qa = n.critic.forward(w.act_in.data(), B);
+  const float* qa = n.critic.forward_in_place(w.act_in.data(), B);
   double aloss = 0;
   for (int r = 0; r < B; ++r) {
     aloss -= qa[r];
     w.dq[size_t(r)] = -invB;
   }
-  const float* din = n.critic.backward(w.dq.data(), B, false);
-  for (int r = 0; r < B; ++r)
-    std::memcpy(w.d_act.data() + size_t(r) * A, din + size_t(r) * D + total_obs_ + ao,
-                sizeof(float) * size_t(A));
-  tanh_backward(w.soft.data(), w.d_act.data(), B, a.continuous, A, w.d_raw.data(), A, false);
+  // dQ/d(a_i) only: the columns of this agent's actions in the critic input.
+  const float* din = n.critic.input_grad_range(w.dq.data(), B, total_obs_ + ao, A);
+  tanh_backward(w.soft.data(), din, B, a.continuous, A, w.d_raw.data(), A, false);
   for_each_head(a, [&](int off, int k) {
-    softmax_backward(w.soft.data() + off, w.d_act.data() + off, B, k, A, cfg_.temperature,
-                     w.d_raw.data() + off, A, false);
+    softmax_backward(w.soft.data() + off, din + off, B, k, A, cfg_.temperature, w.d_raw.data() + off, A, false);
   });
   if (cfg_.logit_reg > 0)
     logit_regulariser(w.raw.data(), B, A, A, cfg_.logit_reg, w.d_raw.data(), A);
   n.actor.zero_grad();
-  n.actor.backward(w.d_raw.data(), B, true);
-  n.actor_opt.step(n.actor.params(), n.actor.grads());
+  // The actor's input is data (the observation): no dL/dInput.
+  n.actor.backward(w.d_raw.data(), B, true, false);
   w.actor_loss = aloss / B;
+}
 
-  // ---- target networks: theta' <- tau theta + (1 - tau) theta' ----
+void Maddpg::update_agent(int i, const MaddpgBatch& b) {
+  AgentNets& n = *nets_[size_t(i)];
+  critic_gradients(i, b);
+  n.critic_opt.step(n.critic.params(), n.critic.grads());
+  // The actor loss uses the critic after its step (public MADDPG code: q_train, then p_train).
+  actor_gradients(i, b);
+  n.actor_opt.step(n.actor.params(), n.actor.grads());
+  // theta' <- tau theta + (1 - tau) theta'
   n.target_actor.soft_update_from(n.actor, cfg_.tau);
   n.target_critic.soft_update_from(n.critic, cfg_.tau);
 }
 
-UpdateStats Maddpg::update(const MaddpgBatch& b, float* priority_out) {
+void Maddpg::check_batch(const MaddpgBatch& b) const {
   if (b.size < 1 || b.size > cfg_.max_batch)
     throw std::invalid_argument("Maddpg::update: batch size " + std::to_string(b.size) +
                                 " outside [1, " + std::to_string(cfg_.max_batch) + "]");
   if (!b.obs || !b.actions || !b.returns || !b.next_obs || !b.discount)
     throw std::invalid_argument("Maddpg::update: batch is missing a buffer");
+}
+
+void Maddpg::compute_gradients(const MaddpgBatch& b) {
+  check_batch(b);
+  for (int j = 0; j < num_agents(); ++j) target_pass(j, b);
+  for (int i = 0; i < num_agents(); ++i) {
+    critic_gradients(i, b);
+    actor_gradients(i, b);
+  }
+}
+
+UpdateStats Maddpg::update(const MaddpgBatch& b, float* priority_out) {
+  check_batch(b);
   const int N = num_agents();
   auto pass = [&](int j) { target_pass(j, b); };
   auto upd = [&](int i) { update_agent(i, b); };

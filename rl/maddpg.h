@@ -16,7 +16,17 @@
 //            (forward one-hot, backward through softmax((l+g)/T)); the other agents'
 //            actions come from the batch (public MADDPG code).
 //   priority_b = mean_i |delta_b,i| (or max_i), delta = y - Q  (paper 2.1.2: global TD error)
-// Gradients are clipped to global norm grad_clip (0.5, public MADDPG code) per network.
+// Gradients are clipped to norm grad_clip (0.5, public MADDPG code) per network.
+// Clipping mode (clip_mode): GlobalNorm (default) scales a network's whole gradient
+// by min(1, clip / ||g||), keeping its direction (torch clip_grad_norm_); PerTensor
+// is the public MADDPG code's tf.clip_by_norm on each variable (weights and biases
+// of each layer separately), which changes the direction whenever some tensors
+// are clipped and others are not. GlobalNorm stays the default: it is what the
+// shipped policies and the results in docs/ were trained with, and the two modes
+// agree whenever no tensor exceeds the norm.
+// Only gradients that are used are computed: no dL/dInput for the critic's and
+// the actor's inputs (data), and for the actor loss only dQ/d(a_i), the columns
+// of agent i's actions in its critic's input.
 // Agents update independently after the shared target pass, split over the worker
 // pool (task i = agent i): deterministic for any thread count. No allocation in
 // update(): every buffer is sized at construction for max_batch.
@@ -43,6 +53,7 @@ struct MaddpgConfig {
   float grad_clip = 0.5f;      // public MADDPG code
   float logit_reg = 1e-3f;     // public MADDPG code
   float temperature = 1.0f;    // Gumbel-softmax temperature
+  ClipMode clip_mode = ClipMode::GlobalNorm;  // see the header comment
   int max_batch = 256;         // largest batch update()/actor_forward() accept
   PriorityMode priority = PriorityMode::Mean;
   uint64_t seed = 1;
@@ -98,8 +109,23 @@ class Maddpg {
   // |delta| per row into priority_out [B] (may be nullptr).
   UpdateStats update(const MaddpgBatch& batch, float* priority_out);
 
+  // The gradients of one update without applying them (a gradient-check seam):
+  // the target pass, then per agent the critic loss gradient into
+  // nets(i).critic.grads() and the actor loss gradient into nets(i).actor.grads(),
+  // unclipped, both at the current parameters (update() steps the critic between
+  // the two). Draws the same Gumbel noise from nets(i).rng as update() would.
+  void compute_gradients(const MaddpgBatch& batch);
+
   // Target networks <- online networks (after init or behaviour cloning).
   void sync_targets();
+
+  // Multiply-adds of the network passes one update() runs at batch B (GEMM work
+  // only: bias, ReLU, heads and Adam are O(params) or O(B * outputs)). Per agent i:
+  // target critic forward, critic forward + weight gradients + hidden-layer input
+  // gradients, the actor-loss critic forward + dQ/d(a_i) (hidden layers and the
+  // a_i columns of the first layer), actor forward + weight gradients; plus every
+  // target actor's forward once. A FLOP figure is 2 x this.
+  double update_macs(int B) const;
 
   AgentNets& nets(int i) { return *nets_[size_t(i)]; }
   const AgentNets& nets(int i) const { return *nets_[size_t(i)]; }
@@ -109,6 +135,9 @@ class Maddpg {
  private:
   void target_pass(int j, const MaddpgBatch& b);
   void update_agent(int i, const MaddpgBatch& b);
+  void critic_gradients(int i, const MaddpgBatch& b);
+  void actor_gradients(int i, const MaddpgBatch& b);
+  void check_batch(const MaddpgBatch& b) const;
 
   std::vector<AgentSpec> agents_;
   MaddpgConfig cfg_;
@@ -119,16 +148,16 @@ class Maddpg {
   int64_t updates_ = 0;
 
   // Workspace (sized for cfg_.max_batch at construction).
-  std::vector<float> crit_in_;        // [B][D]  [o | a]
-  std::vector<float> crit_next_in_;   // [B][D]  [o' | a']
+  // The critics read these in place (Mlp::forward_in_place): 64-byte aligned.
+  AlignedFloats crit_in_;             // [B][D]  [o | a]
+  AlignedFloats crit_next_in_;        // [B][D]  [o' | a']
   struct AgentWork {
     std::vector<float> obs;           // [B][obs_i]   o_i gathered
     std::vector<float> next_obs;      // [B][obs_i]   o'_i gathered
-    std::vector<float> act_in;        // [B][D]       [o | a with a_i = mu_i(o_i)]
+    AlignedFloats act_in;             // [B][D]       [o | a with a_i = mu_i(o_i)]
     std::vector<float> raw;           // [B][act_i]   actor pre-activations
     std::vector<float> soft;          // [B][act_i]   tanh | Gumbel-softmax y
     std::vector<float> d_raw;         // [B][act_i]
-    std::vector<float> d_act;         // [B][act_i]
     std::vector<float> dq;            // [B]
     std::vector<float> td;            // [B]          delta = y - Q
     double critic_loss = 0, actor_loss = 0, mean_q = 0;

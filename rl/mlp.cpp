@@ -67,16 +67,31 @@ const float* Mlp::forward(const float* x, int batch) {
     throw std::invalid_argument("Mlp::forward: batch " + std::to_string(batch) +
                                 " outside [1, " + std::to_string(max_batch_) + "]");
   std::memcpy(acts_[0].data(), x, sizeof(float) * size_t(dims_[0]) * batch);
+  input_ = acts_[0].data();
+  return run_forward(batch);
+}
+
+const float* Mlp::forward_in_place(const float* x, int batch) {
+  if (batch <= 0 || batch > max_batch_)
+    throw std::invalid_argument("Mlp::forward: batch " + std::to_string(batch) +
+                                " outside [1, " + std::to_string(max_batch_) + "]");
+  input_ = x;
+  return run_forward(batch);
+}
+
+const float* Mlp::run_forward(int batch) {
   const int L = num_layers();
   for (int l = 0; l < L; ++l) {
     const int in = dims_[l], out = dims_[l + 1];
-    CMatMap X(acts_[l].data(), in, batch);
+    CMatMap X(l == 0 ? input_ : acts_[l].data(), in, batch);
     CMatMap Wc(params_.data() + w_off_[l], in, out);
     CVecMap b(params_.data() + b_off_[l], out);
     MatMap Y(acts_[l + 1].data(), out, batch);
     Y.noalias() = Wc.transpose() * X;
-    Y.colwise() += b;
-    if (l + 1 < L) Y = Y.cwiseMax(0.0f);  // ReLU on hidden layers (SPEC 4)
+    if (l + 1 < L)
+      Y = (Y.colwise() + b).cwiseMax(0.0f);  // bias and ReLU in one pass (hidden layers)
+    else
+      Y.colwise() += b;
   }
   last_batch_ = batch;
   return acts_[L].data();
@@ -109,7 +124,7 @@ const float* Mlp::backward_impl(const float* dout, int batch, bool accumulate_pa
   for (int l = L - 1; l >= 0; --l) {
     const int in = dims_[l], out = dims_[l + 1];
     CMatMap D(delta, out, batch);
-    CMatMap X(acts_[l].data(), in, batch);
+    CMatMap X(l == 0 ? input_ : acts_[l].data(), in, batch);
     CMatMap Wc(params_.data() + w_off_[l], in, out);
     if (accumulate_param_grads) {
       MatMap dW(grads_.data() + w_off_[l], in, out);

@@ -79,6 +79,11 @@ class Mlp {
   // x: [batch][in] row-major (copied into the workspace, so the caller may reuse
   // it). Returns the output [batch][out] row-major, valid until the next forward.
   const float* forward(const float* x, int batch);
+  // The same without the copy: x is read in place, so it must stay valid and
+  // unchanged until the backward of this batch (the update's critic inputs, 1 MB
+  // per pass at 7 v 7, batch 256). Bit-identical to forward for a 64-byte
+  // aligned x.
+  const float* forward_in_place(const float* x, int batch);
 
   // dout: [batch][out] = dLoss/dOutput for the batch of the LAST forward (same
   // batch size). Accumulates dLoss/dParams into grads() (+=) when
@@ -112,6 +117,8 @@ class Mlp {
   std::vector<AlignedFloats> acts_;
   AlignedFloats delta_a_, delta_b_;  // ping-pong backward buffers, max width
   int last_batch_ = -1;
+  const float* input_ = nullptr;     // input of the last forward: acts_[0] or the caller's x
+  const float* run_forward(int batch);
   const float* backward_impl(const float* dout, int batch, bool accumulate, bool input_grad,
                              int begin, int count);
 };

@@ -13,6 +13,8 @@ set(RL_CORE_TESTS
 set(RL_TRAINER_TESTS
   test_train_config.cpp
   test_maddpg.cpp
+  test_maddpg_gradcheck.cpp
+  test_wiring.cpp
   test_trainer.cpp
   test_behaviour_cloning.cpp
 )

@@ -246,5 +246,27 @@ TEST(Mlp, ResultsDoNotDependOnCallerBufferAlignment) {
   }
 }
 
+TEST(Mlp, ForwardInPlaceEqualsForwardBitForBit) {
+  // The update's critics read their input in place (no copy): same outputs,
+  // same parameter and input gradients as the copying forward, for an aligned x.
+  Mlp a(MlpShape{37, {64, 64}, 1}, 32), b(MlpShape{37, {64, 64}, 1}, 32);
+  sim::Rng rng(21);
+  a.init(rng);
+  b.copy_params_from(a);
+  AlignedFloats x(32 * 37);
+  std::vector<float> d(32);
+  for (float& v : x) v = rng.uniform(-1, 1);
+  for (float& v : d) v = rng.uniform(-1, 1);
+  a.zero_grad();
+  b.zero_grad();
+  const float* ya = a.forward(x.data(), 32);
+  const float* yb = b.forward_in_place(x.data(), 32);
+  for (int r = 0; r < 32; ++r) EXPECT_EQ(ya[r], yb[r]);
+  const float* da = a.backward(d.data(), 32);
+  const float* db = b.backward(d.data(), 32);
+  for (int k = 0; k < 32 * 37; ++k) ASSERT_EQ(da[k], db[k]) << k;
+  for (size_t k = 0; k < a.num_params(); ++k) ASSERT_EQ(a.grads()[k], b.grads()[k]) << k;
+}
+
 }  // namespace
 }  // namespace skyisle::rl
