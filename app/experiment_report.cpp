@@ -168,7 +168,14 @@ std::vector<RunResult> collect_results(const ExperimentPlan& plan, const Experim
           f.preservation = metric_mean(j, "preservation");
           f.win = metric_mean(j, "win_rate");
           f.capture = metric_mean(j, "capture_rate");
-          f.missions = j.value("episodes", 0);
+          // `eval --json`: "missions" (count) with "episodes" as per-mission rows;
+          // older files carry the count in "episodes".
+          if (j.contains("missions") && j["missions"].is_number_integer())
+            f.missions = j["missions"].get<int>();
+          else if (j.contains("episodes") && j["episodes"].is_number_integer())
+            f.missions = j["episodes"].get<int>();
+          else if (j.contains("episodes") && j["episodes"].is_array())
+            f.missions = static_cast<int>(j["episodes"].size());
           // Counts when `eval` wrote them, else from the rates.
           f.wins = j.contains("wins") && j["wins"].is_number_integer() ? j["wins"].get<int>()
                                                                        : int(std::lround(f.win * f.missions));
