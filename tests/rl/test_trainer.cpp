@@ -265,8 +265,9 @@ TEST(TrainerRunFolder, ResumedRecentTenCoversEpisodesBeforeTheResume) {
     t.run(false);
   }
   TrainSummary resumed = Trainer(s, c, b).run(true);
-  EXPECT_DOUBLE_EQ(resumed.recent_reward, full.recent_reward);
-  EXPECT_DOUBLE_EQ(resumed.recent_preservation, full.recent_preservation);
+  // Episodes before the resume are read back from metrics.csv (6 decimals).
+  EXPECT_NEAR(resumed.recent_reward, full.recent_reward, 1e-5);
+  EXPECT_NEAR(resumed.recent_preservation, full.recent_preservation, 1e-5);
 }
 
 // A stop flag set (as the SIGINT handler does) ends the run at a round with a checkpoint.
