@@ -15,6 +15,8 @@ set(APP_SOURCES
   cmd_train.cpp
   cmd_eval.cpp
   cmd_policy.cpp
+  policy_arg.cpp
+  battle_output.cpp
   cmd_bench_train.cpp
   statistics.cpp
   experiment_plan.cpp

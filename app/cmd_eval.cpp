@@ -1,23 +1,25 @@
-// app/cmd_eval.cpp — `skyisle eval CHECKPOINT --scenario S`: the paper's
-// evaluation (section 4: N island-capture missions): average reward and
-// preservation rate with 95 % Student-t intervals, win and capture rates with
-// Wilson intervals; optionally one .skyrep replay per battle.
+// app/cmd_eval.cpp — `skyisle eval CHECKPOINT [--scenario S]`: the paper's
+// evaluation (section 4: N island-capture missions), told apart by outcome:
+// win, capture, loss and draw rates with Wilson 95 % intervals, average reward
+// and preservation rate with Student-t 95 % intervals (app/statistics.h), kills
+// and losses per mission, and one JSON row per mission. Battles run through
+// sim::run_episode (sim/episode.h), the same loop and seeds as `skyisle simulate`.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
-#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "app/battle_output.h"
 #include "app/commands.h"
-#include "rl/trainer.h"
+#include "app/policy_arg.h"
 #include "app/scenario_arg.h"
 #include "app/statistics.h"
 #include "rl/actor_policy.h"
 #include "rl/checkpoint.h"
 #include "sim/arena.h"
-#include "sim/policy.h"
+#include "sim/episode.h"
 #include "sim/replay.h"
 
 namespace skyisle::app {
@@ -29,100 +31,123 @@ struct EvalArgs {
   uint64_t seed = 12345;
 };
 
+nlohmann::ordered_json ci_json(const MeanCi& m) { return {{"mean", m.mean}, {"lo", m.lo}, {"hi", m.hi}}; }
+
 void run_eval(const EvalArgs& a) {
-  sim::Scenario s = load_scenario_or_throw(a.scenario);
   if (a.episodes < 1) throw CliError("--episodes must be >= 1", 2);
-  rl::LoadedPolicy lp;
-  try {
-    lp = rl::load_policy(a.checkpoint, "red", 1);
-  } catch (const rl::CheckpointError& e) {
-    throw CliError(e.what());
+  if (a.max_steps < 0) throw CliError("--max-steps: must be >= 1, got " + std::to_string(a.max_steps), 2);
+  rl::LoadedPolicy lp = load_policy_or_throw(a.checkpoint, "red", "");
+  // The scenario: --scenario, else the one stored in the checkpoint.
+  sim::Scenario s;
+  std::string scenario_source = a.scenario;
+  if (!a.scenario.empty()) {
+    s = load_scenario_or_throw(a.scenario);
+  } else {
+    if (lp.scenario_json.empty())
+      throw CliError(lp.path + ": metadata key 'scenario' absent; give --scenario");
+    scenario_source = lp.path + " (metadata scenario)";
+    sim::ScenarioLoad load = sim::parse_scenario(lp.scenario_json, scenario_source);
+    if (!load.scenario) {
+      std::string msg = "cannot use the checkpoint's scenario; give --scenario:";
+      for (const auto& p : load.problems) msg += "\n  " + sim::format_problem(scenario_source, p);
+      throw CliError(msg);
+    }
+    s = *load.scenario;
   }
   // Missions as long as the training episodes unless asked otherwise.
-  s.max_steps = a.max_steps > 0 ? a.max_steps : lp.config.max_steps;
-  // The scenario's own reward allocation (Table 1 as is by default) for every
-  // policy, so average rewards are comparable whatever allocation trained them
-  // (rainbow trains on dynamic difference rewards, paper 2.1.3).
+  if (a.max_steps > 0)
+    s.max_steps = a.max_steps;
+  else if (lp.config.max_steps > 0)
+    s.max_steps = lp.config.max_steps;
   sim::Arena arena(s);
-  rl::TeamSpec env = rl::make_team_spec(arena, 0);
   try {
-    rl::check_team_compatible(lp.spec, env, lp.path, "scenario " + a.scenario);
+    rl::check_team_compatible(lp.spec, rl::make_team_spec(arena, 0), lp.path, "scenario " + scenario_source);
   } catch (const rl::CheckpointError& e) {
     throw CliError(e.what());
   }
-  rl::ActorPolicy red(*lp.nets, lp.spec, "maddpg");
-  std::unique_ptr<sim::Policy> blue = sim::make_policy(a.blue);
-  std::unique_ptr<rl::LoadedPolicy> blue_nets;
-  if (!blue) {
-    try {
-      blue_nets = std::make_unique<rl::LoadedPolicy>(rl::load_policy(a.blue, "red", 1));
-      rl::check_team_compatible(blue_nets->spec, rl::make_team_spec(arena, 1), blue_nets->path, "the blue side");
-    } catch (const rl::CheckpointError& e) {
-      throw CliError("--blue: " + std::string(e.what()));
-    }
-    blue = std::make_unique<rl::ActorPolicy>(*blue_nets->nets, blue_nets->spec, "checkpoint");
-  }
-  namespace fs = std::filesystem;
-  if (!a.record.empty()) {
-    std::error_code ec;
-    fs::create_directories(a.record, ec);
-    if (ec) throw CliError(a.record + ": cannot create the replay folder");
-  }
-  std::vector<double> rewards, preservation;
-  int wins = 0, captures = 0, kills = 0, losses = 0;
-  std::vector<sim::UavAction> actions(size_t(arena.num_uavs()));
-  const size_t NR = size_t(arena.team_size(0));
+  const std::string red_label = "maddpg:" + lp.path;
+  rl::ActorPolicy red(*lp.nets, lp.spec, red_label);
+  SidePolicy blue = make_side_policy(a.blue, 1, arena, "--blue", a.checkpoint);
+  if (!a.record.empty()) prepare_record(a.record);
+
+  std::vector<double> rewards, preservation, kills, losses;
+  int wins = 0, captures = 0, defeats = 0, draws = 0;
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   for (int e = 0; e < a.episodes; ++e) {
-    const uint64_t seed = sim::mix_seed(a.seed, uint64_t(e));
-    arena.reset(seed);
-    red.reset(arena, 0, sim::mix_seed(seed, 1));
-    blue->reset(arena, 1, sim::mix_seed(seed, 2));
     sim::ReplayWriter rec;
-    if (!a.record.empty()) {
-      char name[64];
-      std::snprintf(name, sizeof name, "battle_%04d.skyrep", e + 1);
-      rec.open((fs::path(a.record) / name).string(), arena, "maddpg:" + lp.path, blue->name());
-    }
-    std::span<sim::UavAction> all(actions);
-    while (!arena.state().done()) {
-      red.act(arena, 0, all.subspan(0, NR));
-      blue->act(arena, 1, all.subspan(NR));
-      arena.step(actions);
-      if (rec.is_open()) rec.add_step(arena, actions);
-    }
+    const std::string path = a.record.empty() ? std::string() : record_path(a.record, e, a.episodes);
+    sim::EpisodeObserver observer;
+    if (!path.empty())
+      observer = [&](const sim::Arena& ar, int step, std::span<const sim::UavAction> actions) {
+        if (step == 0)
+          rec.open(path, ar, red_label, blue.label);
+        else
+          rec.add_step(ar, actions);
+      };
+    const sim::EpisodeResult r =
+        sim::run_episode(arena, red, *blue.policy, sim::episode_seeds(a.seed, uint64_t(e)), observer);
     if (rec.is_open()) rec.finish(arena);
-    sim::EpisodeMetrics m = arena.metrics(0);
+    const sim::EpisodeMetrics& m = r.metrics[0];
     rewards.push_back(m.average_reward);
     preservation.push_back(m.preservation);
+    kills.push_back(m.kills);
+    losses.push_back(m.losses);
     wins += m.outcome == sim::Outcome::Win;
+    defeats += m.outcome == sim::Outcome::Loss;
+    draws += m.outcome == sim::Outcome::Draw;
     captures += m.captured;
-    kills += m.kills;
-    losses += m.losses;
+    rows.push_back(episode_json(e, r, path));
   }
-  MeanCi r = mean_ci95(rewards), p = mean_ci95(preservation);
-  MeanCi w = wilson_ci95(wins, a.episodes), c = wilson_ci95(captures, a.episodes);
-  std::printf("eval %s on %s vs %s, %d missions (seed %llu)\n", lp.path.c_str(), s.name.c_str(), blue->name(),
-              a.episodes, (unsigned long long)a.seed);
-  std::printf("  average reward     %8.3f  95%% CI [%.3f, %.3f]\n", r.mean, r.lo, r.hi);
-  std::printf("  preservation rate  %8.3f  95%% CI [%.3f, %.3f]\n", p.mean, p.lo, p.hi);
-  std::printf("  win rate           %8.3f  95%% CI [%.3f, %.3f]\n", w.mean, w.lo, w.hi);
-  std::printf("  capture rate       %8.3f  95%% CI [%.3f, %.3f]\n", c.mean, c.lo, c.hi);
-  std::printf("  kills / mission    %8.3f   losses / mission %.3f\n", double(kills) / a.episodes,
-              double(losses) / a.episodes);
+  // Student-t intervals, cut to the range the quantity can take.
+  const double units = double(arena.team_size(0)), enemies = double(arena.team_size(1));
+  const MeanCi rw = mean_ci95(rewards), p = clamp_ci(mean_ci95(preservation), 0.0, 1.0);
+  const MeanCi k = clamp_ci(mean_ci95(kills), 0.0, enemies), l = clamp_ci(mean_ci95(losses), 0.0, units);
+  const MeanCi w = wilson_ci95(wins, a.episodes), c = wilson_ci95(captures, a.episodes);
+  const MeanCi lo = wilson_ci95(defeats, a.episodes), d = wilson_ci95(draws, a.episodes);
+  const bool text = a.json_out != "-";
+  if (text) {
+    std::printf("eval %s on %s vs %s, %d missions of <= %d steps (seed %llu)\n", lp.path.c_str(), s.name.c_str(),
+                blue.label.c_str(), a.episodes, s.max_steps, (unsigned long long)a.seed);
+    auto line = [](const char* what, const MeanCi& m, int count, int n) {
+      if (count >= 0)
+        std::printf("  %-18s %8.3f  95%% CI [%.3f, %.3f]  (%d of %d)\n", what, m.mean, m.lo, m.hi, count, n);
+      else
+        std::printf("  %-18s %8.3f  95%% CI [%.3f, %.3f]\n", what, m.mean, m.lo, m.hi);
+    };
+    line("win rate", w, wins, a.episodes);
+    line("capture rate", c, captures, a.episodes);
+    line("loss rate", lo, defeats, a.episodes);
+    line("draw rate", d, draws, a.episodes);
+    line("average reward", rw, -1, 0);
+    line("preservation rate", p, -1, 0);
+    line("kills / mission", k, -1, 0);
+    line("losses / mission", l, -1, 0);
+  }
   if (!a.json_out.empty()) {
-    char buf[1024];
-    std::snprintf(buf, sizeof buf,
-                  "{\"checkpoint\": \"%s\", \"scenario\": \"%s\", \"blue\": \"%s\", \"episodes\": %d,\n"
-                  " \"average_reward\": [%.6f, %.6f, %.6f],\n \"preservation\": [%.6f, %.6f, %.6f],\n"
-                  " \"win_rate\": [%.6f, %.6f, %.6f],\n \"capture_rate\": [%.6f, %.6f, %.6f]}\n",
-                  lp.path.c_str(), s.name.c_str(), blue->name(), a.episodes, r.mean, r.lo, r.hi, p.mean, p.lo,
-                  p.hi, w.mean, w.lo, w.hi, c.mean, c.lo, c.hi);
+    nlohmann::ordered_json out = {
+        {"checkpoint", lp.path},
+        {"scenario", scenario_source},
+        {"scenario_name", s.name},
+        {"red", red_label},
+        {"blue", blue.label},
+        {"seed", a.seed},
+        {"max_steps", s.max_steps},
+        {"missions", a.episodes},
+        {"wins", wins},
+        {"captures", captures},
+        {"defeats", defeats},
+        {"draws", draws},
+        {"win_rate", ci_json(w)},
+        {"capture_rate", ci_json(c)},
+        {"loss_rate", ci_json(lo)},
+        {"draw_rate", ci_json(d)},
+        {"average_reward", ci_json(rw)},
+        {"preservation", ci_json(p)},
+        {"kills", ci_json(k)},
+        {"losses", ci_json(l)},
+        {"episodes", rows}};
     // Atomic: `skyisle experiment` treats an existing eval.json as a finished run.
-    try {
-      rl::write_file_atomic(a.json_out, buf);
-    } catch (const std::exception& e) {
-      throw CliError(a.json_out + ": cannot write: " + e.what());
-    }
+    write_json_output(a.json_out, out);
   }
 }
 
@@ -130,15 +155,28 @@ void run_eval(const EvalArgs& a) {
 
 void add_eval_command(CLI::App& app, CommandResult&) {
   auto a = std::make_shared<EvalArgs>();
-  CLI::App* c = app.add_subcommand("eval", "Evaluate a checkpoint's red actors over N missions (paper section 4)");
-  c->add_option("checkpoint", a->checkpoint, "Checkpoint (.safetensors) or run folder")->required();
-  c->add_option("--scenario", a->scenario, "Scenario JSON file")->required();
+  CLI::App* c = app.add_subcommand(
+      "eval", "Evaluate a checkpoint's red actors over N missions (paper section 4): win, capture, loss and "
+              "draw rates, reward, preservation, kills and losses, with 95 % intervals");
+  c->add_option("checkpoint", a->checkpoint, "Checkpoint (.safetensors), run folder or exported policy file")
+      ->required();
+  c->add_option("--scenario", a->scenario, "Scenario JSON file (default: the scenario stored in the checkpoint)");
   c->add_option("--episodes", a->episodes, "Missions (default 100)");
-  c->add_option("--seed", a->seed, "Seed of the missions");
-  c->add_option("--blue", a->blue, "Blue side: idle | random | rule | CHECKPOINT (default rule)");
+  c->add_option("--seed", a->seed,
+                "Base seed; mission e: arena seed mix_seed(seed, e), policy seeds as in sim/episode.h "
+                "(the same battles as `simulate --seed`)");
+  c->add_option("--blue", a->blue,
+                "Blue side: idle | random | rule (default) | maddpg (the co-trained blue side stored in "
+                "CHECKPOINT) | PATH (a checkpoint, run folder or policy file whose red actors fly blue)");
   c->add_option("--max-steps", a->max_steps, "Steps per mission (default: the training max_steps)");
-  c->add_option("--record", a->record, "Write one .skyrep replay per battle into this folder");
-  c->add_option("--json", a->json_out, "Also write the figures as JSON");
+  c->add_option("--record", a->record,
+                "Replays: a folder (battle_0000.skyrep, ...) or OUT.skyrep (OUT_0000.skyrep, ...); numbered by "
+                "mission from 0");
+  c->add_option("--json", a->json_out,
+                "Write the figures ({\"mean\", \"lo\", \"hi\"}), counts and one row per mission as JSON to OUT "
+                "('-': stdout, no text)");
+  c->footer("Example: skyisle eval assets/policies/5v5_rectangle.safetensors --blue rule --episodes 100 "
+            "--seed 7 --json eval.json");
   c->callback([a] { run_eval(*a); });
 }
 

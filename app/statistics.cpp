@@ -1,5 +1,7 @@
+// app/statistics.cpp — see statistics.h.
 #include "app/statistics.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace skyisle::app {
@@ -43,10 +45,17 @@ MeanCi wilson_ci95(int k, int n) {
   const double centre = (p + z2 / (2 * n)) / (1 + z2 / n);
   const double half = z * std::sqrt(p * (1 - p) / n + z2 / (4.0 * n * n)) / (1 + z2 / n);
   r.mean = p;
-  r.lo = centre - half;
-  r.hi = centre + half;
+  // Clamped: rounding can put the bounds a hair outside [0, 1] at k = 0 or k = n.
+  r.lo = std::clamp(centre - half, 0.0, 1.0);
+  r.hi = std::clamp(centre + half, 0.0, 1.0);
   r.stddev = std::sqrt(p * (1 - p));
   return r;
+}
+
+MeanCi clamp_ci(MeanCi m, double lo, double hi) {
+  m.lo = std::clamp(m.lo, lo, hi);
+  m.hi = std::clamp(m.hi, lo, hi);
+  return m;
 }
 
 }  // namespace skyisle::app

@@ -15,7 +15,11 @@ struct MeanCi {
 // Two-sided 95 % Student-t critical value for `dof` degrees of freedom.
 double t_critical_95(int dof);
 MeanCi mean_ci95(const std::vector<double>& xs);
-// Wilson score interval for k successes in n trials.
+// Wilson score interval for k successes in n trials (z = 1.96), within [0, 1];
+// mean = k / n. Used for every rate (win, capture, loss, draw) the reports print.
 MeanCi wilson_ci95(int successes, int trials);
+// The interval of a quantity known to lie in [lo, hi] (a preservation rate in
+// [0, 1], a count >= 0), cut to that range; the mean is unchanged.
+MeanCi clamp_ci(MeanCi m, double lo, double hi);
 
 }  // namespace skyisle::app

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "sim/side_frame.h"
+
 namespace skyisle::rl {
 
 TeamSpec make_team_spec(const sim::Arena& arena, int team) {
@@ -44,7 +46,8 @@ void ActorPolicy::act(const sim::Arena& arena, int team, std::span<sim::UavActio
     arena.observe(team, u, obs_.data());
     const float* raw = nets_.actor_forward(u, obs_.data(), 1);
     deterministic_action(spec_.heads[size_t(u)], raw, act_.data());
-    out[size_t(u)] = to_uav_action(spec_.heads[size_t(u)], act_.data());
+    // The actor acts in its team's frame (sim/side_frame.h); the world gets it back.
+    out[size_t(u)] = sim::to_world_action(to_uav_action(spec_.heads[size_t(u)], act_.data()), team);
   }
 }
 

@@ -1,6 +1,8 @@
 // rl/actor_policy.h — trained actors acting as a sim::Policy (decentralised
 // execution, paper section 2 CTDE): each unit observes from its team's picture
-// and its own actor picks the action deterministically (tanh, argmax). Used by
+// and its own actor picks the action deterministically (tanh, argmax). On team 1
+// the observation is already in blue's mirrored frame and the action goes back
+// through sim::to_world_action (sim/side_frame.h), so red's actors fly blue. Used by
 // `eval`, by a frozen-checkpoint blue side and as a behaviour-cloning expert.
 #pragma once
 #include <string>

@@ -41,3 +41,34 @@ TEST(Statistics, WilsonIntervalForRates) {
   EXPECT_NEAR(z.lo, 0.0, 1e-12);
   EXPECT_GT(z.hi, 0.1);
 }
+
+TEST(Statistics, WilsonIntervalIsClampedToUnitRange) {
+  // 20 of 20: Wilson 95 % = [0.8389, 1]; the upper bound is exactly 1, never above.
+  MeanCi all = wilson_ci95(20, 20);
+  EXPECT_DOUBLE_EQ(all.mean, 1.0);
+  EXPECT_NEAR(all.lo, 0.8389, 1e-3);
+  EXPECT_LE(all.hi, 1.0);
+  EXPECT_NEAR(all.hi, 1.0, 1e-12);
+  // 0 of 1: [0, 0.7935]; the lower bound is not negative.
+  MeanCi one = wilson_ci95(0, 1);
+  EXPECT_GE(one.lo, 0.0);
+  EXPECT_NEAR(one.hi, 0.7935, 1e-3);
+  // 50 of 100: [0.4038, 0.5962] (symmetric around one half).
+  MeanCi half = wilson_ci95(50, 100);
+  EXPECT_NEAR(half.lo, 0.4038, 1e-3);
+  EXPECT_NEAR(half.hi, 0.5962, 1e-3);
+  for (int k = 0; k <= 7; ++k) {
+    MeanCi m = wilson_ci95(k, 7);
+    EXPECT_GE(m.lo, 0.0) << k;
+    EXPECT_LE(m.hi, 1.0) << k;
+    EXPECT_LE(m.lo, m.mean) << k;
+    EXPECT_GE(m.hi, m.mean) << k;
+  }
+}
+
+TEST(Statistics, ClampCiCutsTheIntervalNotTheMean) {
+  MeanCi m = clamp_ci(mean_ci95({0.4, 1.0}), 0.0, 1.0);  // t-interval 0.7 +- 3.81
+  EXPECT_DOUBLE_EQ(m.mean, 0.7);
+  EXPECT_DOUBLE_EQ(m.lo, 0.0);
+  EXPECT_DOUBLE_EQ(m.hi, 1.0);
+}

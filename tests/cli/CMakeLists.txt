@@ -1,0 +1,18 @@
+# tests/cli — end-to-end tests of `skyisle simulate`, `eval` and `policy` on the
+# committed runs in tests/data/runs (one ctest per case of eval_cli_test.sh).
+if(TARGET skyisle)
+  foreach(case same_battle eval_json record_numbering blue_maddpg blue_checkpoint scenario_from_checkpoint
+               policy_export policy_act_errors bad_checkpoints)
+    add_test(NAME cli_${case}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/eval_cli_test.sh $<TARGET_FILE:skyisle>
+                     ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/${case} ${case})
+    set_tests_properties(cli_${case} PROPERTIES TIMEOUT 300)
+  endforeach()
+  # `validate` and `edit` (tests/cli/scenario_cli_test.sh).
+  foreach(case validate_ranges validate_reference edit_usage edit_video)
+    add_test(NAME cli_scenario_${case}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scenario_cli_test.sh $<TARGET_FILE:skyisle>
+                     ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/scenario_${case} ${case})
+    set_tests_properties(cli_scenario_${case} PROPERTIES TIMEOUT 300)
+  endforeach()
+endif()
