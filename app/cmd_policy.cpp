@@ -1,12 +1,18 @@
-// app/cmd_policy.cpp — `skyisle policy act CHECKPOINT --agent red/K --obs FILE`:
-// the actor's outputs for given observation vectors, per head, as JSON — for
-// inspection and for checking a checkpoint against other frameworks (the same
-// safetensors opened in PyTorch must give the same numbers).
-// FILE: JSON (an array of vectors, or {"obs": [...]}) or CSV (one vector per row).
+// app/cmd_policy.cpp — trained policies as files.
+// `skyisle policy act CHECKPOINT --agent red/K --obs FILE`: the actor's outputs
+// for given observation vectors, per head, as JSON — for inspection and for
+// checking a checkpoint against other frameworks (the same safetensors opened in
+// PyTorch must give the same numbers). FILE: JSON (an array of vectors, or
+// {"obs": [...]}) or CSV (one vector per line). Rows count from 0 everywhere,
+// in the output's "row" and in error messages; values must be finite.
+// `skyisle policy export CHECKPOINT --out FILE.safetensors`: the red actors and
+// the metadata to fly them (rl/checkpoint.h), accepted wherever a checkpoint is.
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <cerrno>
 #include <cmath>
+#include <filesystem>
 #include <cstdio>
 #include <fstream>
 #include <memory>
@@ -23,6 +29,10 @@ namespace {
 
 struct PolicyActArgs {
   std::string checkpoint, agent, obs_file;
+};
+
+struct PolicyExportArgs {
+  std::string checkpoint, out;
 };
 
 std::vector<std::vector<float>> read_obs(const std::string& path) {
@@ -51,8 +61,14 @@ std::vector<std::vector<float>> read_obs(const std::string& path) {
       std::vector<float> v;
       for (size_t c = 0; c < j[r].size(); ++c) {
         if (!j[r][c].is_number())
-          throw CliError(path + ": obs[" + std::to_string(r) + "][" + std::to_string(c) + "] is not a number");
-        v.push_back(j[r][c].get<float>());
+          throw CliError(path + ": row " + std::to_string(r) + ", column " + std::to_string(c) + " (obs[" +
+                         std::to_string(r) + "][" + std::to_string(c) + "]) is not a number");
+        const double x = j[r][c].get<double>();
+        if (!std::isfinite(x) || !std::isfinite(float(x)))
+          throw CliError(path + ": row " + std::to_string(r) + ", column " + std::to_string(c) + " (obs[" +
+                         std::to_string(r) + "][" + std::to_string(c) + "]): " + j[r][c].dump() +
+                         " is not a finite number (as float32)");
+        v.push_back(float(x));
       }
       rows.push_back(std::move(v));
     }
@@ -64,19 +80,23 @@ std::vector<std::vector<float>> read_obs(const std::string& path) {
   while (std::getline(lines, line)) {
     ++ln;
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    const std::string where = path + ": row " + std::to_string(rows.size()) + " (line " + std::to_string(ln) + ")";
     std::vector<float> v;
     std::stringstream ls(line);
     std::string cell;
     int col = 0;
     while (std::getline(ls, cell, ',')) {
-      ++col;
       char* end = nullptr;
-      float x = std::strtof(cell.c_str(), &end);
+      errno = 0;
+      const double x = std::strtod(cell.c_str(), &end);
       while (end && (*end == ' ' || *end == '\r' || *end == '\t')) ++end;
       if (end == cell.c_str() || (end && *end != '\0'))
-        throw CliError(path + ": line " + std::to_string(ln) + ", column " + std::to_string(col) + ": '" + cell +
-                       "' is not a number");
-      v.push_back(x);
+        throw CliError(where + ", column " + std::to_string(col) + ": '" + cell + "' is not a number");
+      if (!std::isfinite(x) || !std::isfinite(float(x)))
+        throw CliError(where + ", column " + std::to_string(col) + ": '" + cell +
+                       "' is not a finite number (as float32)");
+      v.push_back(float(x));
+      ++col;
     }
     rows.push_back(std::move(v));
   }
@@ -98,7 +118,7 @@ void run_policy_act(const PolicyActArgs& a) {
   try {
     lp = rl::load_policy(a.checkpoint, side, 1);
   } catch (const rl::CheckpointError& e) {
-    throw CliError(e.what());
+    throw CliError(std::string("--agent ") + a.agent + ": " + e.what());
   }
   if (unit >= lp.nets->num_agents())
     throw CliError("--agent: " + a.agent + " does not exist; the checkpoint's " + side + " side has units 0.." +
@@ -109,7 +129,7 @@ void run_policy_act(const PolicyActArgs& a) {
   nlohmann::ordered_json out = nlohmann::ordered_json::array();
   for (size_t r = 0; r < rows.size(); ++r) {
     if (int(rows[r].size()) != spec.obs_dim)
-      throw CliError(a.obs_file + ": row " + std::to_string(r + 1) + " has " + std::to_string(rows[r].size()) +
+      throw CliError(a.obs_file + ": row " + std::to_string(r) + " has " + std::to_string(rows[r].size()) +
                      " values; " + a.agent + " (" + (lp.spec.types[size_t(unit)] == sim::UavType::Fighter ? "fighter" : "recon") +
                      ") observes " + std::to_string(spec.obs_dim));
     const float* raw = lp.nets->actor_forward(unit, rows[r].data(), 1);
@@ -131,6 +151,17 @@ void run_policy_act(const PolicyActArgs& a) {
   std::printf("%s\n", out.dump(2).c_str());
 }
 
+void run_policy_export(const PolicyExportArgs& a) {
+  try {
+    rl::export_policy(a.checkpoint, a.out);
+  } catch (const rl::CheckpointError& e) {
+    throw CliError(e.what());
+  }
+  std::error_code ec;
+  std::printf("wrote %s (%llu bytes): red actors of %s\n", a.out.c_str(),
+              (unsigned long long)std::filesystem::file_size(a.out, ec), rl::resolve_checkpoint_path(a.checkpoint).c_str());
+}
+
 }  // namespace
 
 void add_policy_command(CLI::App& app, CommandResult&) {
@@ -141,7 +172,16 @@ void add_policy_command(CLI::App& app, CommandResult&) {
   c->add_option("checkpoint", a->checkpoint, "Checkpoint (.safetensors) or run folder")->required();
   c->add_option("--agent", a->agent, "red/K or blue/K")->required();
   c->add_option("--obs", a->obs_file, "JSON or CSV file of observation vectors")->required();
+  c->footer("Example: skyisle policy act runs/r1 --agent red/0 --obs obs.csv");
   c->callback([a] { run_policy_act(*a); });
+  auto e = std::make_shared<PolicyExportArgs>();
+  CLI::App* x = p->add_subcommand(
+      "export", "Write a checkpoint's red actors and the metadata to fly them (scenario, team spec, config) "
+                "as a small policy file that eval, simulate and policy act accept");
+  x->add_option("checkpoint", e->checkpoint, "Checkpoint (.safetensors) or run folder")->required();
+  x->add_option("--out", e->out, "Output policy file (.safetensors), written atomically")->required();
+  x->footer("Example: skyisle policy export runs/r1 --out assets/policies/5v5_rectangle.safetensors");
+  x->callback([e] { run_policy_export(*e); });
 }
 
 }  // namespace skyisle::app

@@ -3,6 +3,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <charconv>
 #include <filesystem>
 #include <fstream>
 
@@ -10,6 +11,11 @@ namespace skyisle::rl {
 namespace fs = std::filesystem;
 
 namespace {
+
+constexpr int kMaxUnitsPerTeam = 1024;     // the largest shipped scenario has 50
+constexpr int kMaxObsDim = 1 << 20;
+constexpr int kMaxHidden = 1 << 14;
+constexpr double kMaxInferenceBytes = 8.0 * 1024 * 1024 * 1024;
 
 const char* type_name(sim::UavType t) { return t == sim::UavType::Fighter ? "fighter" : "recon"; }
 
@@ -40,6 +46,63 @@ void read_adam(const SafetensorsFile& f, const std::string& prefix, Adam& a) {
   int64_t t = 0;
   f.read_i64(prefix + ".t", {1}, &t);
   a.set_t(t);
+}
+
+// Refuses, before anything is allocated, metadata whose sizes exceed the limits
+// or disagree with the tensors actually stored (the file was read whole, so the
+// tensors present bound what the networks may allocate).
+void check_sizes_against_tensors(const SafetensorsFile& f, const std::string& side, const TeamSpec& spec,
+                                 int hidden, int max_batch, bool with_critics) {
+  const std::string& src = f.source();
+  const std::string key = side + ".spec";
+  if (int(spec.agents.size()) > kMaxUnitsPerTeam)
+    throw CheckpointError(src + ": metadata key '" + key + "': " + std::to_string(spec.agents.size()) +
+                          " units, at most " + std::to_string(kMaxUnitsPerTeam) + " per team");
+  if (hidden < 1 || hidden > kMaxHidden)
+    throw CheckpointError(src + ": metadata key 'config': hidden " + std::to_string(hidden) +
+                          " outside [1, " + std::to_string(kMaxHidden) + "]");
+  int64_t total_obs = 0, total_act = 0;
+  for (size_t u = 0; u < spec.agents.size(); ++u) {
+    const AgentSpec& a = spec.agents[u];
+    if (a.obs_dim > kMaxObsDim || a.action_dim() > kMaxObsDim)
+      throw CheckpointError(src + ": metadata key '" + key + "': unit " + std::to_string(u) + " observation size " +
+                            std::to_string(a.obs_dim) + " outside [1, " + std::to_string(kMaxObsDim) + "]");
+    total_obs += a.obs_dim;
+    total_act += a.action_dim();
+  }
+  const int64_t H = hidden, D = total_obs + total_act;
+  auto expect = [&](const std::string& name, std::vector<int64_t> shape) {
+    if (!f.contains(name))
+      throw CheckpointError(src + ": tensor '" + name + "' missing (metadata key '" + key + "' or 'config' hidden " +
+                            std::to_string(hidden) + " promises it)");
+    const TensorInfo& t = f.info(name);
+    if (t.shape != shape) {
+      auto str = [](const std::vector<int64_t>& v) {
+        std::string r = "[";
+        for (size_t i = 0; i < v.size(); ++i) r += (i ? "," : "") + std::to_string(v[i]);
+        return r + "]";
+      };
+      throw CheckpointError(src + ": tensor '" + name + "' has shape " + str(t.shape) + " but metadata key '" + key +
+                            "' and 'config' hidden " + std::to_string(hidden) + " need " + str(shape));
+    }
+  };
+  for (size_t u = 0; u < spec.agents.size(); ++u) {
+    const std::string p = side + ".agent" + std::to_string(u);
+    const int64_t O = spec.agents[u].obs_dim, A = spec.agents[u].action_dim();
+    expect(p + ".actor.layer0.weight", {H, O});
+    expect(p + ".actor.layer2.weight", {A, H});
+    if (with_critics) expect(p + ".critic.layer0.weight", {H, D});
+  }
+  // What the inference networks allocate (parameters, targets, Adam moments and
+  // gradients of actors and critics, plus batch workspaces), before allocating it.
+  const double n = double(spec.agents.size()), B = double(std::max(max_batch, 1));
+  const double actor = double(total_obs + total_act) / n * double(H) + double(H * H);
+  const double critic = double(D) * double(H) + double(H * H) + double(H);
+  const double bytes = 4.0 * n * (6.0 * (actor + critic) + B * (double(D) + 4.0 * double(H)));
+  if (bytes > kMaxInferenceBytes)
+    throw CheckpointError(src + ": metadata keys '" + key + "' and 'config' describe networks of about " +
+                          std::to_string(int64_t(bytes / (1024.0 * 1024.0))) + " MiB, more than the " +
+                          std::to_string(int64_t(kMaxInferenceBytes / (1024.0 * 1024.0))) + " MiB limit");
 }
 
 }  // namespace
@@ -151,16 +214,54 @@ void read_team_tensors(const SafetensorsFile& f, const std::string& side, Maddpg
   m.set_updates(u);
 }
 
+void add_team_actors(SafetensorsWriter& w, const std::string& side, const Maddpg& m) {
+  for (int i = 0; i < m.num_agents(); ++i)
+    add_mlp(w, side + ".agent" + std::to_string(i) + ".actor", m.nets(i).actor);
+}
+
+void read_team_actors(const SafetensorsFile& f, const std::string& side, Maddpg& m) {
+  for (int i = 0; i < m.num_agents(); ++i)
+    read_mlp(f, side + ".agent" + std::to_string(i) + ".actor", m.nets(i).actor);
+}
+
+void export_policy(const std::string& checkpoint, const std::string& out) {
+  LoadedPolicy lp = load_policy(checkpoint, "red", 1);
+  SafetensorsFile f;
+  try {
+    f = SafetensorsFile::read(lp.path);
+  } catch (const SafetensorsError& e) {
+    throw CheckpointError(e.what());
+  }
+  SafetensorsWriter w;
+  w.set_metadata("format", "skyisle.checkpoint");
+  w.set_metadata("version", "1");
+  w.set_metadata("contents", "actors");
+  w.set_metadata("source", lp.path);
+  for (const char* k : {"config", "scenario", "episode", "env_steps", "variant", "red.spec"})
+    if (f.metadata().count(k)) w.set_metadata(k, f.metadata().at(k));
+  add_team_actors(w, "red", *lp.nets);
+  try {
+    w.write(out);
+  } catch (const SafetensorsError& e) {
+    throw CheckpointError(e.what());
+  }
+}
+
 std::string resolve_checkpoint_path(const std::string& path) {
   fs::path p(path);
   std::error_code ec;
   if (!fs::is_directory(p, ec)) return path;
-  fs::path dir = fs::exists(p / "checkpoints" / "latest", ec) ? p / "checkpoints" : p;
+  fs::path dir = fs::is_directory(p / "checkpoints", ec) ? p / "checkpoints" : p;
   std::ifstream in(dir / "latest");
   std::string name;
-  if (!in || !std::getline(in, name) || name.empty())
-    throw CheckpointError(path + ": is a directory without a checkpoints/latest pointer");
-  return (dir / name).string();
+  if (in && std::getline(in, name) && !name.empty()) return (dir / name).string();
+  // No pointer: the newest checkpoint by name (names sort by episode).
+  std::string newest;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.path().extension() == ".safetensors" && e.path().string() > newest) newest = e.path().string();
+  if (newest.empty())
+    throw CheckpointError(path + ": is a directory without a checkpoints/latest pointer or any .safetensors file");
+  return newest;
 }
 
 LoadedPolicy load_policy(const std::string& path_in, const std::string& side, int max_batch) {
@@ -184,22 +285,48 @@ LoadedPolicy load_policy(const std::string& path_in, const std::string& side, in
                           "', expected skyisle.checkpoint");
   if (meta("version") != "1")
     throw CheckpointError(lp.path + ": unsupported checkpoint version " + meta("version"));
+  if (!f.metadata().count(side + ".spec")) {
+    std::string trained_blue;
+    if (side == "blue" && f.metadata().count("config")) {
+      try {
+        trained_blue = " (trained against blue '" + config_from_json(f.metadata().at("config"), lp.path).blue + "')";
+      } catch (const std::exception&) {
+      }
+    }
+    throw CheckpointError(lp.path + ": has no trained " + side + " side: metadata key '" + side +
+                          ".spec' absent" + trained_blue);
+  }
   lp.spec = team_spec_from_json(meta(side + ".spec"), lp.path);
   try {
     lp.config = config_from_json(meta("config"), lp.path + " (metadata config)");
   } catch (const ConfigError& e) {
     throw CheckpointError(e.what());
   }
-  if (f.metadata().count("episode")) lp.episode = std::stoll(f.metadata().at("episode"));
+  if (f.metadata().count("episode")) {
+    const std::string& v = f.metadata().at("episode");
+    int64_t ep = 0;
+    const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), ep);
+    if (ec != std::errc() || end != v.data() + v.size() || ep < 0)
+      throw CheckpointError(lp.path + ": metadata key 'episode' is '" + v.substr(0, 40) +
+                            "', expected a non-negative integer");
+    lp.episode = ep;
+  }
+  if (f.metadata().count("scenario")) lp.scenario_json = f.metadata().at("scenario");
+  const bool actors_only = f.metadata().count("contents") && f.metadata().at("contents") == "actors";
+  check_sizes_against_tensors(f, side, lp.spec, lp.config.hidden, max_batch, !actors_only);
   MaddpgConfig mc;
   mc.hidden = lp.config.hidden;
   mc.max_batch = max_batch;
   lp.nets = std::make_unique<Maddpg>(lp.spec.agents, mc, nullptr);
   try {
-    read_team_tensors(f, side, *lp.nets, false);
+    if (actors_only)
+      read_team_actors(f, side, *lp.nets);
+    else
+      read_team_tensors(f, side, *lp.nets, false);
   } catch (const SafetensorsError& e) {
     throw CheckpointError(e.what());
   }
+  lp.actors_only = actors_only;
   return lp;
 }
 

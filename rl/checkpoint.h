@@ -1,4 +1,4 @@
-// rl/checkpoint.h — MADDPG networks and training state <-> safetensors (SPEC 5).
+// rl/checkpoint.h — MADDPG networks and training state <-> safetensors.
 // Tensor names (Python: safetensors.safe_open; each MLP maps 1:1 onto a torch
 // nn.Sequential of Linear layers, weight [out, in]):
 //   {side}.agent{i}.{actor|critic|target_actor|target_critic}.layer{l}.{weight|bias}  F32
@@ -38,6 +38,15 @@ void add_team_tensors(SafetensorsWriter& w, const std::string& side, const Maddp
 void read_team_tensors(const SafetensorsFile& f, const std::string& side, Maddpg& m,
                        bool training_state);
 
+// Actor-only policy files (`skyisle policy export`): metadata "contents" =
+// "actors", the red actors' tensors only, and the metadata needed to fly them
+// (config, scenario, red.spec, episode, variant, the source checkpoint).
+// load_policy reads them like full checkpoints (critics stay at their init).
+void add_team_actors(SafetensorsWriter& w, const std::string& side, const Maddpg& m);
+void read_team_actors(const SafetensorsFile& f, const std::string& side, Maddpg& m);
+// Writes the red actors of `checkpoint` (file or run folder) to `out` atomically.
+void export_policy(const std::string& checkpoint, const std::string& out);
+
 // A directory (a run folder or its checkpoints/) resolves to the latest checkpoint.
 std::string resolve_checkpoint_path(const std::string& path);
 
@@ -47,9 +56,13 @@ struct LoadedPolicy {
   TrainConfig config;
   std::unique_ptr<Maddpg> nets;
   int64_t episode = 0;
+  bool actors_only = false;   // an exported policy file (no critics stored)
+  std::string scenario_json;  // metadata "scenario" (canonical scenario JSON), empty when absent
 };
 // Loads one side's actors (and critics) for inference. Throws CheckpointError
-// (missing, truncated, corrupted, not a skyisle checkpoint) naming the file.
+// (missing, truncated, corrupted, not a skyisle checkpoint, no such side,
+// sizes beyond the limits or disagreeing with the stored tensors) naming the
+// file and the metadata key, before building any network.
 LoadedPolicy load_policy(const std::string& path, const std::string& side = "red",
                          int max_batch = 256);
 

@@ -1,6 +1,6 @@
 // rl/float16.h — IEEE 754 binary16 storage for replay observations.
 // Why: 10 v 10 observations (~2000 floats per joint timestep) x 5e5 timesteps are
-// 4 GB in float32, over the SPEC 7 budget of 2.5 GB peak RSS; half precision is
+// 4 GB in float32, over a 2.5 GB peak-RSS budget; half precision is
 // 2 GB. Hand-written, portable, bit-exact on every compiler (no F16C needed).
 //
 // Precision: round-to-nearest-even with 11 significant bits, so for normal

@@ -23,8 +23,10 @@ size_t ReplayStateIO::state_bytes(const PrioritizedReplay& r) {
 void ReplayStateIO::save(const PrioritizedReplay& r, const std::string& p, SafetensorsWriter& w) {
   const size_t n = r.size_, C = r.cfg_.capacity;
   auto rows = [&](const auto& v) { return int64_t(C ? v.size() / C : 0); };
-  w.add(p + ".obs", DType::U16, {int64_t(n), rows(r.obs_)}, r.obs_.data(), n * size_t(rows(r.obs_)) * 2);
-  w.add(p + ".act_half", DType::U16, {int64_t(n), rows(r.act_half_)}, r.act_half_.data(),
+  // obs and act_half hold IEEE float16 (rl/float16.h): tagged F16 so other
+  // safetensors readers decode them as numbers (files before this read as U16).
+  w.add(p + ".obs", DType::F16, {int64_t(n), rows(r.obs_)}, r.obs_.data(), n * size_t(rows(r.obs_)) * 2);
+  w.add(p + ".act_half", DType::F16, {int64_t(n), rows(r.act_half_)}, r.act_half_.data(),
         n * size_t(rows(r.act_half_)) * 2);
   w.add(p + ".act_idx", DType::U8, {int64_t(n), rows(r.act_idx_)}, r.act_idx_.data(), n * size_t(rows(r.act_idx_)));
   w.add(p + ".rew", DType::F32, {int64_t(n), rows(r.rew_)}, r.rew_.data(), n * size_t(rows(r.rew_)) * 4);
@@ -63,8 +65,12 @@ void ReplayStateIO::load(PrioritizedReplay& r, const std::string& p, const Safet
   const size_t n = size_t(oi.shape[0]);
   auto rows = [&](const auto& v) { return int64_t(C ? v.size() / C : 0); };
   r.clear();
-  f.read_into(p + ".obs", DType::U16, {int64_t(n), rows(r.obs_)}, r.obs_.data(), n * size_t(rows(r.obs_)) * 2);
-  f.read_into(p + ".act_half", DType::U16, {int64_t(n), rows(r.act_half_)}, r.act_half_.data(),
+  // float16 tensors: F16, or U16 as older checkpoints tagged them (same bits).
+  auto half = [&](const std::string& name) {
+    return f.contains(name) && f.info(name).dtype == DType::U16 ? DType::U16 : DType::F16;
+  };
+  f.read_into(p + ".obs", half(p + ".obs"), {int64_t(n), rows(r.obs_)}, r.obs_.data(), n * size_t(rows(r.obs_)) * 2);
+  f.read_into(p + ".act_half", half(p + ".act_half"), {int64_t(n), rows(r.act_half_)}, r.act_half_.data(),
               n * size_t(rows(r.act_half_)) * 2);
   f.read_into(p + ".act_idx", DType::U8, {int64_t(n), rows(r.act_idx_)}, r.act_idx_.data(),
               n * size_t(rows(r.act_idx_)));

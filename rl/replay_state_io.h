@@ -1,8 +1,10 @@
 // rl/replay_state_io.h — the whole replay buffer in a checkpoint, so a resumed
-// run continues bit for bit where it stopped (issue 3 acceptance 4). Only the
+// run continues bit for bit where it stopped. Only the
 // occupied part of each array is written (tensors "{prefix}.obs" ... plus the
 // per-stream n-step bookkeeping), and the sum tree is rebuilt from its leaves
-// (the tree is a pure function of its leaves, rl/sum_tree.cpp).
+// (the tree is a pure function of its leaves, rl/sum_tree.cpp). The float16
+// arrays (observations, continuous actions) are tagged F16; files that tagged
+// them U16 still load.
 #pragma once
 #include <cstddef>
 #include <string>

@@ -52,6 +52,41 @@ size_t numel_of(const std::vector<int64_t>& shape) {
   throw SafetensorsError(source + ": " + msg);
 }
 
+// numel(shape) * elem_size, or false when it does not fit in size_t.
+bool checked_bytes(const std::vector<int64_t>& shape, size_t elem_size, size_t* out) {
+  size_t n = elem_size;
+  for (int64_t d : shape) {
+    if (d < 0) return false;
+    if (d != 0 && n > SIZE_MAX / size_t(d)) return false;
+    n *= size_t(d);
+  }
+  *out = n;
+  return true;
+}
+
+// Deepest bracket nesting of a JSON text, strings skipped (a pre-scan, so a
+// deeply nested header is refused before the parser builds it).
+int json_depth(const char* p, size_t n) {
+  int depth = 0, max_depth = 0;
+  bool in_string = false;
+  for (size_t i = 0; i < n; ++i) {
+    const char c = p[i];
+    if (in_string) {
+      if (c == '\\') ++i;
+      else if (c == '"') in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '{' || c == '[') {
+      max_depth = std::max(max_depth, ++depth);
+    } else if (c == '}' || c == ']') {
+      --depth;
+    }
+  }
+  return max_depth;
+}
+
+constexpr int kMaxHeaderDepth = 8;  // the format needs 3: {tensor: {shape: [..]}}
+
 }  // namespace
 
 const char* dtype_name(DType d) {
@@ -87,7 +122,10 @@ void SafetensorsWriter::add(const std::string& name, DType dtype, const std::vec
     if (e.name == name) throw std::invalid_argument("safetensors: duplicate tensor name '" + name + "'");
   for (int64_t d : shape)
     if (d < 0) throw std::invalid_argument("safetensors: tensor '" + name + "' has a negative dimension");
-  if (nbytes != numel_of(shape) * dtype_size(dtype))
+  size_t want = 0;
+  if (!checked_bytes(shape, dtype_size(dtype), &want))
+    throw std::invalid_argument("safetensors: tensor '" + name + "': shape " + shape_str(shape) + " overflows");
+  if (nbytes != want)
     throw std::invalid_argument("safetensors: tensor '" + name + "': " + std::to_string(nbytes) +
                                 " bytes for shape " + shape_str(shape) + " of " + dtype_name(dtype));
   Entry e{name, dtype, shape, {}};
@@ -217,6 +255,9 @@ SafetensorsFile SafetensorsFile::parse(std::vector<uint8_t> bytes, const std::st
   if (n > kMaxHeader) fail(source, "header length " + std::to_string(n) + " exceeds 100 MB");
   const char* hb = reinterpret_cast<const char*>(f.data_.data() + 8);
   if (hb[0] != '{') fail(source, "header does not start with '{' (not a safetensors file)");
+  if (json_depth(hb, size_t(n)) > kMaxHeaderDepth)
+    fail(source, "header JSON is nested deeper than " + std::to_string(kMaxHeaderDepth) +
+                     " levels (safetensors headers need 3)");
   nlohmann::json h;
   try {
     h = nlohmann::json::parse(hb, hb + n);
@@ -264,7 +305,11 @@ SafetensorsFile SafetensorsFile::parse(std::vector<uint8_t> bytes, const std::st
       fail(source, where + ": data_offsets [" + std::to_string(t.begin) + "," + std::to_string(t.end) +
                        "] past the end of the data section (" + std::to_string(data_size) +
                        " bytes): file truncated?");
-    if (t.end - t.begin != t.numel() * dtype_size(t.dtype))
+    size_t need = 0;
+    if (!checked_bytes(t.shape, dtype_size(t.dtype), &need))
+      fail(source, where + ": shape " + shape_str(t.shape) + " of " + dtype_name(t.dtype) +
+                       " has a byte size that overflows");
+    if (t.end - t.begin != need)
       fail(source, where + ": data_offsets span " + std::to_string(t.end - t.begin) + " bytes but shape " +
                        shape_str(t.shape) + " of " + dtype_name(t.dtype) + " needs " +
                        std::to_string(t.numel() * dtype_size(t.dtype)));

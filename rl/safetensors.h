@@ -1,4 +1,4 @@
-// rl/safetensors.h — checkpoints in the safetensors format (SPEC 5; the format of
+// rl/safetensors.h — checkpoints in the safetensors format (the format of
 // huggingface/safetensors, so Python users can `safetensors.safe_open` them):
 //   [8 bytes: N, little-endian u64][N bytes: JSON header, padded with spaces to a
 //   multiple of 8][data section]
