@@ -10,6 +10,7 @@
 
 #include "app/commands.h"
 #include "sim/scenario.h"
+#include "sim/scenario_fields.h"
 
 namespace skyisle::app {
 
@@ -17,6 +18,7 @@ namespace {
 
 struct ValidateOptions {
   std::vector<std::string> files;
+  bool reference = false;
 };
 
 int run_validate(const ValidateOptions& opt) {
@@ -44,8 +46,19 @@ void add_validate_command(CLI::App& app, CommandResult& result) {
   CLI::App* cmd = app.add_subcommand("validate", "Check scenario files and report every problem by JSON path");
   // No CLI::ExistingFile check: a missing file is reported like any other
   // problem ("FILE: cannot read file: ...") so one bad name does not hide the rest.
-  cmd->add_option("files", opt->files, "scenario JSON files")->required();
-  cmd->callback([opt, &result] { result.exit_code = run_validate(*opt); });
+  cmd->add_option("files", opt->files, "scenario JSON files");
+  cmd->add_flag("--reference", opt->reference,
+                "Print the reference of every scenario field (docs/scenario-reference.md) and exit");
+  cmd->footer("Example: skyisle validate scenarios/default.json");
+  cmd->callback([opt, &result] {
+    if (opt->reference) {
+      std::fputs(sim::scenario_reference_markdown().c_str(), stdout);
+      result.exit_code = 0;
+      return;
+    }
+    if (opt->files.empty()) throw CliError("validate: no scenario files given (or --reference)", 2);
+    result.exit_code = run_validate(*opt);
+  });
 }
 
 }  // namespace skyisle::app

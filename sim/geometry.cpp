@@ -348,6 +348,8 @@ std::vector<Polygon> convex_pieces(const Polygon& input) {
   return out;
 }
 
+Vec2 centroid(const Polygon& p) { return area_centroid(p); }
+
 bool point_in_polygon(const Polygon& p, Vec2 q) {
   // Crossing number (W. R. Franklin's PNPOLY); points exactly on an edge may go
   // either way, which is fine for capture-zone and overfly queries.

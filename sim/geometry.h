@@ -45,6 +45,9 @@ inline constexpr double kMinVertexSpacing = 0.5;
 std::vector<Polygon> convex_pieces(const Polygon& p);
 
 bool point_in_polygon(const Polygon& p, Vec2 q);
+// Area centroid (the vertex mean when the area is ~0): where an island's label
+// and the objective's hold point belong, also for concave polygons.
+Vec2 centroid(const Polygon& p);
 bool segments_intersect(Vec2 a, Vec2 b, Vec2 c, Vec2 d);
 // Axis-aligned bounds.
 struct Aabb { Vec2 lo, hi; };

@@ -4,6 +4,7 @@
 // JSON names: scenario_json.cpp; angles are `*_deg` there, radians here.
 #pragma once
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -11,7 +12,11 @@
 
 namespace skyisle::sim {
 
+// Enum names (JSON, editor, docs) live beside their enums: names[int(value)].
+using EnumNames = std::span<const char* const>;
+
 enum class IslandShape : uint8_t { Ellipse, Rectangle, Triangle, Polygon };
+inline constexpr const char* kIslandShapeNames[] = {"ellipse", "rectangle", "triangle", "polygon"};
 
 struct Island {
   std::string name;                 // optional label, shown in the editor
@@ -44,7 +49,7 @@ struct FlightParams {
 struct CombatParams {
   double damage = 100.0;            // paper Table 4
   double weapon_range = 150.0;      // u, paper Table 4
-  double attack_cone = 3.14;        // rad half-angle, paper Table 4
+  double attack_cone = kPi;         // rad half-angle, paper Table 4 (180 deg: all around)
   double hit_probability = 1.0;     // paper Table 4 (attack percent)
   // Paper Table 3 "attack deviation" 1. Ours: range falloff exponent of the hit
   // chance, p = hit_probability * exp(-(aim_bias - 1) * d / weapon_range);
@@ -87,7 +92,9 @@ struct CaptureParams {
 // Russell 1999). The mission-only fields (win, loss, approach, hold) are 0 in the
 // other profiles unless a file sets them.
 enum class RewardProfile : uint8_t { Default, Table1, Mission };
+inline constexpr const char* kRewardProfileNames[] = {"default", "table1", "mission"};
 enum class RewardAllocation : uint8_t { Individual, Team, Dynamic };
+inline constexpr const char* kRewardAllocationNames[] = {"individual", "team", "dynamic"};
 
 struct RewardParams {
   RewardProfile profile = RewardProfile::Mission;
@@ -107,6 +114,7 @@ struct RewardParams {
 };
 
 enum class Formation : uint8_t { Wedge, Line, Circle };
+inline constexpr const char* kFormationNames[] = {"wedge", "line", "circle"};
 
 struct TeamParams {
   int size = 7;                     // UAVs on this side (paper: 5..10; we go to 50+)
@@ -152,6 +160,9 @@ struct Problem {
 struct ScenarioLoad {
   std::optional<Scenario> scenario;  // set only when problems is empty
   std::vector<Problem> problems;
+  // Whatever could be read (wrong fields keep their defaults), set whenever the
+  // text was a JSON object: the editor opens it and lists `problems`.
+  std::optional<Scenario> draft;
 };
 
 // Parse + validate. `source` names the file in messages. Never throws.

@@ -14,9 +14,14 @@
 #include <limits>
 #include <set>
 #include <sstream>
+#include <string_view>
+#include <type_traits>
 #include <utility>
+#include <variant>
 
+#include "sim/geometry.h"
 #include "sim/scenario.h"
+#include "sim/scenario_fields.h"
 
 namespace skyisle::sim {
 
@@ -27,28 +32,6 @@ using Json = nlohmann::ordered_json;  // ordered: canonical key order on save, f
 constexpr const char* kFormat = "skyisle.scenario";
 constexpr int kVersion = 1;
 constexpr std::uintmax_t kMaxFileBytes = 64u << 20;  // a scenario is kilobytes; refuse to slurp a disk image
-
-template <class E>
-using Names = std::initializer_list<std::pair<const char*, E>>;
-
-const Names<IslandShape> kShapeNames = {{"ellipse", IslandShape::Ellipse},
-                                        {"rectangle", IslandShape::Rectangle},
-                                        {"triangle", IslandShape::Triangle},
-                                        {"polygon", IslandShape::Polygon}};
-const Names<Formation> kFormationNames = {
-    {"wedge", Formation::Wedge}, {"line", Formation::Line}, {"circle", Formation::Circle}};
-const Names<RewardProfile> kProfileNames = {
-    {"default", RewardProfile::Default}, {"table1", RewardProfile::Table1}, {"mission", RewardProfile::Mission}};
-const Names<RewardAllocation> kAllocationNames = {{"individual", RewardAllocation::Individual},
-                                                  {"team", RewardAllocation::Team},
-                                                  {"dynamic", RewardAllocation::Dynamic}};
-
-template <class E>
-const char* name_of(const Names<E>& names, E v) {
-  for (const auto& [n, e] : names)
-    if (e == v) return n;
-  return "?";
-}
 
 size_t edit_distance(const std::string& a, const std::string& b) {
   std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
@@ -85,7 +68,7 @@ class Reader {
   }
 
   // True when `j` is an object; reports unknown keys with the nearest known one.
-  bool object(const Json& j, const std::string& path, std::initializer_list<const char*> keys) {
+  bool object(const Json& j, const std::string& path, const std::vector<const char*>& keys) {
     if (!j.is_object()) {
       type_error(path.empty() ? "(document)" : path, "an object", j);
       return false;
@@ -194,26 +177,27 @@ class Reader {
     }
   }
 
-  template <class E>
-  void enumeration(const Json& obj, const std::string& base, const char* key, E& out, const Names<E>& names) {
+  // Sets *out to the index of the name; reports unknown names with the choices.
+  bool enumeration(const Json& obj, const std::string& base, const char* key, int& out, EnumNames names) {
     const Json* v = find(obj, key);
-    if (!v) return;
+    if (!v) return true;
     const std::string path = join_path(base, key);
     if (!v->is_string()) {
       type_error(path, "a string", *v);
-      return;
+      return false;
     }
     const std::string s = v->get<std::string>();
     std::string choices;
-    for (const auto& [n, e] : names) {
-      if (s == n) {
-        out = e;
-        return;
+    for (size_t i = 0; i < names.size(); ++i) {
+      if (s == names[i]) {
+        out = int(i);
+        return true;
       }
       choices += choices.empty() ? "" : ", ";
-      choices += std::string("\"") + n + "\"";
+      choices += std::string("\"") + names[i] + "\"";
     }
     add(path, "unknown value \"" + s + "\"; expected one of " + choices);
+    return false;
   }
 
   bool vec2_value(const Json& v, const std::string& path, Vec2& out) {
@@ -237,7 +221,7 @@ class Reader {
 
   // Returns the sub-object when present and an object (unknown keys reported).
   const Json* section(const Json& obj, const std::string& base, const char* key,
-                      std::initializer_list<const char*> keys) {
+                      const std::vector<const char*>& keys) {
     const Json* v = find(obj, key);
     if (!v) return nullptr;
     return object(*v, join_path(base, key), keys) ? v : nullptr;
@@ -247,98 +231,150 @@ class Reader {
   std::vector<Problem>& out_;
 };
 
+template <class S>
+std::vector<const char*> keys_of(const std::vector<Field<S>>& fields) {
+  std::vector<const char*> k;
+  for (const Field<S>& f : fields) k.push_back(f.key);
+  return k;
+}
+
+// One typed read of a table row; a wrong type is reported and the default kept.
+template <class S>
+void read_field(Reader& r, const Json& obj, const std::string& base, const Field<S>& f, S& s) {
+  const Json* v = Reader::find(obj, f.key);
+  if (!v) return;
+  const std::string path = join_path(base, f.key);
+  std::visit(
+      [&](auto m) {
+        using M = decltype(m);
+        if constexpr (std::is_same_v<M, double S::*>) {
+          if (f.degrees)
+            r.degrees(obj, base, f.key, s.*m);
+          else
+            r.number(obj, base, f.key, s.*m);
+        } else if constexpr (std::is_same_v<M, int S::*>) {
+          r.integer(obj, base, f.key, s.*m);
+        } else if constexpr (std::is_same_v<M, uint64_t S::*>) {
+          r.unsigned64(obj, base, f.key, s.*m);
+        } else if constexpr (std::is_same_v<M, bool S::*>) {
+          r.boolean(obj, base, f.key, s.*m);
+        } else if constexpr (std::is_same_v<M, std::string S::*>) {
+          r.string(obj, base, f.key, s.*m);
+        } else if constexpr (std::is_same_v<M, Vec2 S::*>) {
+          r.vec2(obj, base, f.key, s.*m);
+        } else if constexpr (std::is_same_v<M, Vec2Component<S>>) {
+          r.number(obj, base, f.key, m.axis == 0 ? (s.*m.vec).x : (s.*m.vec).y);
+        } else if constexpr (std::is_same_v<M, std::optional<Vec2> S::*>) {
+          Vec2 c;
+          if (v->is_null())
+            (s.*m).reset();  // null = the documented default
+          else if (r.vec2_value(*v, path, c))
+            s.*m = c;
+        } else if constexpr (std::is_same_v<M, std::vector<Vec2> S::*>) {
+          if (!v->is_array()) {
+            r.type_error(path, "an array of [x, y]", *v);
+            return;
+          }
+          auto& out = s.*m;
+          out.clear();
+          out.reserve(std::min<size_t>(v->size(), 4096));
+          for (size_t k = 0; k < v->size(); ++k) {
+            Vec2 p;
+            if (r.vec2_value((*v)[k], path + "[" + std::to_string(k) + "]", p)) out.push_back(p);
+          }
+        } else {
+          static_assert(std::is_same_v<M, EnumMember<S>>);
+          int value = m.get(s);
+          if (r.enumeration(obj, base, f.key, value, m.names)) m.set(s, value);
+        }
+      },
+      f.member);
+}
+
+template <class S>
+void read_fields(Reader& r, const Json& obj, const std::string& base, const std::vector<Field<S>>& fields, S& s) {
+  for (const Field<S>& f : fields) read_field(r, obj, base, f, s);
+}
+
 void read_island(Reader& r, const Json& j, const std::string& path, Island& is) {
-  if (!r.object(j, path, {"name", "shape", "center", "size", "rotation_deg", "quasi", "quasi_seed", "vertices",
-                          "objective", "solid", "blocks_sight"}))
-    return;
-  r.string(j, path, "name", is.name);
-  r.enumeration(j, path, "shape", is.shape, kShapeNames);
-  r.vec2(j, path, "center", is.center);
-  r.vec2(j, path, "size", is.size);
-  r.degrees(j, path, "rotation_deg", is.rotation);
-  r.number(j, path, "quasi", is.quasi);
-  r.unsigned64(j, path, "quasi_seed", is.quasi_seed);
-  if (const Json* v = Reader::find(j, "vertices")) {
-    const std::string vp = path + ".vertices";
-    if (!v->is_array()) {
-      r.type_error(vp, "an array of [x, y]", *v);
-    } else {
-      is.vertices.clear();
-      is.vertices.reserve(v->size());
-      for (size_t k = 0; k < v->size(); ++k) {
-        Vec2 p;
-        if (r.vec2_value((*v)[k], vp + "[" + std::to_string(k) + "]", p)) is.vertices.push_back(p);
-      }
+  if (!r.object(j, path, keys_of(island_fields()))) return;
+  // The shape decides which fields apply, so it is read first; when it is not
+  // a known name nothing is said about the fields that depend on it.
+  for (const Field<Island>& f : island_fields())
+    if (std::string_view(f.key) == "shape") read_field(r, j, path, f, is);
+  const bool polygon = is.shape == IslandShape::Polygon;
+  for (const Field<Island>& f : island_fields()) {
+    if (std::string_view(f.key) == "shape") continue;
+    const bool given = Reader::find(j, f.key) != nullptr;
+    if (given && f.applies == Applies::Primitive && polygon) {
+      r.add(join_path(path, f.key), "only used when shape is a primitive (ellipse, rectangle, triangle); a "
+                                    "polygon is placed by its absolute vertices");
+      continue;
     }
+    // Polygon-only fields of a primitive are read: saved primitives carry an
+    // empty "vertices", and validate_scenario reports a non-empty one.
+    read_field(r, j, path, f, is);
   }
-  r.boolean(j, path, "objective", is.objective);
-  r.boolean(j, path, "solid", is.solid);
-  r.boolean(j, path, "blocks_sight", is.blocks_sight);
 }
 
-void read_team(Reader& r, const Json& teams, const char* key, TeamParams& tp) {
-  const Json* j = r.section(teams, "teams", key,
-                            {"size", "recon", "formation", "spawn_center", "spawn_radius", "spacing", "policy"});
-  if (!j) return;
-  const std::string path = std::string("teams.") + key;
-  r.integer(*j, path, "size", tp.size);
-  r.integer(*j, path, "recon", tp.recon);
-  r.enumeration(*j, path, "formation", tp.formation, kFormationNames);
-  if (const Json* v = Reader::find(*j, "spawn_center")) {
-    Vec2 c;
-    if (v->is_null())
-      tp.spawn_center.reset();  // null = the default left/right eighth of the map
-    else if (r.vec2_value(*v, path + ".spawn_center", c))
-      tp.spawn_center = c;
+// The JSON object of a section ("teams.red" -> doc.teams.red), or null when
+// absent or not an object. Intermediate objects are checked once each.
+const Json* section_json(Reader& r, const Json& doc, const std::string& path, std::set<std::string>& checked) {
+  if (path.empty()) return &doc;
+  const Json* cur = &doc;
+  std::string at;
+  size_t pos = 0;
+  while (true) {
+    const size_t dot = path.find('.', pos);
+    const std::string key = path.substr(pos, dot == std::string::npos ? std::string::npos : dot - pos);
+    const Json* next = Reader::find(*cur, key.c_str());
+    if (!next) return nullptr;
+    const std::string here = join_path(at, key);
+    // Known keys of this object: the next path component of every section below it.
+    std::vector<std::string> names;
+    std::vector<const char*> keys;
+    bool leaf = dot == std::string::npos;
+    if (leaf) {
+      bool found = false;
+      for_each_section([&](const auto& sec) {
+        if (!found && here == sec.path) {
+          keys = keys_of(*sec.fields);
+          found = true;
+        }
+      });
+    } else {
+      for_each_section([&](const auto& sec) {
+        const std::string p = sec.path;
+        if (p.size() > here.size() && p.compare(0, here.size(), here) == 0 && p[here.size()] == '.')
+          names.push_back(p.substr(here.size() + 1, p.find('.', here.size() + 1) - here.size() - 1));
+      });
+      for (const std::string& n : names) keys.push_back(n.c_str());
+    }
+    if (checked.insert(here).second) {
+      if (!r.object(*next, here, keys)) return nullptr;
+    } else if (!next->is_object()) {
+      return nullptr;
+    }
+    if (leaf) return next;
+    cur = next;
+    at = here;
+    pos = dot + 1;
   }
-  r.number(*j, path, "spawn_radius", tp.spawn_radius);
-  r.number(*j, path, "spacing", tp.spacing);
-  r.string(*j, path, "policy", tp.policy);
 }
 
-void read_uav(Reader& r, const Json& uav, const char* key, UavTypeParams& u) {
-  const Json* j = r.section(uav, "uav", key, {"max_speed", "min_speed", "hit_points", "max_turn_deg", "radar_range"});
-  if (!j) return;
-  const std::string path = std::string("uav.") + key;
-  r.number(*j, path, "max_speed", u.max_speed);
-  r.number(*j, path, "min_speed", u.min_speed);
-  r.number(*j, path, "hit_points", u.hit_points);
-  r.degrees(*j, path, "max_turn_deg", u.max_turn);
-  r.number(*j, path, "radar_range", u.radar_range);
+// Profiles zero the fields they do not use unless the file sets them
+// (docs/training.md): `table1` has no capture bonus (paper Table 1), and only
+// `mission` has the outcome and shaping terms.
+void apply_reward_profile(const Json& w, RewardParams& rw) {
+  if (rw.profile == RewardProfile::Table1 && !w.contains("capture")) rw.capture = 0.0;
+  if (rw.profile != RewardProfile::Mission) {
+    for (auto [key, field] : {std::pair{"win", &RewardParams::win}, std::pair{"loss", &RewardParams::loss},
+                              std::pair{"approach", &RewardParams::approach}, std::pair{"hold", &RewardParams::hold}})
+      if (!w.contains(key)) rw.*field = 0.0;
+  }
 }
 
-void read_document(Reader& r, const Json& doc, Scenario& s) {
-  if (!r.object(doc, "", {"format", "version", "name", "description", "map", "max_steps", "islands", "teams", "uav",
-                          "flight", "combat", "ew", "sensing", "capture", "rewards"}))
-    return;
-  // Format and version first: a file of another kind should say so, not list
-  // fifty unknown fields.
-  if (const Json* f = Reader::find(doc, "format")) {
-    if (!f->is_string())
-      r.type_error("format", "a string", *f);
-    else if (f->get<std::string>() != kFormat)
-      r.add("format", "expected \"" + std::string(kFormat) + "\", got \"" + f->get<std::string>() + "\"");
-  } else {
-    r.add("format", "missing; a scenario file starts with \"format\": \"" + std::string(kFormat) + "\"");
-  }
-  if (const Json* v = Reader::find(doc, "version")) {
-    if (!v->is_number_integer())
-      r.type_error("version", "an integer", *v);
-    else if (v->get<int64_t>() != kVersion)
-      r.add("version", "unsupported version " + std::to_string(v->get<int64_t>()) + " (this build reads version " +
-                           std::to_string(kVersion) + ")");
-  } else {
-    r.add("version", "missing; expected \"version\": " + std::to_string(kVersion));
-  }
-
-  r.string(doc, "", "name", s.name);
-  r.string(doc, "", "description", s.description);
-  if (const Json* m = r.section(doc, "", "map", {"width", "height"})) {
-    r.number(*m, "map", "width", s.map_size.x);
-    r.number(*m, "map", "height", s.map_size.y);
-  }
-  r.integer(doc, "", "max_steps", s.max_steps);
-
+void read_islands(Reader& r, const Json& doc, Scenario& s) {
   bool any_objective_key = false;
   if (const Json* isl = Reader::find(doc, "islands")) {
     if (!isl->is_array()) {
@@ -372,86 +408,41 @@ void read_document(Reader& r, const Json& doc, Scenario& s) {
     }
     if (!s.islands[best].solid) s.islands[best].objective = true;
   }
+}
 
-  if (const Json* t = r.section(doc, "", "teams", {"red", "blue"})) {
-    read_team(r, *t, "red", s.red);
-    read_team(r, *t, "blue", s.blue);
+void read_document(Reader& r, const Json& doc, Scenario& s) {
+  if (!r.object(doc, "", document_keys())) return;
+  // Format and version first: a file of another kind should say so, not list
+  // fifty unknown fields.
+  if (const Json* f = Reader::find(doc, "format")) {
+    if (!f->is_string())
+      r.type_error("format", "a string", *f);
+    else if (f->get<std::string>() != kFormat)
+      r.add("format", "expected \"" + std::string(kFormat) + "\", got \"" + f->get<std::string>() + "\"");
+  } else {
+    r.add("format", "missing; a scenario file starts with \"format\": \"" + std::string(kFormat) + "\"");
   }
-  if (const Json* u = r.section(doc, "", "uav", {"fighter", "recon"})) {
-    read_uav(r, *u, "fighter", s.fighter);
-    read_uav(r, *u, "recon", s.recon);
+  if (const Json* v = Reader::find(doc, "version")) {
+    if (!v->is_number_integer())
+      r.type_error("version", "an integer", *v);
+    else if (v->get<int64_t>() != kVersion)
+      r.add("version", "unsupported version " + std::to_string(v->get<int64_t>()) + " (this build reads version " +
+                           std::to_string(kVersion) + ")");
+  } else {
+    r.add("version", "missing; expected \"version\": " + std::to_string(kVersion));
   }
-  if (const Json* f = r.section(doc, "", "flight", {"max_roll_deg", "max_roll_rate_deg", "max_accel"})) {
-    r.degrees(*f, "flight", "max_roll_deg", s.flight.max_roll);
-    r.degrees(*f, "flight", "max_roll_rate_deg", s.flight.max_roll_rate);
-    r.number(*f, "flight", "max_accel", s.flight.max_accel);
-  }
-  if (const Json* c = r.section(doc, "", "combat",
-                                {"damage", "weapon_range", "attack_cone_deg", "hit_probability", "aim_bias",
-                                 "missiles", "cooldown_steps", "missile_delay_steps", "uav_collisions"})) {
-    CombatParams& cb = s.combat;
-    r.number(*c, "combat", "damage", cb.damage);
-    r.number(*c, "combat", "weapon_range", cb.weapon_range);
-    r.degrees(*c, "combat", "attack_cone_deg", cb.attack_cone);
-    r.number(*c, "combat", "hit_probability", cb.hit_probability);
-    r.number(*c, "combat", "aim_bias", cb.aim_bias);
-    r.integer(*c, "combat", "missiles", cb.missiles);
-    r.integer(*c, "combat", "cooldown_steps", cb.cooldown_steps);
-    r.integer(*c, "combat", "missile_delay_steps", cb.missile_delay_steps);
-    r.boolean(*c, "combat", "uav_collisions", cb.uav_collisions);
-  }
-  if (const Json* e = r.section(doc, "", "ew",
-                                {"enabled", "frequencies", "jam_range", "jam_sector_deg", "spot_factor",
-                                 "barrage_factor", "passive_range", "hop_period"})) {
-    EwParams& ew = s.ew;
-    r.boolean(*e, "ew", "enabled", ew.enabled);
-    r.integer(*e, "ew", "frequencies", ew.frequencies);
-    r.number(*e, "ew", "jam_range", ew.jam_range);
-    r.degrees(*e, "ew", "jam_sector_deg", ew.jam_sector);
-    r.number(*e, "ew", "spot_factor", ew.spot_factor);
-    r.number(*e, "ew", "barrage_factor", ew.barrage_factor);
-    r.number(*e, "ew", "passive_range", ew.passive_range);
-    r.integer(*e, "ew", "hop_period", ew.hop_period);
-  }
-  if (const Json* n = r.section(doc, "", "sensing",
-                                {"line_of_sight", "fighter_radar_cone_deg", "position_noise", "bearing_noise_deg",
-                                 "comm_delay_steps"})) {
-    SensingParams& sn = s.sensing;
-    r.boolean(*n, "sensing", "line_of_sight", sn.line_of_sight);
-    r.degrees(*n, "sensing", "fighter_radar_cone_deg", sn.fighter_radar_cone);
-    r.number(*n, "sensing", "position_noise", sn.position_noise);
-    r.degrees(*n, "sensing", "bearing_noise_deg", sn.bearing_noise);
-    r.integer(*n, "sensing", "comm_delay_steps", sn.comm_delay_steps);
-  }
-  if (const Json* c = r.section(doc, "", "capture", {"capture_steps", "decay_steps"})) {
-    r.integer(*c, "capture", "capture_steps", s.capture.capture_steps);
-    r.integer(*c, "capture", "decay_steps", s.capture.decay_steps);
-  }
-  if (const Json* w = r.section(doc, "", "rewards",
-                                {"profile", "allocation", "kill", "failed_attack", "detect", "destroyed", "survive",
-                                 "capture", "assist", "win", "loss", "approach", "hold", "shaping_gamma"})) {
-    RewardParams& rw = s.rewards;
-    r.enumeration(*w, "rewards", "profile", rw.profile, kProfileNames);
-    r.enumeration(*w, "rewards", "allocation", rw.allocation, kAllocationNames);
-    r.number(*w, "rewards", "kill", rw.kill);
-    r.number(*w, "rewards", "failed_attack", rw.failed_attack);
-    r.number(*w, "rewards", "detect", rw.detect);
-    r.number(*w, "rewards", "destroyed", rw.destroyed);
-    r.number(*w, "rewards", "survive", rw.survive);
-    r.number(*w, "rewards", "assist", rw.assist);
-    // Paper Table 1 has no capture reward: the `table1` profile zeroes it
-    // unless the file sets it explicitly.
-    if (rw.profile == RewardProfile::Table1) rw.capture = 0.0;
-    r.number(*w, "rewards", "capture", rw.capture);
-    // The outcome and shaping terms belong to `mission` (docs/training.md): the
-    // other profiles zero them unless the file sets them explicitly.
-    if (rw.profile != RewardProfile::Mission) rw.win = rw.loss = rw.approach = rw.hold = 0.0;
-    r.number(*w, "rewards", "win", rw.win);
-    r.number(*w, "rewards", "loss", rw.loss);
-    r.number(*w, "rewards", "approach", rw.approach);
-    r.number(*w, "rewards", "hold", rw.hold);
-    r.number(*w, "rewards", "shaping_gamma", rw.shaping_gamma);
-  }
+
+  std::set<std::string> checked;
+  for_each_section([&](const auto& sec) {
+    using S = std::remove_reference_t<decltype(sec.get(s))>;
+    if (const Json* j = section_json(r, doc, sec.path, checked)) {
+      S& target = sec.get(s);
+      read_fields(r, *j, sec.path, *sec.fields, target);
+      if constexpr (std::is_same_v<S, RewardParams>) apply_reward_profile(*j, target);
+    }
+    // Islands come after the map: the default objective is the one nearest its centre.
+    if (std::string_view(sec.path) == "map") read_islands(r, doc, s);
+  });
 }
 
 // Line and column (1-based) of a byte offset, for JSON syntax errors.
@@ -557,26 +548,49 @@ double degrees_for(double rad) {
 
 Json vec2_json(Vec2 v) { return Json::array({v.x, v.y}); }
 
-Json team_json(const TeamParams& t) {
-  Json j;
-  j["size"] = t.size;
-  j["recon"] = t.recon;
-  j["formation"] = name_of(kFormationNames, t.formation);
-  j["spawn_center"] = t.spawn_center ? vec2_json(*t.spawn_center) : Json(nullptr);
-  j["spawn_radius"] = t.spawn_radius;
-  j["spacing"] = t.spacing;
-  j["policy"] = t.policy;
-  return j;
+template <class S>
+Json field_json(const Field<S>& f, const S& s) {
+  return std::visit(
+      [&](auto m) -> Json {
+        using M = decltype(m);
+        if constexpr (std::is_same_v<M, double S::*>) {
+          return f.degrees ? degrees_for(s.*m) : s.*m;
+        } else if constexpr (std::is_same_v<M, Vec2 S::*>) {
+          return vec2_json(s.*m);
+        } else if constexpr (std::is_same_v<M, Vec2Component<S>>) {
+          return m.axis == 0 ? (s.*m.vec).x : (s.*m.vec).y;
+        } else if constexpr (std::is_same_v<M, std::optional<Vec2> S::*>) {
+          return s.*m ? vec2_json(*(s.*m)) : Json(nullptr);
+        } else if constexpr (std::is_same_v<M, std::vector<Vec2> S::*>) {
+          Json a = Json::array();
+          for (Vec2 v : s.*m) a.push_back(vec2_json(v));
+          return a;
+        } else if constexpr (std::is_same_v<M, EnumMember<S>>) {
+          const int v = m.get(s);
+          return v >= 0 && size_t(v) < m.names.size() ? m.names[size_t(v)] : "?";
+        } else {
+          return s.*m;
+        }
+      },
+      f.member);
 }
 
-Json uav_json(const UavTypeParams& u) {
-  Json j;
-  j["max_speed"] = u.max_speed;
-  j["min_speed"] = u.min_speed;
-  j["hit_points"] = u.hit_points;
-  j["max_turn_deg"] = degrees_for(u.max_turn);
-  j["radar_range"] = u.radar_range;
-  return j;
+// Every field of a section into `j`, in table order.
+template <class S>
+void write_fields(Json& j, const std::vector<Field<S>>& fields, const S& s) {
+  for (const Field<S>& f : fields) j[f.key] = field_json(f, s);
+}
+
+Json& json_at(Json& root, const std::string& path) {
+  Json* cur = &root;
+  size_t pos = 0;
+  while (pos <= path.size() && !path.empty()) {
+    const size_t dot = path.find('.', pos);
+    cur = &(*cur)[path.substr(pos, dot == std::string::npos ? std::string::npos : dot - pos)];
+    if (dot == std::string::npos) break;
+    pos = dot + 1;
+  }
+  return *cur;
 }
 
 }  // namespace
@@ -626,10 +640,21 @@ ScenarioLoad parse_scenario(const std::string& json_text, const std::string& sou
       const std::string& rp = result.problems[i].path;
       covered = rp.size() > p.path.size() && rp.compare(0, p.path.size(), p.path) == 0 &&
                 (rp[p.path.size()] == '.' || rp[p.path.size()] == '[');
+      // An island whose shape could not be read was checked as the default
+      // shape: whatever that says about the island follows from the first error.
+      const std::string shape_suffix = ".shape";
+      if (!covered && rp.size() > shape_suffix.size() && rp.compare(0, 8, "islands[") == 0 &&
+          rp.compare(rp.size() - shape_suffix.size(), shape_suffix.size(), shape_suffix) == 0) {
+        const std::string island = rp.substr(0, rp.size() - shape_suffix.size());
+        covered = p.path.compare(0, island.size(), island) == 0 &&
+                  (p.path.size() == island.size() || p.path[island.size()] == '.' || p.path[island.size()] == '[');
+      }
     }
     if (!covered) result.problems.push_back(std::move(p));
   }
-  if (result.problems.empty()) result.scenario = std::move(s);
+  if (result.problems.empty())
+    result.scenario = s;
+  if (doc.is_object()) result.draft = std::move(s);
   return result;
 }
 
@@ -666,87 +691,27 @@ ScenarioLoad load_scenario_file(const std::string& path) {
 
 std::string scenario_to_json(const Scenario& s) {
   Json j;
+  // Canonical key order first (ordered_json keeps the first insertion's place).
+  for (const char* k : document_keys()) j[k] = nullptr;
   j["format"] = kFormat;
   j["version"] = kVersion;
-  j["name"] = s.name;
-  j["description"] = s.description;
-  j["map"] = Json{{"width", s.map_size.x}, {"height", s.map_size.y}};
-  j["max_steps"] = s.max_steps;
+  for_each_section([&](const auto& sec) {
+    Json& at = json_at(j, sec.path);
+    write_fields(at, *sec.fields, sec.cget(s));
+  });
   Json islands = Json::array();
   for (const Island& is : s.islands) {
     Json ij;
-    ij["name"] = is.name;
-    ij["shape"] = name_of(kShapeNames, is.shape);
-    ij["center"] = vec2_json(is.center);
-    ij["size"] = vec2_json(is.size);
-    ij["rotation_deg"] = degrees_for(is.rotation);
-    ij["quasi"] = is.quasi;
-    ij["quasi_seed"] = is.quasi_seed;
-    Json verts = Json::array();
-    for (Vec2 v : is.vertices) verts.push_back(vec2_json(v));
-    ij["vertices"] = std::move(verts);
-    ij["objective"] = is.objective;
-    ij["solid"] = is.solid;
-    ij["blocks_sight"] = is.blocks_sight;
+    const bool polygon = is.shape == IslandShape::Polygon;
+    for (const Field<Island>& f : island_fields()) {
+      // A polygon has no centre, size or rotation (the reader refuses them);
+      // primitives keep an empty "vertices" as they always have.
+      if (f.applies == Applies::Primitive && polygon) continue;
+      ij[f.key] = field_json(f, is);
+    }
     islands.push_back(std::move(ij));
   }
   j["islands"] = std::move(islands);
-  j["teams"] = Json{{"red", team_json(s.red)}, {"blue", team_json(s.blue)}};
-  j["uav"] = Json{{"fighter", uav_json(s.fighter)}, {"recon", uav_json(s.recon)}};
-  Json fl;
-  fl["max_roll_deg"] = degrees_for(s.flight.max_roll);
-  fl["max_roll_rate_deg"] = degrees_for(s.flight.max_roll_rate);
-  fl["max_accel"] = s.flight.max_accel;
-  j["flight"] = std::move(fl);
-  const CombatParams& cb = s.combat;
-  Json c;
-  c["damage"] = cb.damage;
-  c["weapon_range"] = cb.weapon_range;
-  c["attack_cone_deg"] = degrees_for(cb.attack_cone);
-  c["hit_probability"] = cb.hit_probability;
-  c["aim_bias"] = cb.aim_bias;
-  c["missiles"] = cb.missiles;
-  c["cooldown_steps"] = cb.cooldown_steps;
-  c["missile_delay_steps"] = cb.missile_delay_steps;
-  c["uav_collisions"] = cb.uav_collisions;
-  j["combat"] = std::move(c);
-  const EwParams& ew = s.ew;
-  Json e;
-  e["enabled"] = ew.enabled;
-  e["frequencies"] = ew.frequencies;
-  e["jam_range"] = ew.jam_range;
-  e["jam_sector_deg"] = degrees_for(ew.jam_sector);
-  e["spot_factor"] = ew.spot_factor;
-  e["barrage_factor"] = ew.barrage_factor;
-  e["passive_range"] = ew.passive_range;
-  e["hop_period"] = ew.hop_period;
-  j["ew"] = std::move(e);
-  const SensingParams& sn = s.sensing;
-  Json n;
-  n["line_of_sight"] = sn.line_of_sight;
-  n["fighter_radar_cone_deg"] = degrees_for(sn.fighter_radar_cone);
-  n["position_noise"] = sn.position_noise;
-  n["bearing_noise_deg"] = degrees_for(sn.bearing_noise);
-  n["comm_delay_steps"] = sn.comm_delay_steps;
-  j["sensing"] = std::move(n);
-  j["capture"] = Json{{"capture_steps", s.capture.capture_steps}, {"decay_steps", s.capture.decay_steps}};
-  const RewardParams& rw = s.rewards;
-  Json w;
-  w["profile"] = name_of(kProfileNames, rw.profile);
-  w["allocation"] = name_of(kAllocationNames, rw.allocation);
-  w["kill"] = rw.kill;
-  w["failed_attack"] = rw.failed_attack;
-  w["detect"] = rw.detect;
-  w["destroyed"] = rw.destroyed;
-  w["survive"] = rw.survive;
-  w["capture"] = rw.capture;
-  w["assist"] = rw.assist;
-  w["win"] = rw.win;
-  w["loss"] = rw.loss;
-  w["approach"] = rw.approach;
-  w["hold"] = rw.hold;
-  w["shaping_gamma"] = rw.shaping_gamma;
-  j["rewards"] = std::move(w);
   // `replace`: a name typed in the editor with broken UTF-8 must not make saving throw.
   return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }

@@ -5,9 +5,12 @@
 
 #include <cstdio>
 #include <string>
+#include <type_traits>
+#include <variant>
 
 #include "app/ui/widget_registry.h"
 #include "sim/geometry.h"
+#include "sim/scenario_fields.h"
 
 namespace skyisle::app::ui {
 namespace {
@@ -16,10 +19,6 @@ const ImVec4 kErrorColour(1.0f, 0.42f, 0.38f, 1.0f);
 const ImVec4 kOkColour(0.55f, 0.85f, 0.45f, 1.0f);
 const ImVec4 kDefaultColour(0.55f, 0.58f, 0.62f, 1.0f);
 
-const char* const kShapeNames[] = {"ellipse", "rectangle", "triangle", "polygon"};
-const char* const kFormationNames[] = {"wedge", "line", "circle"};
-const char* const kProfileNames[] = {"default", "table1"};
-const char* const kAllocationNames[] = {"individual", "team", "dynamic"};
 
 // One row of a parameter table: name, value widget, default (issue 5: "every
 // parameter with its default shown"). The widget label is the JSON path.
@@ -82,19 +81,31 @@ void row_bool(EditorState& ed, const char* path, bool& v, bool def) {
   default_cell(def ? "true" : "false");
 }
 
-template <typename E>
-void row_enum(EditorState& ed, const char* path, E& v, E def, const char* const names[], int n) {
+bool row_enum(EditorState& ed, const char* path, int& cur, int def, sim::EnumNames names) {
   ImGui::TableNextRow();
   ImGui::TableNextColumn();
   ImGui::TextUnformatted(path);
   ImGui::TableNextColumn();
   ImGui::SetNextItemWidth(-1);
-  int cur = int(v);
-  if (ui_combo((std::string("##") + path).c_str(), &cur, names, n, path)) {
-    v = E(cur);
+  const bool changed = ui_combo((std::string("##") + path).c_str(), &cur, names.data(), int(names.size()), path);
+  if (changed) ed.touch();
+  default_cell(def >= 0 && size_t(def) < names.size() ? names[size_t(def)] : "?");
+  return changed;
+}
+
+void row_u64(EditorState& ed, const char* path, uint64_t& v, uint64_t def) {
+  unsigned long long seed = v;
+  ImGui::TableNextRow();
+  ImGui::TableNextColumn();
+  ImGui::TextUnformatted(path);
+  ImGui::TableNextColumn();
+  ImGui::SetNextItemWidth(-1);
+  if (ui_input_u64((std::string("##") + path).c_str(), &seed)) {
+    v = seed;
     ed.touch();
   }
-  default_cell(names[int(def)]);
+  track_item(path, WidgetKind::Input, std::to_string(seed));
+  default_cell(std::to_string(def));
 }
 
 void row_text(EditorState& ed, const char* path, std::string& v, const std::string& def) {
@@ -118,41 +129,75 @@ bool begin_param_table(const char* id) {
   return true;
 }
 
-void uav_rows(EditorState& ed, const std::string& p, sim::UavTypeParams& u, const sim::UavTypeParams& d) {
-  row_double(ed, (p + ".max_speed").c_str(), u.max_speed, d.max_speed);
-  row_double(ed, (p + ".min_speed").c_str(), u.min_speed, d.min_speed);
-  row_double(ed, (p + ".hit_points").c_str(), u.hit_points, d.hit_points);
-  row_angle(ed, (p + ".max_turn_deg").c_str(), u.max_turn, d.max_turn);
-  row_double(ed, (p + ".radar_range").c_str(), u.radar_range, d.radar_range);
+// One editor row per field of the table (sim/scenario_fields.h), labelled by its
+// JSON path. Vec2 fields get one row per component ("center.x", "size.w");
+// the optional spawn centre a "(custom)" checkbox and, when set, its two rows.
+// Vertices are edited in the polygon table of the inspector instead.
+template <class S>
+void field_row(EditorState& ed, const std::string& prefix, const sim::Field<S>& f, S& s, const S& d) {
+  const std::string path = prefix.empty() ? f.key : prefix + "." + f.key;
+  std::visit(
+      [&](auto m) {
+        using M = decltype(m);
+        if constexpr (std::is_same_v<M, double S::*>) {
+          if (f.degrees)
+            row_angle(ed, path.c_str(), s.*m, d.*m);
+          else
+            row_double(ed, path.c_str(), s.*m, d.*m);
+        } else if constexpr (std::is_same_v<M, int S::*>) {
+          row_int(ed, path.c_str(), s.*m, d.*m);
+        } else if constexpr (std::is_same_v<M, uint64_t S::*>) {
+          row_u64(ed, path.c_str(), s.*m, d.*m);
+        } else if constexpr (std::is_same_v<M, bool S::*>) {
+          row_bool(ed, path.c_str(), s.*m, d.*m);
+        } else if constexpr (std::is_same_v<M, std::string S::*>) {
+          row_text(ed, path.c_str(), s.*m, d.*m);
+        } else if constexpr (std::is_same_v<M, sim::Vec2 S::*>) {
+          row_double(ed, (path + "." + f.axes[0]).c_str(), (s.*m).x, (d.*m).x);
+          row_double(ed, (path + "." + f.axes[1]).c_str(), (s.*m).y, (d.*m).y);
+        } else if constexpr (std::is_same_v<M, sim::Vec2Component<S>>) {
+          row_double(ed, path.c_str(), m.axis == 0 ? (s.*m.vec).x : (s.*m.vec).y,
+                     m.axis == 0 ? (d.*m.vec).x : (d.*m.vec).y);
+        } else if constexpr (std::is_same_v<M, std::optional<sim::Vec2> S::*>) {
+          // Unset means the documented default (the team's side of the map, paper 4.3).
+          auto& opt = s.*m;
+          bool custom = opt.has_value();
+          row_bool(ed, (path + " (custom)").c_str(), custom, false);
+          if (custom != opt.has_value()) {
+            if (custom) {
+              const int team = static_cast<const void*>(&s) == static_cast<const void*>(&ed.scenario.blue) ? 1 : 0;
+              opt = ed.scenario.spawn_center(team);
+            } else {
+              opt.reset();
+            }
+            ed.touch();
+          }
+          if (opt) {
+            const int team = static_cast<const void*>(&s) == static_cast<const void*>(&ed.scenario.blue) ? 1 : 0;
+            sim::Scenario side_default = ed.scenario;
+            side_default.team(team).spawn_center.reset();
+            const sim::Vec2 def = side_default.spawn_center(team);
+            row_double(ed, (path + "." + f.axes[0]).c_str(), opt->x, def.x);
+            row_double(ed, (path + "." + f.axes[1]).c_str(), opt->y, def.y);
+          }
+        } else if constexpr (std::is_same_v<M, std::vector<sim::Vec2> S::*>) {
+          // The inspector's vertex table (draw_inspector_panel).
+        } else {
+          static_assert(std::is_same_v<M, sim::EnumMember<S>>);
+          int cur = m.get(s);
+          if (row_enum(ed, path.c_str(), cur, m.get(d), m.names)) m.set(s, cur);
+        }
+      },
+      f.member);
 }
 
-void team_block(EditorState& ed, const char* name, sim::TeamParams& t, const sim::TeamParams& d, int team) {
-  const std::string p = name;
-  if (!begin_param_table((p + "##teamtable").c_str())) return;
-  row_int(ed, (p + ".size").c_str(), t.size, d.size);
-  row_int(ed, (p + ".recon").c_str(), t.recon, d.recon);
-  row_enum(ed, (p + ".formation").c_str(), t.formation, d.formation, kFormationNames, 3);
-  row_double(ed, (p + ".spawn_radius").c_str(), t.spawn_radius, d.spawn_radius);
-  row_double(ed, (p + ".spacing").c_str(), t.spacing, d.spacing);
-  row_text(ed, (p + ".policy").c_str(), t.policy, d.policy);
-  // Spawn centre: optional; unset means the default side of the map (paper 4.3).
-  bool custom = t.spawn_center.has_value();
-  row_bool(ed, (p + ".spawn_center (custom)").c_str(), custom, false);
-  if (custom != t.spawn_center.has_value()) {
-    if (custom) t.spawn_center = ed.scenario.spawn_center(team);
-    else t.spawn_center.reset();
-    ed.touch();
-  }
-  if (t.spawn_center) {
-    const sim::Vec2 def = [&] {
-      sim::Scenario tmp = ed.scenario;
-      tmp.team(team).spawn_center.reset();
-      return tmp.spawn_center(team);
-    }();
-    row_double(ed, (p + ".spawn_center.x").c_str(), t.spawn_center->x, def.x);
-    row_double(ed, (p + ".spawn_center.y").c_str(), t.spawn_center->y, def.y);
-  }
-  ImGui::EndTable();
+// Optional fields (a checkbox that opens more rows) come after the plain ones.
+template <class S>
+void section_rows(EditorState& ed, const sim::Section<S>& sec, sim::Scenario& s, const sim::Scenario& d) {
+  for (bool optional_pass : {false, true})
+    for (const sim::Field<S>& f : *sec.fields)
+      if (std::holds_alternative<std::optional<sim::Vec2> S::*>(f.member) == optional_pass)
+        field_row(ed, sec.path, f, sec.get(s), sec.cget(d));
 }
 
 }  // namespace
@@ -192,7 +237,7 @@ void draw_islands_panel(EditorState& ed, const Layout& layout) {
   for (size_t i = 0; i < ed.scenario.islands.size(); ++i) {
     const sim::Island& is = ed.scenario.islands[i];
     std::string label = std::to_string(i) + ": " + (is.name.empty() ? "(unnamed)" : is.name) + "  [" +
-                        kShapeNames[int(is.shape)] + "]" + (is.objective ? "  objective" : "") +
+                        sim::kIslandShapeNames[int(is.shape)] + "]" + (is.objective ? "  objective" : "") +
                         (is.solid ? "  solid" : "");
     if (ui_selectable(label.c_str(), int(i) == ed.selected)) ed.selected = int(i);
     track_item(("island " + std::to_string(i)).c_str(), WidgetKind::Selectable);
@@ -215,48 +260,27 @@ void draw_inspector_panel(EditorState& ed, const Layout& layout) {
   const sim::Island def;
   ImGui::Text("islands[%d]", ed.selected);
   if (begin_param_table("inspector")) {
-    row_text(ed, "name", is.name, def.name);
-    int shape = int(is.shape);
-    ImGui::TableNextRow();
-    ImGui::TableNextColumn();
-    ImGui::TextUnformatted("shape");
-    ImGui::TableNextColumn();
-    ImGui::SetNextItemWidth(-1);
-    if (ui_combo("##shape", &shape, kShapeNames, 4, "shape") && shape != int(is.shape)) {
-      // Turning a primitive into a polygon keeps its outline as editable vertices.
-      if (shape == int(sim::IslandShape::Polygon) && is.vertices.empty()) {
-        sim::Island flat = is;
-        flat.quasi = 0.0;
-        is.vertices = sim::island_outline(flat);
+    for (const sim::Field<sim::Island>& f : sim::island_fields()) {
+      const bool polygon = is.shape == sim::IslandShape::Polygon;
+      if ((f.applies == sim::Applies::Primitive && polygon) || (f.applies == sim::Applies::Polygon && !polygon))
+        continue;
+      if (std::string_view(f.key) != "shape") {
+        field_row(ed, "", f, is, def);
+        continue;
       }
-      is.shape = sim::IslandShape(shape);
-      if (is.shape != sim::IslandShape::Polygon) is.vertices.clear();
-      ed.touch();
+      int shape = int(is.shape);
+      if (row_enum(ed, "shape", shape, int(def.shape), sim::kIslandShapeNames) && shape != int(is.shape)) {
+        // Turning a primitive into a polygon keeps its outline as editable vertices.
+        if (shape == int(sim::IslandShape::Polygon) && is.vertices.empty()) {
+          sim::Island flat = is;
+          flat.quasi = 0.0;
+          is.vertices = sim::island_outline(flat);
+        }
+        is.shape = sim::IslandShape(shape);
+        if (is.shape != sim::IslandShape::Polygon) is.vertices.clear();
+        ed.touch();
+      }
     }
-    default_cell(kShapeNames[int(def.shape)]);
-    if (is.shape != sim::IslandShape::Polygon) {
-      row_double(ed, "center.x", is.center.x, def.center.x);
-      row_double(ed, "center.y", is.center.y, def.center.y);
-      row_double(ed, "size.w", is.size.x, def.size.x);
-      row_double(ed, "size.h", is.size.y, def.size.y);
-      row_angle(ed, "rotation_deg", is.rotation, def.rotation);
-    }
-    row_double(ed, "quasi", is.quasi, def.quasi);
-    unsigned long long seed = is.quasi_seed;
-    ImGui::TableNextRow();
-    ImGui::TableNextColumn();
-    ImGui::TextUnformatted("quasi_seed");
-    ImGui::TableNextColumn();
-    ImGui::SetNextItemWidth(-1);
-    if (ui_input_u64("##quasi_seed", &seed)) {
-      is.quasi_seed = seed;
-      ed.touch();
-    }
-    track_item("quasi_seed", WidgetKind::Input, std::to_string(seed));
-    default_cell(std::to_string(def.quasi_seed));
-    row_bool(ed, "objective", is.objective, def.objective);
-    row_bool(ed, "solid", is.solid, def.solid);
-    row_bool(ed, "blocks_sight", is.blocks_sight, def.blocks_sight);
     ImGui::EndTable();
   }
   if (is.shape == sim::IslandShape::Polygon) {
@@ -307,61 +331,41 @@ void draw_scenario_panel(EditorState& ed, const Layout& layout) {
   const sim::Scenario d;
   if (ImGui::BeginTabBar("scenario tabs")) {
     if (ui_tab("Teams")) {
-      if (begin_param_table("general")) {
-        row_text(ed, "name", s.name, d.name);
-        row_text(ed, "description", s.description, d.description);
-        row_double(ed, "map.width", s.map_size.x, d.map_size.x);
-        row_double(ed, "map.height", s.map_size.y, d.map_size.y);
-        row_int(ed, "max_steps", s.max_steps, d.max_steps);
-        ImGui::EndTable();
-      }
-      ImGui::TextColored(ImVec4(0.95f, 0.45f, 0.40f, 1.0f), "red team (left)");
-      team_block(ed, "teams.red", s.red, d.red, 0);
-      ImGui::TextColored(ImVec4(0.45f, 0.65f, 0.98f, 1.0f), "blue team (right)");
-      team_block(ed, "teams.blue", s.blue, d.blue, 1);
+      // Teams tab: the document, the map and both teams; Rules: everything else.
+      sim::for_each_section([&](const auto& sec) {
+        const std::string p = sec.path;
+        if (p == "teams.red" || p == "teams.blue") {
+          const bool red = p == "teams.red";
+          ImGui::TextColored(red ? ImVec4(0.95f, 0.45f, 0.40f, 1.0f) : ImVec4(0.45f, 0.65f, 0.98f, 1.0f), "%s",
+                             red ? "red team (left)" : "blue team (right)");
+        }
+        if (p.rfind("teams.", 0) == 0 && begin_param_table((p + "##teamtable").c_str())) {
+          section_rows(ed, sec, s, d);
+          ImGui::EndTable();
+        }
+        if (!p.empty()) return;
+        // The document's own fields and the map, in the canonical key order.
+        if (begin_param_table("general")) {
+          for (const char* key : sim::document_keys()) {
+            if (std::string_view(key) == "map") {
+              for (const auto& f : sim::map_fields()) field_row(ed, "map", f, s, d);
+              continue;
+            }
+            for (const auto& f : sim::document_fields())
+              if (std::string_view(f.key) == key) field_row(ed, "", f, s, d);
+          }
+          ImGui::EndTable();
+        }
+      });
       ImGui::EndTabItem();
     }
     if (ui_tab("Rules")) {
       ImGui::BeginChild("rules scroll");
       if (begin_param_table("rules")) {
-        uav_rows(ed, "uav.fighter", s.fighter, d.fighter);
-        uav_rows(ed, "uav.recon", s.recon, d.recon);
-        row_angle(ed, "flight.max_roll_deg", s.flight.max_roll, d.flight.max_roll);
-        row_angle(ed, "flight.max_roll_rate_deg", s.flight.max_roll_rate, d.flight.max_roll_rate);
-        row_double(ed, "flight.max_accel", s.flight.max_accel, d.flight.max_accel);
-        row_double(ed, "combat.damage", s.combat.damage, d.combat.damage);
-        row_double(ed, "combat.weapon_range", s.combat.weapon_range, d.combat.weapon_range);
-        row_angle(ed, "combat.attack_cone_deg", s.combat.attack_cone, d.combat.attack_cone);
-        row_double(ed, "combat.hit_probability", s.combat.hit_probability, d.combat.hit_probability);
-        row_double(ed, "combat.aim_bias", s.combat.aim_bias, d.combat.aim_bias);
-        row_int(ed, "combat.missiles", s.combat.missiles, d.combat.missiles);
-        row_int(ed, "combat.cooldown_steps", s.combat.cooldown_steps, d.combat.cooldown_steps);
-        row_int(ed, "combat.missile_delay_steps", s.combat.missile_delay_steps, d.combat.missile_delay_steps);
-        row_bool(ed, "combat.uav_collisions", s.combat.uav_collisions, d.combat.uav_collisions);
-        row_bool(ed, "ew.enabled", s.ew.enabled, d.ew.enabled);
-        row_int(ed, "ew.frequencies", s.ew.frequencies, d.ew.frequencies);
-        row_double(ed, "ew.jam_range", s.ew.jam_range, d.ew.jam_range);
-        row_angle(ed, "ew.jam_sector_deg", s.ew.jam_sector, d.ew.jam_sector);
-        row_double(ed, "ew.spot_factor", s.ew.spot_factor, d.ew.spot_factor);
-        row_double(ed, "ew.barrage_factor", s.ew.barrage_factor, d.ew.barrage_factor);
-        row_double(ed, "ew.passive_range", s.ew.passive_range, d.ew.passive_range);
-        row_int(ed, "ew.hop_period", s.ew.hop_period, d.ew.hop_period);
-        row_bool(ed, "sensing.line_of_sight", s.sensing.line_of_sight, d.sensing.line_of_sight);
-        row_angle(ed, "sensing.fighter_radar_cone_deg", s.sensing.fighter_radar_cone, d.sensing.fighter_radar_cone);
-        row_double(ed, "sensing.position_noise", s.sensing.position_noise, d.sensing.position_noise);
-        row_angle(ed, "sensing.bearing_noise_deg", s.sensing.bearing_noise, d.sensing.bearing_noise);
-        row_int(ed, "sensing.comm_delay_steps", s.sensing.comm_delay_steps, d.sensing.comm_delay_steps);
-        row_int(ed, "capture.capture_steps", s.capture.capture_steps, d.capture.capture_steps);
-        row_int(ed, "capture.decay_steps", s.capture.decay_steps, d.capture.decay_steps);
-        row_enum(ed, "rewards.profile", s.rewards.profile, d.rewards.profile, kProfileNames, 2);
-        row_enum(ed, "rewards.allocation", s.rewards.allocation, d.rewards.allocation, kAllocationNames, 3);
-        row_double(ed, "rewards.kill", s.rewards.kill, d.rewards.kill);
-        row_double(ed, "rewards.failed_attack", s.rewards.failed_attack, d.rewards.failed_attack);
-        row_double(ed, "rewards.detect", s.rewards.detect, d.rewards.detect);
-        row_double(ed, "rewards.destroyed", s.rewards.destroyed, d.rewards.destroyed);
-        row_double(ed, "rewards.survive", s.rewards.survive, d.rewards.survive);
-        row_double(ed, "rewards.capture", s.rewards.capture, d.rewards.capture);
-        row_double(ed, "rewards.assist", s.rewards.assist, d.rewards.assist);
+        sim::for_each_section([&](const auto& sec) {
+          const std::string p = sec.path;
+          if (!(p.empty() || p == "map" || p.rfind("teams.", 0) == 0)) section_rows(ed, sec, s, d);
+        });
         ImGui::EndTable();
       }
       ImGui::EndChild();
@@ -378,7 +382,7 @@ void draw_problems_panel(EditorState& ed, const Layout& layout) {
   if (ed.problems.empty()) {
     ui_text("Validation", "scenario is valid: no problems", kOkColour);
   } else {
-    ui_text("Validation", std::to_string(ed.problems.size()) + " problem(s) — the scenario cannot be saved until fixed",
+    ui_text("Validation", std::to_string(ed.problems.size()) + " problem(s) - the scenario cannot be saved until fixed",
             kErrorColour);
     for (size_t i = 0; i < ed.problems.size(); ++i)
       ui_text(("Problem " + std::to_string(i)).c_str(), ed.problems[i].path + ": " + ed.problems[i].message,

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <vector>
 
 #include "sim/geometry.h"
 
@@ -37,15 +39,20 @@ bool EditorState::open(const std::string& file) {
     return false;
   }
   sim::ScenarioLoad load = sim::load_scenario_file(file);
-  if (!load.scenario) {
+  if (!load.scenario && !load.draft) {
+    // Not a scenario at all (unreadable, not JSON): keep the current one and
+    // list what is wrong in the Problems panel.
     std::string msg = "cannot open " + file;
     if (!load.problems.empty())
       msg += ": " + sim::format_problem(file, load.problems.front()) +
              (load.problems.size() > 1 ? " (+" + std::to_string(load.problems.size() - 1) + " more)" : "");
     set_error(msg);
+    problems = load.problems;
     return false;
   }
-  scenario = *load.scenario;
+  // A file with problems opens as far as it could be read, so it can be fixed
+  // here; the Problems panel lists the file's problems until the next edit.
+  scenario = load.scenario ? *load.scenario : *load.draft;
   path = file;
   path_input = file;
   selected = scenario.islands.empty() ? -1 : 0;
@@ -54,7 +61,13 @@ bool EditorState::open(const std::string& file) {
   reset_history();
   saved_json_ = history_.front().json;
   dirty_ = false;
-  set_info("opened " + file);
+  if (load.scenario) {
+    set_info("opened " + file);
+  } else {
+    problems = load.problems;
+    set_error("opened " + file + " with " + std::to_string(problems.size()) +
+              " problem(s), listed in the Problems panel: " + sim::format_problem(file, problems.front()));
+  }
   return true;
 }
 
@@ -129,15 +142,49 @@ bool EditorState::redo() {
   return true;
 }
 
+namespace {
+
+// Where a new island of `size` goes: the map centre when it is free, else the
+// free spot nearest the centre on a grid over the map (bounding boxes apart,
+// inside the map); the centre when the map is full.
+sim::Vec2 free_spot(const sim::Scenario& s, sim::Vec2 size) {
+  const sim::Vec2 mid = s.map_size * 0.5, half = size * 0.5;
+  std::vector<sim::Aabb> taken;
+  for (const sim::Island& is : s.islands) {
+    const sim::Polygon outline = sim::island_outline(is);
+    if (!outline.empty()) taken.push_back(sim::bounds(outline));
+  }
+  auto free_at = [&](sim::Vec2 c) {
+    if (c.x - half.x < 0 || c.y - half.y < 0 || c.x + half.x > s.map_size.x || c.y + half.y > s.map_size.y)
+      return false;
+    for (const sim::Aabb& b : taken)
+      if (c.x - half.x < b.hi.x && c.x + half.x > b.lo.x && c.y - half.y < b.hi.y && c.y + half.y > b.lo.y)
+        return false;
+    return true;
+  };
+  if (free_at(mid)) return mid;
+  constexpr int kGrid = 16;
+  sim::Vec2 best = mid;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (int i = 0; i <= kGrid; ++i)
+    for (int j = 0; j <= kGrid; ++j) {
+      const sim::Vec2 c{s.map_size.x * double(i) / kGrid, s.map_size.y * double(j) / kGrid};
+      const double d = sim::length(c - mid);
+      if (d < best_d && free_at(c)) best_d = d, best = c;
+    }
+  return best;
+}
+
+}  // namespace
+
 void EditorState::add_island(sim::IslandShape shape) {
   sim::Island is;
   is.shape = shape;
-  is.center = {scenario.map_size.x * 0.5, scenario.map_size.y * 0.5};
+  is.center = free_spot(scenario, is.size);
   // SPEC 2: the central island is the objective by default.
   const bool has_objective = scenario.objective_index() >= 0;
   is.objective = !has_objective;
-  static constexpr const char* kNames[] = {"ellipse", "rectangle", "triangle", "polygon"};
-  is.name = std::string(kNames[int(shape)]) + "-" + std::to_string(scenario.islands.size() + 1);
+  is.name = std::string(sim::kIslandShapeNames[int(shape)]) + "-" + std::to_string(scenario.islands.size() + 1);
   if (shape == sim::IslandShape::Polygon) {
     // A square of the default size; edit it by dragging its vertex handles.
     const sim::Vec2 c = is.center, h = is.size * 0.5;

@@ -152,6 +152,9 @@ void HeadlessUi::frame() {
   session_->new_frame();
   app_.draw();
   session_->render();
+  // OSMesa queues GL commands until a flush: without one, a long session grows
+  // the driver's command buffer frame after frame.
+  glFinish();
   ++frames_;
 }
 

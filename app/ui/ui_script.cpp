@@ -46,8 +46,12 @@ void ScriptRunner::fail(const std::string& why) const { throw ScriptError(where_
 
 void ScriptRunner::frame() {
   ui_.frame();
-  if (opt_.every_frame && !opt_.frames_dir.empty()) {
+  if (opt_.on_frame) {
     ui_.capture(frame_image_);
+    opt_.on_frame(frame_image_);
+  }
+  if (opt_.every_frame && !opt_.frames_dir.empty()) {
+    if (!opt_.on_frame) ui_.capture(frame_image_);
     char name[64];
     std::snprintf(name, sizeof name, "frame_%06ld.png", ui_.frames());
     render::write_png((std::filesystem::path(opt_.frames_dir) / name).string(), frame_image_);
@@ -184,8 +188,11 @@ void ScriptRunner::set_widget(const nlohmann::json& spec) {
 void ScriptRunner::screenshot(const std::string& name) {
   if (name.empty() || name.find('/') != std::string::npos || name.find("..") != std::string::npos)
     fail("screenshot name must be a plain file name, got \"" + name + "\"");
+  if (opt_.frames_dir.empty()) {
+    ++skipped_shots_;
+    return;
+  }
   shots_.push_back(name);
-  if (opt_.frames_dir.empty()) return;
   ui_.capture(frame_image_);
   const std::string file = name.ends_with(".png") ? name : name + ".png";
   try {
@@ -195,15 +202,52 @@ void ScriptRunner::screenshot(const std::string& name) {
   }
 }
 
+namespace {
+
+// An integer step value in [lo, hi]; a float, a string or a value that would
+// not fit (2^32 + 5 is not 5) is refused instead of being converted.
+bool int_value(const nlohmann::json& v, long long lo, long long hi, long long* out) {
+  if (v.is_number_unsigned()) {
+    if (v.get<unsigned long long>() > static_cast<unsigned long long>(hi)) return false;
+    *out = static_cast<long long>(v.get<unsigned long long>());
+    return *out >= lo;
+  }
+  if (!v.is_number_integer()) return false;
+  *out = v.get<long long>();
+  return *out >= lo && *out <= hi;
+}
+
+}  // namespace
+
+long long script_frame_budget(const nlohmann::json& steps) {
+  // Frames a script asks for beyond one per input event: waits and drag moves.
+  long long total = 0;
+  for (const nlohmann::json& s : steps) {
+    if (!s.is_object() || s.size() != 1) continue;
+    const nlohmann::json& v = s.begin().value();
+    long long n = 0;
+    if (s.begin().key() == "wait" && int_value(v, 0, kMaxWaitFrames, &n)) total += n;
+    if (s.begin().key() == "drag" && v.is_object() && v.contains("steps") && int_value(v["steps"], 1, 1000, &n))
+      total += n;
+    ++total;
+  }
+  return total;
+}
+
 void ScriptRunner::run(const nlohmann::json& steps, const std::string& source) {
+  // Refuse before the first frame: a script of long waits would otherwise
+  // render for hours.
+  if (const long long budget = script_frame_budget(steps); budget > kMaxScriptFrames)
+    throw ScriptError(source + ": the script asks for " + std::to_string(budget) + " frames; at most " +
+                      std::to_string(kMaxScriptFrames) + " per session (waits and drag steps count)");
   if (!opt_.frames_dir.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(opt_.frames_dir, ec);
     if (ec) throw ScriptError(opt_.frames_dir + ": cannot create the frames folder: " + ec.message());
   }
   // Two frames so every window has a layout and a rect before the first step.
-  ui_.frame();
-  ui_.frame();
+  frame();
+  frame();
   for (size_t i = 0; i < steps.size(); ++i) {
     const nlohmann::json& s = steps[i];
     where_ = source + ": step " + std::to_string(i);
@@ -214,14 +258,17 @@ void ScriptRunner::run(const nlohmann::json& steps, const std::string& source) {
     try {
       if (kind == "move") move(point(v));
       else if (kind == "down" || kind == "up") {
-        if (!v.is_number_integer()) fail("expects a mouse button number");
-        button(v.get<int>(), kind == "down");
+        long long b = 0;
+        if (!int_value(v, 0, 4, &b)) fail("expects a mouse button number 0..4, got " + v.dump());
+        button(int(b), kind == "down");
       } else if (kind == "click") click(point(v));
       else if (kind == "drag") {
         if (!v.is_object() || !v.contains("from") || !v.contains("to")) fail("drag needs {\"from\":..., \"to\":...}");
         const ImVec2 a = point(v["from"]), b = point(v["to"]);
-        const int n = v.value("steps", 8);
-        if (n < 1 || n > 1000) fail("drag steps must be 1..1000");
+        long long steps_n = 8;
+        if (v.contains("steps") && !int_value(v["steps"], 1, 1000, &steps_n))
+          fail("drag steps must be an integer 1..1000, got " + v["steps"].dump());
+        const int n = int(steps_n);
         move(a);
         button(0, true);
         for (int k = 1; k <= n; ++k) {
@@ -237,8 +284,10 @@ void ScriptRunner::run(const nlohmann::json& steps, const std::string& source) {
         ui_.io().AddInputCharactersUTF8(v.get<std::string>().c_str());
         frame();
       } else if (kind == "wait") {
-        if (!v.is_number_integer() || v.get<int>() < 0 || v.get<int>() > 100000) fail("expects a frame count 0..100000");
-        for (int k = 0; k < v.get<int>(); ++k) frame();
+        long long n = 0;
+        if (!int_value(v, 0, kMaxWaitFrames, &n))
+          fail("expects a frame count 0.." + std::to_string(kMaxWaitFrames) + ", got " + v.dump());
+        for (long long k = 0; k < n; ++k) frame();
       } else if (kind == "screenshot") {
         if (!v.is_string()) fail("expects a name");
         screenshot(v.get<std::string>());

@@ -12,6 +12,7 @@
 #pragma once
 #include <nlohmann/json.hpp>
 
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -25,12 +26,22 @@ class ScriptError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Limits of one session, so an accepted script ends in bounded time and memory:
+// one wait at most kMaxWaitFrames frames, the whole script at most
+// kMaxScriptFrames (waits, drag moves and one per other step), checked before
+// the first frame.
+inline constexpr long long kMaxWaitFrames = 10000;
+inline constexpr long long kMaxScriptFrames = 30000;
+long long script_frame_budget(const nlohmann::json& steps);
+
 // Reads a script file: a JSON array of steps, or {"steps":[...]}.
 nlohmann::json load_script(const std::string& path);
 
 struct ScriptOptions {
   std::string frames_dir;     // screenshots go here ("" = screenshots are skipped)
   bool every_frame = false;   // also write every frame as frame_NNNNNN.png
+  // Called with every rendered frame (edit --video); may throw to stop the session.
+  std::function<void(const render::Image&)> on_frame;
 };
 
 class ScriptRunner {
@@ -38,12 +49,15 @@ class ScriptRunner {
   ScriptRunner(HeadlessUi& ui, ScriptOptions options);
   // Plays every step; `source` names the script in errors.
   void run(const nlohmann::json& steps, const std::string& source);
+  // Screenshots written to frames_dir; steps run without a frames_dir are counted apart.
   const std::vector<std::string>& screenshots() const { return shots_; }
+  size_t skipped_screenshots() const { return skipped_shots_; }
 
  private:
   HeadlessUi& ui_;
   ScriptOptions opt_;
   std::vector<std::string> shots_;
+  size_t skipped_shots_ = 0;
   render::Image frame_image_;
   std::string where_;         // "SCRIPT: step N (kind)" of the step being run
   [[noreturn]] void fail(const std::string& why) const;

@@ -71,7 +71,9 @@ void draw_arena(ImDrawList* dl, const MapView& view, const sim::Scenario& s, int
     const ImU32 fill = is.objective ? kObjective : is.solid ? kSolid : kLand;
     const bool sel = int(i) == selected;
     draw_polygon(dl, view, outline, fill, bad ? kInvalid : sel ? kSelected : kOutline, sel ? 3.0f : 1.5f);
-    const ImVec2 c = view.to_screen(is.center);
+    // A polygon has no centre field: its label goes at the outline's centroid.
+    const ImVec2 c = view.to_screen(is.shape == sim::IslandShape::Polygon && !outline.empty() ? sim::centroid(outline)
+                                                                                                : is.center);
     const std::string label = is.name.empty() ? "island " + std::to_string(i) : is.name;
     const ImVec2 ts = ImGui::CalcTextSize(label.c_str());
     dl->AddText(ImVec2(c.x - ts.x * 0.5f, c.y - ts.y * 0.5f), IM_COL32(20, 20, 20, 255), label.c_str());

@@ -1,7 +1,10 @@
 // app/ui/window_host.cpp — see window_host.h.
 #include "app/ui/window_host.h"
 
+#include <algorithm>
 #include <cstdlib>
+#include <deque>
+#include <vector>
 #include <filesystem>
 #include <stdexcept>
 
@@ -31,7 +34,9 @@ void open_into(UiApp& app, const std::string& what) {
   } else if (what.ends_with(".skyrep")) {
     if (!app.replay.open(what)) throw std::runtime_error(app.replay.status());
     app.request_mode(Mode::Replay);
-  } else if (!app.editor.open(what)) {
+  } else if (!app.editor.open(what) && !fs::exists(what)) {
+    // A scenario with problems opens and lists them in the Problems panel;
+    // only a missing file is an error.
     throw std::runtime_error(app.editor.status);
   }
 }
@@ -40,8 +45,49 @@ void open_into(UiApp& app, const std::string& what) {
 #if SKYISLE_HAVE_GLFW
 namespace {
 
+// Mouse and key events in arrival order. This ImGui reads button and key
+// state once per frame, so a press and release inside one frame (an instant
+// click, as `xdotool click` sends) would never be seen: events are applied
+// frame by frame, and a frame stops before a second change of the same button
+// or key, or before a move that follows a button change.
+struct InputEvent {
+  enum Kind : uint8_t { Move, Button, Key } kind;
+  int code = 0;        // button or mapped key
+  bool down = false;
+  float x = 0, y = 0;  // Move
+  int mods = 0;        // Key
+};
+
 struct WindowInput {
   ImGuiIO* io = nullptr;
+  std::deque<InputEvent> queue;
+
+  void apply_frame() {
+    bool button_changed[5] = {};
+    bool any_button = false;
+    std::vector<int> keys_changed;
+    while (!queue.empty()) {
+      const InputEvent& e = queue.front();
+      if (e.kind == InputEvent::Move) {
+        if (any_button) break;
+        io->MousePos = ImVec2(e.x, e.y);
+      } else if (e.kind == InputEvent::Button) {
+        if (button_changed[e.code]) break;
+        if (io->MouseDown[e.code] != e.down) button_changed[e.code] = any_button = true;
+        io->MouseDown[e.code] = e.down;
+      } else {
+        if (std::find(keys_changed.begin(), keys_changed.end(), e.code) != keys_changed.end()) break;
+        io->KeyCtrl = e.mods & GLFW_MOD_CONTROL;
+        io->KeyShift = e.mods & GLFW_MOD_SHIFT;
+        io->KeyAlt = e.mods & GLFW_MOD_ALT;
+        if (e.code >= 0) {
+          if (io->KeysDown[e.code] != e.down) keys_changed.push_back(e.code);
+          io->KeysDown[e.code] = e.down;
+        }
+      }
+      queue.pop_front();
+    }
+  }
 };
 
 int map_key(int glfw_key) {
@@ -67,7 +113,8 @@ int map_key(int glfw_key) {
   }
 }
 
-ImGuiIO& io_of(GLFWwindow* w) { return *static_cast<WindowInput*>(glfwGetWindowUserPointer(w))->io; }
+WindowInput& input_of(GLFWwindow* w) { return *static_cast<WindowInput*>(glfwGetWindowUserPointer(w)); }
+ImGuiIO& io_of(GLFWwindow* w) { return *input_of(w).io; }
 
 }  // namespace
 
@@ -82,11 +129,14 @@ void run_window(const WindowOptions& opt) {
   if (!win) throw std::runtime_error("gui: cannot create a " + std::to_string(opt.width) + "x" + std::to_string(opt.height) + " window");
   HeadlessUi ui(opt.width, opt.height);
   open_into(ui.app(), opt.open);
-  WindowInput input{&ui.io()};
+  WindowInput input;
+  input.io = &ui.io();
   glfwSetWindowUserPointer(win, &input);
-  glfwSetCursorPosCallback(win, [](GLFWwindow* w, double x, double y) { io_of(w).MousePos = ImVec2(float(x), float(y)); });
+  glfwSetCursorPosCallback(win, [](GLFWwindow* w, double x, double y) {
+    input_of(w).queue.push_back({InputEvent::Move, 0, false, float(x), float(y), 0});
+  });
   glfwSetMouseButtonCallback(win, [](GLFWwindow* w, int b, int action, int) {
-    if (b >= 0 && b < 5) io_of(w).MouseDown[b] = action != GLFW_RELEASE;
+    if (b >= 0 && b < 5) input_of(w).queue.push_back({InputEvent::Button, b, action != GLFW_RELEASE, 0, 0, 0});
   });
   glfwSetScrollCallback(win, [](GLFWwindow* w, double dx, double dy) {
     io_of(w).MouseWheelH += float(dx);
@@ -94,12 +144,8 @@ void run_window(const WindowOptions& opt) {
   });
   glfwSetCharCallback(win, [](GLFWwindow* w, unsigned int c) { io_of(w).AddInputCharacter(c); });
   glfwSetKeyCallback(win, [](GLFWwindow* w, int key, int, int action, int mods) {
-    ImGuiIO& io = io_of(w);
-    io.KeyCtrl = mods & GLFW_MOD_CONTROL;
-    io.KeyShift = mods & GLFW_MOD_SHIFT;
-    io.KeyAlt = mods & GLFW_MOD_ALT;
-    const int k = map_key(key);
-    if (k >= 0) io.KeysDown[k] = action != GLFW_RELEASE;
+    if (action == GLFW_REPEAT) return;
+    input_of(w).queue.push_back({InputEvent::Key, map_key(key), action != GLFW_RELEASE, 0, 0, mods});
   });
 
   Display* dpy = glfwGetX11Display();
@@ -113,6 +159,7 @@ void run_window(const WindowOptions& opt) {
   int n = 0;
   while (!glfwWindowShouldClose(win)) {
     glfwPollEvents();
+    input.apply_frame();
     ui.frame();
     ui.capture(frame);
     // RGBA -> the X server's 24-bit TrueColor layout (BGRX in memory).

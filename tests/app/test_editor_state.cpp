@@ -74,12 +74,14 @@ TEST(EditorState, PolygonDraftIsOrientedAndChecked) {
 }
 
 TEST(EditorState, OpenFailureKeepsCurrentScenario) {
+  // Not JSON: nothing to open; the current scenario stays, the problem is listed.
   EditorState ed;
   ed.add_island(sim::IslandShape::Ellipse);
-  EXPECT_FALSE(ed.open(testing::src("tests/data/bad/self_intersecting_polygon.json")));
+  EXPECT_FALSE(ed.open(testing::src("tests/data/bad/malformed_json.json")));
   EXPECT_TRUE(ed.status_is_error);
-  EXPECT_NE(ed.status.find("self_intersecting_polygon.json"), std::string::npos);
+  EXPECT_NE(ed.status.find("malformed_json.json"), std::string::npos);
   EXPECT_EQ(ed.scenario.islands.size(), 1u);
+  EXPECT_FALSE(ed.problems.empty());
 }
 
 }  // namespace

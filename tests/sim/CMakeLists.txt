@@ -4,6 +4,7 @@ set(SIM_SCENARIO_TESTS
   test_geometry.cpp
   test_scenario.cpp
   test_scenario_json.cpp
+  test_scenario_fields.cpp
 )
 set(SIM_WORLD_TESTS
   test_flight.cpp

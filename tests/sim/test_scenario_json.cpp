@@ -55,7 +55,7 @@ TEST(ScenarioJson, MinimalFileGetsEveryStructDefault) {
   // The canonical form names every field, so equal text = equal scenarios.
   EXPECT_EQ(scenario_to_json(s), scenario_to_json(expected));
   EXPECT_EQ(s.fighter.max_turn, 0.26);  // exact, not via degrees
-  EXPECT_EQ(s.combat.attack_cone, 3.14);
+  EXPECT_EQ(s.combat.attack_cone, kPi);  // 180 degrees exactly, saved as 180.0
   EXPECT_EQ(s.sensing.fighter_radar_cone, kPi);
   EXPECT_EQ(s.recon.radar_range, 100.0);
   EXPECT_FALSE(s.red.spawn_center.has_value());
@@ -79,10 +79,10 @@ const std::vector<BadCase> kBad = {
     {"polygon_two_points.json", "islands[0].vertices", "at least 3 vertices, got 2"},
     {"clockwise_polygon.json", "islands[0].vertices", "clockwise"},
     {"island_outside_map.json", "islands[0]", "outside the map"},
-    {"zero_recon.json", "teams.red.recon", "must be >= 1"},
+    {"zero_recon.json", "teams.red.recon", "must be in 1..200, got 0"},
     {"recon_more_than_size.json", "teams.blue.recon", "must be <= size (3), got 4"},
-    {"negative_radar_range.json", "uav.recon.radar_range", "must be > 0, got -100"},
-    {"zero_size_map.json", "map.width", "must be > 0, got 0"},
+    {"negative_radar_range.json", "uav.recon.radar_range", "must be in (0, 30000], got -100"},
+    {"zero_size_map.json", "map.width", "must be in [50, 20000], got 0"},
     {"quasi_too_large.json", "islands[0].quasi", "[0, 0.3], got 0.45"},
     {"bad_shape_enum.json", "islands[0].shape", "unknown value \"hexagon\"; expected one of \"ellipse\""},
     {"missing_format_version.json", "format", "missing"},
@@ -93,6 +93,12 @@ const std::vector<BadCase> kBad = {
     {"spot_weaker_than_barrage.json", "ew.spot_factor", "<= barrage_factor"},
     {"many_problems.json", "islands[1].objectve", "did you mean objective?"},
     {"duplicate_field.json", "islands[1].quasi", "duplicate field"},
+    {"spawn_in_solid_island.json", "teams.red.spawn_center", "touches solid islands[0]"},
+    {"polygon_with_center.json", "islands[0].center", "only used when shape is a primitive"},
+    {"huge_map.json", "map.width", "must be in [50, 20000], got 1e+39"},
+    {"huge_missiles.json", "combat.missiles", "must be in 0..1000, got 65536"},
+    {"huge_missile_delay.json", "combat.missile_delay_steps", "must be in 0..10000, got 2147483647"},
+    {"misspelt_shape_with_vertices.json", "islands[0].shape", "unknown value \"polygn\""},
 };
 
 TEST(ScenarioJson, EveryBadFileFailsWithItsPath) {
@@ -113,6 +119,10 @@ TEST(ScenarioJson, EveryBadFileFailsWithItsPath) {
 TEST(ScenarioJson, CascadesAreSuppressedAndAllProblemsReported) {
   ScenarioLoad v = load_scenario_file(kData + "/bad/vertex_wrong_type.json");
   EXPECT_EQ(v.problems.size(), 1u) << dump(v.problems);  // not also "needs 3 vertices"
+  // An unknown shape is the only problem: not also "vertices: only used when
+  // shape is polygon" from checking the island as the default ellipse.
+  ScenarioLoad shape = load_scenario_file(kData + "/bad/misspelt_shape_with_vertices.json");
+  EXPECT_EQ(shape.problems.size(), 1u) << dump(shape.problems);
   ScenarioLoad m = load_scenario_file(kData + "/bad/many_problems.json");
   EXPECT_EQ(m.problems.size(), 9u) << dump(m.problems);
   for (const char* path : {"islands[1].objectve", "teams.red.formation", "max_steps", "islands[0].quasi",

@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# tests/cli/scenario_cli_test.sh — `skyisle validate` and `skyisle edit` end to end.
+# usage: scenario_cli_test.sh SKYISLE_BIN SOURCE_DIR WORKDIR CASE
+set -uo pipefail
+bin=$1; src=$2; work=$3; case=$4
+rm -rf "$work"; mkdir -p "$work"; cd "$work" || exit 1
+fail() { echo "FAIL ($case): $*"; exit 1; }
+# run CODE -- command...: the exit status must be CODE.
+run() {
+  local want=$1; shift
+  "$@" > out.txt 2> err.txt
+  local rc=$?
+  [ "$rc" = "$want" ] || fail "exit $rc (want $want) for: $* ($(cat err.txt) $(cat out.txt))"
+}
+
+case $case in
+  validate_ranges)
+    run 0 "$bin" validate "$src/scenarios/default.json"
+    for f in huge_map huge_missiles huge_missile_delay spawn_in_solid_island polygon_with_center; do
+      run 1 "$bin" validate "$src/tests/data/bad/$f.json"
+      grep -q "$f.json: " out.txt || fail "$f: no FILE: PATH: MESSAGE line: $(cat out.txt)"
+    done
+    run 1 "$bin" validate "$src/tests/data/bad/misspelt_shape_with_vertices.json"
+    [ "$(wc -l < out.txt)" = 1 ] || fail "polygn: expected one problem, got: $(cat out.txt)"
+    grep -q 'shape: unknown value "polygn"' out.txt || fail "polygn: $(cat out.txt)"
+    ;;
+  validate_reference)
+    run 0 "$bin" validate --reference
+    cmp -s out.txt "$src/docs/scenario-reference.md" || fail "docs/scenario-reference.md differs from validate --reference"
+    run 2 "$bin" validate
+    grep -q "no scenario files" err.txt || fail "validate without files: $(cat err.txt)"
+    ;;
+  edit_usage)
+    run 2 "$bin" edit "$src/scenarios/default.json"
+    grep -q "nothing to do" err.txt || fail "edit without --script: $(cat err.txt)"
+    # --save without --frames: the screenshot steps are reported as not written.
+    printf '[{"screenshot": "a"}]' > shot.json
+    run 0 "$bin" edit "$src/scenarios/default.json" --script shot.json --save saved.json --size 800x450
+    grep -q "1 screenshot step(s) not written (no --frames)" out.txt || fail "$(cat out.txt)"
+    [ -f saved.json ] || fail "saved.json not written"
+    # A broken file opens (its problems in the Problems panel); saving it is refused.
+    printf '[{"expect_problem": "islands[0].vertices"}]' > problems.json
+    run 1 "$bin" edit "$src/tests/data/bad/self_intersecting_polygon.json" --script problems.json --save out.json \
+        --size 800x450
+    grep -q "not saved" err.txt || fail "bad file saved: $(cat err.txt)"
+    [ ! -e out.json ] || fail "out.json written for a scenario with problems"
+    run 1 "$bin" edit no_such_file.json --script problems.json
+    ;;
+  edit_video)
+    command -v ffmpeg > /dev/null || { echo "ffmpeg not installed: skipped"; exit 0; }
+    printf '[{"wait": 10}, {"click_widget": "Rules"}, {"wait": 5}]' > s.json
+    run 0 "$bin" edit "$src/scenarios/default.json" --script s.json --video session.mp4 --size 640x360
+    [ -s session.mp4 ] || fail "no session.mp4"
+    grep -qE "video session.mp4 \(([0-9]+) frames\)" out.txt || fail "$(cat out.txt)"
+    frames=$(grep -oE "\(([0-9]+) frames\)" out.txt | grep -oE "[0-9]+")
+    total=$(grep -oE "[0-9]+ frame\(s\)" out.txt | grep -oE "^[0-9]+")
+    [ "$frames" = "$total" ] || fail "video has $frames frames, the session rendered $total"
+    ;;
+  *) fail "unknown case" ;;
+esac
+echo "ok ($case)"
