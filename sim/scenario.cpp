@@ -176,7 +176,7 @@ void check_spawn_clear(std::vector<Problem>& out, const Scenario& s, int t) {
     const Polygon outline = island_outline(is);
     if (!polygon_problem(outline).empty()) continue;  // reported on the island
     const double d = distance_to(outline, c);
-    if (d <= reach)
+    if (d <= reach + tp.spawn_clearance)
       out.push_back({base + ".spawn_center",
                      "spawn area (radius " + num(reach) + " around (" + num(c.x) + ", " + num(c.y) +
                          "): formation extent + spawn_radius) touches solid islands[" + std::to_string(i) +

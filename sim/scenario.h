@@ -123,6 +123,7 @@ struct TeamParams {
   std::optional<Vec2> spawn_center; // default: left (red) / right (blue) eighth of the map
   double spawn_radius = 50.0;       // jitter radius (paper Table 3 Random_limit)
   double spacing = 20.0;            // u between formation slots
+  double spawn_clearance = 0.0;     // u the spawn area keeps from solid islands (validate)
   std::string policy = "rule";      // default policy for `simulate`
 };
 

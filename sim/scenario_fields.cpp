@@ -129,6 +129,9 @@ const std::vector<Field<TeamParams>>& team_fields() {
                        "u"),
       unit<TeamParams>({"spacing", &TeamParams::spacing, open_lo(0, 1000), "Distance between formation slots."},
                        "u"),
+      unit<TeamParams>({"spawn_clearance", &TeamParams::spawn_clearance, closed(0, 1000),
+                        "Extra gap the spawn area must keep from every solid island (checked by validate)."},
+                       "u"),
       {"policy", &TeamParams::policy, none(), "Default policy for `simulate` (`rule`, `idle`, `random`)."},
   };
   return f;

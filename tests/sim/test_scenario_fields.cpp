@@ -199,3 +199,25 @@ TEST(ScenarioFields, ReferencePageIsInSyncWithTheTable) {
   for (const auto& f : island_fields()) EXPECT_NE(doc.find("`" + std::string(f.key) + "`"), std::string::npos);
 }
 
+// A team's spawn area must keep spawn_clearance from solid islands (the field
+// added to show that a parameter is one struct member plus one table row).
+TEST(ScenarioFields, SpawnClearanceWidensTheSpawnCheck) {
+  Scenario s;
+  Island reef;
+  reef.shape = IslandShape::Rectangle;
+  reef.center = {100, 450};  // 190 u above red's default spawn centre (100, 250)
+  reef.size = {100, 20};
+  reef.solid = true;
+  s.islands = {reef};
+  auto spawn_problem = [](const Scenario& sc) {
+    for (const Problem& p : validate_scenario(sc))
+      if (p.path == "teams.red.spawn_center") return true;
+    return false;
+  };
+  EXPECT_FALSE(spawn_problem(s));
+  s.red.spawn_clearance = 150.0;
+  EXPECT_TRUE(spawn_problem(s));
+  const ScenarioLoad back = parse_scenario(scenario_to_json(s));
+  ASSERT_FALSE(back.scenario);
+  EXPECT_EQ(back.problems.at(0).path, "teams.red.spawn_center");
+}
