@@ -76,6 +76,14 @@ std::string fmt_rate(const MeanCi& m) {
   return buf;
 }
 
+// A fraction across seeds: "0.83 [0.27, 1.00]" (t interval clamped to [0, 1]).
+std::string fmt_frac(const MeanCi& m) {
+  if (m.n < 2) return fmt_ci(m);
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%.2f [%.2f, %.2f]", m.mean, m.lo, m.hi);
+  return buf;
+}
+
 std::string blue_label(const std::string& blue) {
   if (blue == "maddpg") return "blue = its co-trained MADDPG side";
   if (blue == "rule") return "blue = the rule expert";
@@ -231,6 +239,9 @@ std::vector<GroupResult> aggregate(const ExperimentPlan& plan, const ExperimentS
       GroupEval ge;
       ge.reward = mean_ci95(rw);
       ge.preservation = mean_ci95(pr);
+      // Preservation is a fraction: its interval is clamped to [0, 1] like the rates'.
+      ge.preservation.lo = std::clamp(ge.preservation.lo, 0.0, 1.0);
+      ge.preservation.hi = std::clamp(ge.preservation.hi, 0.0, 1.0);
       ge.win = wilson_ci95(wins, missions);
       ge.capture = wilson_ci95(captures, missions);
       g.by_blue.push_back(ge);
@@ -273,7 +284,8 @@ std::vector<std::string> write_report(const ExperimentPlan& plan, const Experime
   for (int s : plan.seeds) md << " " << s;
   md << ". Runs evaluated: " << evaluated << " of " << runs.size() << ".\n\n";
   md << "Average reward and preservation are means over seeds with 95 % Student-t confidence intervals "
-        "(± half-width); each seed's figure is itself the mean over its evaluation missions. Win and "
+        "(reward: ± half-width; preservation: [lo, hi] clamped to [0, 1]); each seed's figure is itself "
+        "the mean over its evaluation missions. Win and "
         "capture rates pool the missions of all seeds: rate [95 % Wilson interval]. "
         "\"to 90 %\" = training episodes until the 5-episode moving average of the average reward "
         "first covers 90 % of the way from its start to its final level.\n\n";
@@ -285,7 +297,7 @@ std::vector<std::string> write_report(const ExperimentPlan& plan, const Experime
     for (const auto& g : groups) {
       const GroupEval& e = g.by_blue[b];
       md << "| " << g.group << " | " << g.variant << " | " << e.reward.n << " | " << fmt_ci(e.reward) << " | "
-         << fmt_ci(e.preservation) << " | " << fmt_rate(e.win) << " | " << fmt_rate(e.capture) << " | "
+         << fmt_frac(e.preservation) << " | " << fmt_rate(e.win) << " | " << fmt_rate(e.capture) << " | "
          << fmt(g.paper, paper_is_pres ? 2 : 1) << " | " << fmt_ci(g.episodes_to_90, 1) << " |\n";
     }
     md << "\n";
@@ -328,8 +340,8 @@ std::vector<std::string> write_report(const ExperimentPlan& plan, const Experime
       const bool sep = separated(groups[i].preservation, groups[i - 1].preservation);
       ordered &= up;
       all_sep &= sep && up;
-      md << "- " << groups[i - 1].variant << " (" << fmt_ci(groups[i - 1].preservation) << ") "
-         << (up ? "<" : "≥") << " " << groups[i].variant << " (" << fmt_ci(groups[i].preservation) << "): "
+      md << "- " << groups[i - 1].variant << " (" << fmt_frac(groups[i - 1].preservation) << ") "
+         << (up ? "<" : "≥") << " " << groups[i].variant << " (" << fmt_frac(groups[i].preservation) << "): "
          << (sep ? "intervals separate" : "intervals overlap") << "\n";
     }
     md << "\nThe paper's ordering " << (ordered ? "holds in the means" : "does NOT hold in the means")

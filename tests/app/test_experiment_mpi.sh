@@ -75,7 +75,9 @@ total=$(ls -d "$work/single/runs"/*/ | wc -l)
 echo "killed with $done_before of $total runs finished"
 [ "$done_before" -lt "$total" ] || fail "the plan had finished before the kill; nothing to resume"
 run "$work/resume.log" "$mpirun" --oversubscribe -np 2 "$exe" "${common[@]}" --out "$work/killed" --resume
-grep -q "finished earlier, skipped" "$work/resume.log" || fail "--resume redid finished runs"
+# Rank 0 deals out only the unfinished runs.
+grep -q "mpi: 2 ranks, $((total - done_before)) of $total runs to do" "$work/resume.log" ||
+  { cat "$work/resume.log"; fail "--resume did not skip exactly the $done_before finished runs"; }
 same_report "$work/single" "$work/killed"
 echo "killed + --resume report == --jobs 1 report"
 echo "PASS"
