@@ -37,10 +37,16 @@ best_t=0
 for t in 1 2; do
   # OPENBLAS_CORETYPE / OPENBLAS_L2_SIZE may be set on the machine; let OpenBLAS
   # detect the CPU itself, for this command only.
-  out=$(env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE \
+  # A thread count that is pathologically slow (spinning threads on a busy
+  # machine) is cut after PEER_TIMEOUT seconds (default 300) and skipped.
+  if ! out=$(env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE \
         LD_LIBRARY_PATH="$blasdir${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}" \
         OPENBLAS_NUM_THREADS=$t OMP_NUM_THREADS=$t \
-        "$py" "$here/maddpg_update_torch.py" --threads "$t" --check-blas "$@")
+        timeout "${PEER_TIMEOUT:-300}" "$py" "$here/maddpg_update_torch.py" --threads "$t" --check-blas "$@"); then
+    echo "$out"
+    echo "run-peer.sh: $t threads: no result (failed or longer than ${PEER_TIMEOUT:-300} s)"
+    continue
+  fi
   echo "$out"
   echo "$out" | grep -q "BLAS loaded: .*openblas" || {
     echo "run-peer.sh: the peer did not load OpenBLAS (see 'BLAS loaded' above)" >&2
