@@ -47,7 +47,7 @@ std::vector<std::vector<float>> read_obs(const std::string& path) {
     nlohmann::json j;
     try {
       j = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::parse_error& e) {
+    } catch (const nlohmann::json::exception& e) {  // syntax, or a number beyond double (1e999)
       throw CliError(path + ": not valid JSON: " + e.what());
     }
     if (j.is_object()) {

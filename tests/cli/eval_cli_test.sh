@@ -104,7 +104,7 @@ policy_export)
   ok "$bin" eval "$work/p.safetensors" --scenario "$scen" --episodes 2 --seed 9 --max-steps 60 --record "$work/small"
   # same actors, same battles (replay headers name the policy file, so compare the metrics rows)
   ok "$bin" eval "$run" --scenario "$scen" --episodes 2 --seed 9 --max-steps 60 --json "$work/f.json"
-  ok "$bin" eval "$work/p.safetensors" --episodes 2 --seed 9 --max-steps 60 --json "$work/s.json"
+  ok "$bin" eval "$work/p.safetensors" --scenario "$scen" --episodes 2 --seed 9 --max-steps 60 --json "$work/s.json"
   diff <(sed -n '/"episodes"/,$p' "$work/f.json" | grep -v record) \
        <(sed -n '/"episodes"/,$p' "$work/s.json" | grep -v record) || fail "exported policy fights differently"
   ok "$bin" simulate "$scen" --red "$work/p.safetensors" --episodes 1 --max-steps 30
@@ -119,9 +119,9 @@ policy_act_errors)
   printf '1,2\n3\n' > "$work/rows.csv"
   expect_error "row 0 has 2 values" "$bin" policy act "$run" --agent red/0 --obs "$work/rows.csv"
   printf 'nan,1\n' > "$work/nan.csv"
-  expect_error "row 0, column 0: .*not a finite number" "$bin" policy act "$run" --agent red/0 --obs "$work/nan.csv"
+  expect_error "row 0 .*column 0: .*not a finite number" "$bin" policy act "$run" --agent red/0 --obs "$work/nan.csv"
   printf '1e39\n' > "$work/inf.csv"
-  expect_error "row 0, column 0: .*not a finite number" "$bin" policy act "$run" --agent red/0 --obs "$work/inf.csv"
+  expect_error "row 0 .*column 0: .*not a finite number" "$bin" policy act "$run" --agent red/0 --obs "$work/inf.csv"
   echo '[[1e999]]' > "$work/inf.json"
   expect_error "obs\[0\]\[0\].*finite|not valid JSON" "$bin" policy act "$run" --agent red/0 --obs "$work/inf.json"
   ;;
@@ -146,8 +146,8 @@ PY
   expect_error "units.safetensors: .*red.spec.*units" "$bin" eval "$work/units.safetensors" --scenario "$scen" --episodes 1
   mk "$work/obs.safetensors" 's=json.loads(h["__metadata__"]["red.spec"]); s["units"][0]["obs"]=2000000000; h["__metadata__"]["red.spec"]=json.dumps(s)'
   expect_error "obs.safetensors: .*red.spec" "$bin" eval "$work/obs.safetensors" --scenario "$scen" --episodes 1
-  mk "$work/hid.safetensors" 'c=json.loads(h["__metadata__"]["config"]); c["hidden"]=[100000,100000]; h["__metadata__"]["config"]=json.dumps(c)'
-  expect_error "hid.safetensors: " "$bin" eval "$work/hid.safetensors" --scenario "$scen" --episodes 1
+  mk "$work/hid.safetensors" 'c=json.loads(h["__metadata__"]["config"]); c["hidden"]=100000; h["__metadata__"]["config"]=json.dumps(c)'
+  expect_error "hid.safetensors.*hidden" "$bin" eval "$work/hid.safetensors" --scenario "$scen" --episodes 1
   ;;
 *) fail "unknown case" ;;
 esac
