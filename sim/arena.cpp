@@ -545,29 +545,12 @@ void Arena::Impl::run_sensing() {
     cos_h[size_t(s)] = std::cos(double(u.heading));
     sin_h[size_t(s)] = std::sin(double(u.heading));
   }
-  // Electronic warfare: strongest jammer on each radar (all pairs: jammers are
-  // few and the test is a few multiplies).
+  // Electronic warfare (electronic_warfare.h): strongest jammer on each radar.
+  strongest_jammers(ws, cos_h.data(), sin_h.data(), ew, jam.data(), jam_by.data());
   for (int r = 0; r < n_uavs; ++r) {
     UavState& ru = ws.uavs[size_t(r)];
-    float best = 1.0f;
-    int16_t by = -1;
-    if (ew.enabled && ru.alive && ru.radar != 0) {
-      const int et = other_team(team_of(r));
-      for (int j = 0; j < ws.team_size[et]; ++j) {
-        const int js = ws.slot(et, j);
-        const UavState& jm = ws.uavs[size_t(js)];
-        if (!jm.alive || jm.jammer == 0) continue;
-        const double f = jam_factor(jm, cos_h[size_t(js)], sin_h[size_t(js)], ru, ew);
-        if (f < best) {
-          best = float(f);
-          by = int16_t(js);
-        }
-      }
-    }
-    jam[size_t(r)] = best;
-    jam_by[size_t(r)] = by;
-    ru.radar_range = float(effective_radar_range(ru, params(ru), best));
-    if (by >= 0) push(EventType::Jam, by, r, best, true);
+    ru.radar_range = float(effective_radar_range(ru, params(ru), jam[size_t(r)]));
+    if (jam_by[size_t(r)] >= 0) push(EventType::Jam, jam_by[size_t(r)], r, jam[size_t(r)], true);
   }
 
   // Fresh pictures go to ring[t][head]; the published one is `delay` steps old.
@@ -630,40 +613,9 @@ void Arena::Impl::run_sensing() {
     for (int e = 0; e < ws.team_size[et]; ++e) {
       Track& tr = pic[size_t(e)];
       const UavState& en = ws.uav(et, e);
-      if (tr.seen) {
-        tr.x = en.x;
-        tr.y = en.y;
-        tr.heading = en.heading;
-        if (sp.position_noise > 0.0) {
-          tr.x += float(sp.position_noise) * rng.normal();
-          tr.y += float(sp.position_noise) * rng.normal();
-        }
-        tr.last_seen_step = clamp_step(ws.step);
-      }
-      // Passive receivers: the nearest friendly fighter that hears the radar.
-      if (ew.enabled && en.alive && en.radar != 0) {
-        double best = -1.0;
-        int best_u = -1;
-        for (int u = 0; u < ws.team_size[t]; ++u) {
-          const UavState& rx = ws.uav(t, u);
-          if (!passive_senses(rx, en, ew)) continue;
-          const double d2 = (double(en.x) - rx.x) * (double(en.x) - rx.x) +
-                            (double(en.y) - rx.y) * (double(en.y) - rx.y);
-          if (best_u < 0 || d2 < best) {
-            best = d2;
-            best_u = u;
-          }
-        }
-        if (best_u >= 0) {
-          const UavState& rx = ws.uav(t, best_u);
-          double b = std::atan2(double(en.y) - rx.y, double(en.x) - rx.x);
-          if (sp.bearing_noise > 0.0) b += sp.bearing_noise * rng.normal();
-          tr.passive = true;
-          tr.passive_bearing = float(wrap_angle(b));
-          tr.passive_unit = int16_t(best_u);
-          tr.radar = en.radar;
-        }
-      }
+      // Detected: true position plus noise (sensing.h); then passive receivers.
+      if (tr.seen) refresh_track(tr, en, sp.position_noise, ws.step, rng);
+      sense_passive(ws, t, en, ew, sp.bearing_noise, rng, tr);
     }
     const int delay = ring_size - 1;
     const std::vector<Track>& pub = ring[t][size_t((head + ring_size - delay) % ring_size)];

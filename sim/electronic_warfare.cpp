@@ -29,6 +29,32 @@ double jam_factor(const UavState& jammer, double ch, double sh, const UavState& 
   return barrage ? ew.barrage_factor : ew.spot_factor;
 }
 
+void strongest_jammers(const WorldState& ws, const double* cos_h, const double* sin_h,
+                       const EwParams& ew, float* jam, int16_t* jam_by) {
+  // All pairs: jammers are few and the test is a few multiplies.
+  const int n = int(ws.uavs.size());
+  for (int r = 0; r < n; ++r) {
+    const UavState& ru = ws.uavs[size_t(r)];
+    float best = 1.0f;
+    int16_t by = -1;
+    if (ew.enabled && ru.alive && ru.radar != 0) {
+      const int et = r < ws.team_size[0] ? 1 : 0;
+      for (int j = 0; j < ws.team_size[et]; ++j) {
+        const int js = ws.slot(et, j);
+        const UavState& jm = ws.uavs[size_t(js)];
+        if (!jm.alive || jm.jammer == 0) continue;
+        const double f = jam_factor(jm, cos_h[js], sin_h[js], ru, ew);
+        if (f < best) {
+          best = float(f);
+          by = int16_t(js);
+        }
+      }
+    }
+    jam[r] = best;
+    jam_by[r] = by;
+  }
+}
+
 bool passive_senses(const UavState& receiver, const UavState& emitter, const EwParams& ew) {
   if (!ew.enabled || !receiver.alive || !emitter.alive || emitter.radar == 0) return false;
   if (receiver.type != UavType::Fighter) return false;

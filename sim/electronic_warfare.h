@@ -28,4 +28,11 @@ double jam_factor(const UavState& jammer, double cos_heading, double sin_heading
 // True when a receiver at `receiver` senses the radar of `emitter` (on, in range).
 bool passive_senses(const UavState& receiver, const UavState& emitter, const EwParams& ew);
 
+// The EW pass of one step: for every uav slot r with its radar on, jam[r] is the
+// smallest factor any alive enemy jammer imposes (1 when none, or EW off) and
+// jam_by[r] that jammer's slot (-1 when none; the lowest slot wins ties).
+// cos_h/sin_h: every slot's heading direction this step.
+void strongest_jammers(const WorldState& ws, const double* cos_h, const double* sin_h,
+                       const EwParams& ew, float* jam, int16_t* jam_by);
+
 }  // namespace skyisle::sim

@@ -184,6 +184,7 @@ void RulePolicy::act(const Scenario& s, const WorldState& w, int team, std::span
   assigner_.assign(shooters_, targets_, ap, assignment_);
 
   const int next_step = w.step + 1;  // the step these actions act in
+  const TeamTotals totals = team_totals(w);  // once per step, shared by every unit
   for (int i = 0; i < n; ++i) {
     UavAction& a = out[size_t(i)];
     a = UavAction{};
@@ -197,7 +198,7 @@ void RulePolicy::act(const Scenario& s, const WorldState& w, int team, std::span
       if (s.ew.enabled) choose_jammer(s, w, i, a);
     }
     double speed = u.speed;
-    const Vec2 want = movement(s, w, i, &speed);
+    const Vec2 want = movement(s, w, totals, i, &speed);
     const double heading = length(want) > 1e-9 ? std::atan2(want.y, want.x) : double(u.heading);
     steer(u, heading, speed, steering_limits(s, u.type), a);
   }
@@ -261,7 +262,33 @@ void RulePolicy::choose_jammer(const Scenario& s, const WorldState& w, int unit,
   a.jammer = int16_t(best_f > 0 ? best_f : k + 1);
 }
 
-Vec2 RulePolicy::movement(const Scenario& s, const WorldState& w, int unit, double* speed) const {
+RulePolicy::TeamTotals RulePolicy::team_totals(const WorldState& w) const {
+  TeamTotals t;
+  Vec2 sum{0, 0};
+  for (int i = 0; i < n_own_; ++i) {
+    const UavState& o = w.uav(team_, i);
+    if (!o.alive) continue;
+    ++t.own_alive;
+    if (o.type == UavType::Recon) {
+      ++t.own_recon_alive;
+    } else {
+      sum = sum + pos_of(o);
+      ++t.fighters;
+      t.armed += o.missiles > 0;
+    }
+  }
+  if (t.fighters > 0) t.fighter_centroid = sum * (1.0 / t.fighters);
+  for (int e = 0; e < n_enemy_; ++e) {
+    const EnemyMemory& m = enemies_[size_t(e)];
+    if (!m.dead) ++t.enemy_alive;
+    if (m.known) ++t.enemy_known;
+    t.enemy_fighters += !m.dead && !m.recon;
+  }
+  return t;
+}
+
+Vec2 RulePolicy::movement(const Scenario& s, const WorldState& w, const TeamTotals& tt, int unit,
+                          double* speed) const {
   const int me = team_;
   const UavState& u = w.uav(me, unit);
   const Vec2 pos = pos_of(u);
@@ -270,32 +297,11 @@ Vec2 RulePolicy::movement(const Scenario& s, const WorldState& w, int unit, doub
   const double max_speed = s.uav(u.type).max_speed;
   *speed = max_speed;
 
-  int own_recon_alive = 0, own_alive = 0;
-  Vec2 fighter_centroid{0, 0};
-  int nf = 0;
-  for (int i = 0; i < n_own_; ++i) {
-    const UavState& o = w.uav(me, i);
-    if (!o.alive) continue;
-    ++own_alive;
-    if (o.type == UavType::Recon) ++own_recon_alive;
-    else {
-      fighter_centroid = fighter_centroid + pos_of(o);
-      ++nf;
-    }
-  }
-  fighter_centroid = nf > 0 ? fighter_centroid * (1.0 / nf) : pos;
-  int enemy_alive = 0, enemy_known = 0;
-  for (int e = 0; e < n_enemy_; ++e) {
-    if (!enemies_[size_t(e)].dead) ++enemy_alive;
-    if (enemies_[size_t(e)].known) ++enemy_known;
-  }
-  int armed = 0, enemy_fighters = 0;
-  for (int i = 0; i < n_own_; ++i) {
-    const UavState& o = w.uav(me, i);
-    armed += o.alive && o.type == UavType::Fighter && o.missiles > 0;
-  }
-  for (int e = 0; e < n_enemy_; ++e)
-    enemy_fighters += !enemies_[size_t(e)].dead && !enemies_[size_t(e)].recon;
+  const int own_recon_alive = tt.own_recon_alive, own_alive = tt.own_alive;
+  const int nf = tt.fighters;
+  const Vec2 fighter_centroid = nf > 0 ? tt.fighter_centroid : pos;
+  const int enemy_alive = tt.enemy_alive, enemy_known = tt.enemy_known;
+  const int armed = tt.armed, enemy_fighters = tt.enemy_fighters;
   // The enemy is weakened: everything not busy goes to hold the island. So it
   // does when no fighter of ours can fight any more (only capture can win) or
   // when no enemy fighter is left (their recon cannot shoot).

@@ -98,7 +98,16 @@ class RulePolicy : public Policy {
 
   void update_memory(const Scenario& s, const WorldState& w);
   void choose_jammer(const Scenario& s, const WorldState& w, int unit, UavAction& a) const;
-  Vec2 movement(const Scenario& s, const WorldState& w, int unit, double* speed) const;
+  // Counts of the team and of the remembered enemies, the same for every unit
+  // of one step: computed once per act() (the per-unit loop stays O(N)).
+  struct TeamTotals {
+    int own_alive = 0, own_recon_alive = 0, fighters = 0, armed = 0;
+    Vec2 fighter_centroid{0, 0};   // of alive fighters (valid when fighters > 0)
+    int enemy_alive = 0, enemy_known = 0, enemy_fighters = 0;
+  };
+  TeamTotals team_totals(const WorldState& w) const;
+  Vec2 movement(const Scenario& s, const WorldState& w, const TeamTotals& totals, int unit,
+                double* speed) const;
   double enemy_radar_range(const Scenario& s, int enemy) const;
 };
 
