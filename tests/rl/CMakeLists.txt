@@ -17,6 +17,7 @@ set(RL_TRAINER_TESTS
   test_wiring.cpp
   test_trainer.cpp
   test_behaviour_cloning.cpp
+  test_checkpoint.cpp
 )
 
 set(RL_TESTS ${RL_CORE_TESTS} ${RL_TRAINER_TESTS})

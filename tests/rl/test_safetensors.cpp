@@ -179,6 +179,33 @@ TEST(Safetensors, MalformedHeadersAndOffsets) {
   EXPECT_EQ(error_of(with_header(R"({"a":{"dtype":"F32","shape":[1],"data_offsets":[0,4]}})", 4)), "");
 }
 
+TEST(Safetensors, ShapesWhoseByteSizeOverflowsAreRejected) {
+  // 2^62 * 2^2 elements of 4 bytes wrap to 0 in 64 bits: the span of 0 bytes must not match.
+  EXPECT_NE(error_of(with_header(
+                R"({"a":{"dtype":"F32","shape":[4611686018427387904,4],"data_offsets":[0,0]}})", 0))
+                .find("tensor 'a': shape [4611686018427387904,4] of F32 has a byte size that overflows"),
+            std::string::npos);
+  EXPECT_NE(error_of(with_header(
+                R"({"a":{"dtype":"U8","shape":[18446744073709551615],"data_offsets":[0,0]}})", 0))
+                .find("tensor 'a'"), std::string::npos);
+  SafetensorsWriter w;
+  float x = 0;
+  EXPECT_THROW(w.add("a", DType::F32, {int64_t(1) << 62, 4}, &x, 0), std::invalid_argument);
+}
+
+TEST(Safetensors, DeeplyNestedHeaderIsRefusedBeforeParsing) {
+  std::string deep = R"({"__metadata__":{},"x":)";
+  for (int i = 0; i < 100000; ++i) deep += '[';
+  for (int i = 0; i < 100000; ++i) deep += ']';
+  deep += '}';
+  EXPECT_NE(error_of(with_header(deep, 0)).find("ck.safetensors: header JSON is nested deeper than 8 levels"),
+            std::string::npos);
+  // Brackets inside strings do not count.
+  EXPECT_EQ(error_of(with_header(R"({"__metadata__":{"k":"[[[[[[[[[[[["[[["},)"
+                                 R"("a":{"dtype":"F32","shape":[1],"data_offsets":[0,4]}})", 4)),
+            "");
+}
+
 TEST(Safetensors, WriterRejectsBadTensorsAndFailedWriteLeavesNothing) {
   SafetensorsWriter w;
   const float a[2] = {1, 2};

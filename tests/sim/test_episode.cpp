@@ -47,7 +47,7 @@ TEST(Episode, SameSeedsSameBattleOtherSeedsOtherBattle) {
                                           seen.push_back(step);
                                           EXPECT_EQ(act.size(), step == 0 ? 0u : size_t(a.num_uavs()));
                                           for (const auto& u : a.state().uavs)
-                                            hash = (hash ^ uint64_t(u.pos.x * 1000 + u.pos.y)) * 1099511628211ULL;
+                                            hash = (hash ^ uint64_t(int64_t(u.x * 1000.0f + u.y))) * 1099511628211ULL;
                                         });
     *steps = int(seen.size()) - 1;
     for (size_t i = 0; i < seen.size(); ++i) EXPECT_EQ(seen[i], int(i));
