@@ -27,7 +27,7 @@ message(STATUS "skyisle Python module: ${Python3_EXECUTABLE} (Python ${Python3_V
 set_target_properties(skyisle_sim skyisle_rl skyisle_render PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 set(SKYISLE_PY_DIR ${CMAKE_BINARY_DIR}/python/skyisle)
-pybind11_add_module(skyisle_core MODULE
+pybind11_add_module(skyisle_core MODULE NO_EXTRAS  # no LTO: the static libraries are not LTO objects
   src/module.cpp
   src/bind_scenario.cpp
   src/bind_battle.cpp
