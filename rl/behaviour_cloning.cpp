@@ -175,6 +175,79 @@ void imitation_scores(Maddpg& m, const Demonstrations& d, double* accuracy, doub
       head_accuracy[k] = kcount[k] ? double(khits[k]) / double(kcount[k]) : -1.0;
 }
 
+double bc_loss_gradient(Mlp& net, const HeadLayout& h, int A, const float* obs, const float* target,
+                        const int* labels, int b, float* yb, float* db, int* col) {
+  const float* raw = net.forward(obs, b);
+  std::fill(db, db + size_t(b) * A, 0.0f);
+  // MSE on the tanh commands (scaled by the continuous width so the mean is per row:
+  // the gradient is that of continuous * mean, and so is the returned loss).
+  tanh_forward(raw, b, h.continuous, A, yb, A);
+  double l = double(h.continuous) * mse_loss(yb, target, b, h.continuous, A, A, db, A, float(h.continuous));
+  // db holds dL/dy in its continuous columns; chain through tanh: dy/dx = 1 - y^2.
+  for (int r = 0; r < b; ++r)
+    for (int c = 0; c < h.continuous; ++c) {
+      const float y = yb[size_t(r) * A + c];
+      db[size_t(r) * A + c] *= 1.0f - y * y;
+    }
+  for (int k = 0; k < h.num_discrete; ++k) {
+    const HeadBlock& hb = h.discrete[size_t(k)];
+    for (int r = 0; r < b; ++r) col[size_t(r)] = labels[size_t(r) * size_t(h.num_discrete) + size_t(k)];
+    l += softmax_cross_entropy(raw + hb.offset, col, b, hb.size, A, db + hb.offset, A, 1.0f, false);
+  }
+  net.zero_grad();
+  net.backward(db, b, true);
+  return l;
+}
+
+BcRegulariser::BcRegulariser(Demonstrations d, const Maddpg& m, int batch, float lr, uint64_t seed)
+    : d_(std::move(d)), batch_(std::min(batch, m.config().max_batch)), rng_(sim::mix_seed(seed, 0xb7e9)) {
+  const int N = int(d_.spec.agents.size());
+  if (N != m.num_agents()) throw std::invalid_argument("BcRegulariser: demonstrations and networks differ");
+  size_t maxo = 0, maxa = 0, maxh = 1;
+  for (int u = 0; u < N; ++u) {
+    AdamConfig ac;
+    ac.lr = lr;
+    ac.clip = ClipMode::GlobalNorm;
+    ac.clip_norm = 1.0f;
+    opts_.emplace_back(m.nets(u).actor.num_params(), ac);
+    maxo = std::max(maxo, size_t(d_.spec.agents[size_t(u)].obs_dim));
+    maxa = std::max(maxa, size_t(d_.spec.agents[size_t(u)].action_dim()));
+    maxh = std::max(maxh, size_t(d_.spec.heads[size_t(u)].num_discrete));
+  }
+  const size_t B = size_t(batch_);
+  xb_.assign(B * maxo, 0.0f);
+  tb_.assign(B * maxa, 0.0f);
+  yb_.assign(B * maxa, 0.0f);
+  db_.assign(B * maxa, 0.0f);
+  lb_.assign(B * maxh, 0);
+  col_.assign(B, 0);
+}
+
+double BcRegulariser::step(Maddpg& m) {
+  const int N = int(d_.spec.agents.size());
+  double loss = 0;
+  int n = 0;
+  for (int u = 0; u < N; ++u) {
+    const size_t S = d_.samples(u);
+    if (S == 0) continue;
+    const HeadLayout& h = d_.spec.heads[size_t(u)];
+    const int O = d_.spec.agents[size_t(u)].obs_dim, A = d_.spec.agents[size_t(u)].action_dim();
+    const int K = h.num_discrete;
+    const int b = batch_;
+    for (int r = 0; r < b; ++r) {
+      const size_t s = rng_.below(uint32_t(S));
+      std::copy_n(d_.obs[size_t(u)].data() + s * size_t(O), O, xb_.data() + size_t(r) * O);
+      std::copy_n(d_.target[size_t(u)].data() + s * size_t(A), A, tb_.data() + size_t(r) * A);
+      std::copy_n(d_.labels[size_t(u)].data() + s * size_t(K), K, lb_.data() + size_t(r) * K);
+    }
+    Mlp& net = m.nets(u).actor;
+    loss += bc_loss_gradient(net, h, A, xb_.data(), tb_.data(), lb_.data(), b, yb_.data(), db_.data(), col_.data());
+    opts_[size_t(u)].step(net.params(), net.grads());
+    ++n;
+  }
+  return n ? loss / n : 0.0;
+}
+
 BcReport behaviour_clone(Maddpg& m, const Demonstrations& d, const BcOptions& opt) {
   const int N = int(d.spec.agents.size());
   if (N != m.num_agents()) throw std::invalid_argument("behaviour_clone: demonstrations and networks differ");
@@ -224,25 +297,7 @@ BcReport behaviour_clone(Maddpg& m, const Demonstrations& d, const BcOptions& op
           for (int k = 0; k < h.num_discrete; ++k)
             lb[size_t(r) * size_t(h.num_discrete) + size_t(k)] = d.labels[size_t(u)][s * size_t(h.num_discrete) + size_t(k)];
         }
-        const float* raw = net.forward(xb.data(), b);
-        std::fill(db.begin(), db.begin() + size_t(b) * A, 0.0f);
-        // MSE on the tanh commands (scaled by the continuous width so the mean is per row).
-        tanh_forward(raw, b, h.continuous, A, yb.data(), A);
-        double l = mse_loss(yb.data(), tb.data(), b, h.continuous, A, A, db.data(), A, float(h.continuous));
-        // db holds dL/dy in its continuous columns; chain through tanh: dy/dx = 1 - y^2.
-        for (int r = 0; r < b; ++r)
-          for (int c = 0; c < h.continuous; ++c) {
-            const float y = yb[size_t(r) * A + c];
-            db[size_t(r) * A + c] *= 1.0f - y * y;
-          }
-        for (int k = 0; k < h.num_discrete; ++k) {
-          const HeadBlock& hb = h.discrete[size_t(k)];
-          for (int r = 0; r < b; ++r) col[size_t(r)] = lb[size_t(r) * size_t(h.num_discrete) + size_t(k)];
-          l += softmax_cross_entropy(raw + hb.offset, col.data(), b, hb.size, A, db.data() + hb.offset, A,
-                                     1.0f, false);
-        }
-        net.zero_grad();
-        net.backward(db.data(), b, true);
+        double l = bc_loss_gradient(net, h, A, xb.data(), tb.data(), lb.data(), b, yb.data(), db.data(), col.data());
         opts[size_t(u)].step(net.params(), net.grads());
         loss_sum += l;
         ++nb;

@@ -82,6 +82,31 @@ struct BcOptions {
 // own Adam (the RL optimiser state is untouched), then copies actors to targets.
 BcReport behaviour_clone(Maddpg& m, const Demonstrations& d, const BcOptions& opt);
 
+// The BC loss of one actor on b rows (obs [b][obs], target [b][A], labels
+// [b][num_discrete]) and its gradient, left in net.grads() (zeroed first):
+// yb, db [b][A] and col [b] are scratch. The loss behaviour_clone minimises.
+double bc_loss_gradient(Mlp& net, const HeadLayout& h, int A, const float* obs, const float* target,
+                        const int* labels, int b, float* yb, float* db, int* col);
+
+// The behaviour-cloning term of RL fine-tuning (docs/training.md; DAPG,
+// Rajeswaran et al. 2018; TD3+BC, Fujimoto & Gu 2021), interleaved with the
+// MADDPG updates: step() takes one Adam step (its own optimiser per actor, at
+// lr) of every actor on `batch` samples drawn uniformly from the demonstrations.
+class BcRegulariser {
+ public:
+  BcRegulariser(Demonstrations d, const Maddpg& m, int batch, float lr, uint64_t seed);
+  double step(Maddpg& m);  // mean BC loss over units, before the step
+  const Demonstrations& demonstrations() const { return d_; }
+
+ private:
+  Demonstrations d_;
+  int batch_;
+  sim::Rng rng_;
+  std::vector<Adam> opts_;
+  std::vector<float> xb_, tb_, yb_, db_;
+  std::vector<int> lb_, col_;
+};
+
 // Fraction of discrete-head choices of the deterministic actors that match the
 // expert labels, and the MSE of the continuous commands, over all samples.
 // head_accuracy (optional, kHeadKinds entries) gets the accuracy of each head kind.

@@ -52,6 +52,7 @@ const std::vector<Field>& fields() {
       {"explore_noise", &TrainConfig::explore_noise},
       {"explore_noise_final", &TrainConfig::explore_noise_final},
       {"explore_random", &TrainConfig::explore_random},
+      {"explore_discrete", &TrainConfig::explore_discrete},
       {"bc_source", &TrainConfig::bc_source},
       {"bc_episodes", &TrainConfig::bc_episodes},
       {"bc_epochs", &TrainConfig::bc_epochs},
@@ -63,6 +64,8 @@ const std::vector<Field>& fields() {
       {"bc_dagger_episodes", &TrainConfig::bc_dagger_episodes},
       {"bc_dagger_expert_share", &TrainConfig::bc_dagger_expert_share},
       {"bc_checkpoint", &TrainConfig::bc_checkpoint},
+      {"critic_warmup_updates", &TrainConfig::critic_warmup_updates},
+      {"bc_reg_lr", &TrainConfig::bc_reg_lr},
       {"reward_allocation", &TrainConfig::reward_allocation},
       {"checkpoint_every", &TrainConfig::checkpoint_every},
       {"keep_checkpoints", &TrainConfig::keep_checkpoints},
@@ -234,6 +237,9 @@ void validate_config(const TrainConfig& c) {
   require(c.explore_noise >= 0, "explore_noise", "must be >= 0");
   require(c.explore_noise_final >= 0, "explore_noise_final", "must be >= 0");
   require(c.explore_random >= 0 && c.explore_random <= 1, "explore_random", "must be in [0, 1]");
+  require(c.explore_discrete >= 0 && c.explore_discrete <= 1, "explore_discrete", "must be in [0, 1]");
+  require(c.critic_warmup_updates >= 0, "critic_warmup_updates", "must be >= 0");
+  require(c.bc_reg_lr >= 0, "bc_reg_lr", "must be >= 0");
   require(!c.bc_source.empty(), "bc_source", "must be rule or a checkpoint path");
   require(c.bc_episodes >= 0, "bc_episodes", "must be >= 0");
   require(c.bc_epochs >= 0, "bc_epochs", "must be >= 0");

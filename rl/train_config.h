@@ -56,6 +56,10 @@ struct TrainConfig {
   double explore_noise = 0.2;       // std-dev of Gaussian noise on the tanh heads
   double explore_noise_final = 0.05;// linearly annealed to this over the run
   double explore_random = 0.0;      // chance a discrete head is sampled uniformly (ours)
+  // Chance that a unit's discrete heads are sampled (Gumbel-softmax) in a training
+  // rollout step; otherwise they take the actor's argmax, as in evaluation (ours;
+  // 1 = always sampled, the public MADDPG code; docs/training.md).
+  double explore_discrete = 1.0;
   // --- behaviour cloning warm start (paper 2.2 (3); rainbow variant only) ---
   std::string bc_source = "rule";   // rule | PATH.safetensors (a converged checkpoint)
   int bc_episodes = 8;              // demonstration episodes collected
@@ -71,6 +75,15 @@ struct TrainConfig {
   int bc_dagger_episodes = 8;       // episodes per DAgger iteration
   double bc_dagger_expert_share = 0.5;
   int bc_checkpoint = 0;            // 1: also checkpoint right after the warm start (episode 0 = the BC-only policy)
+  // RL fine-tuning near the clone (docs/training.md; DAPG, Rajeswaran et al. 2018;
+  // TD3+BC, Fujimoto & Gu 2021), both ours and off by default:
+  // critic-only updates on the demonstration transitions right after the warm
+  // start (actors frozen), so the actor never follows an untrained critic;
+  int critic_warmup_updates = 0;
+  // > 0: after every MADDPG update, one behaviour-cloning step of every actor on a
+  // random bc_batch of the warm start's expert-labelled states, with its own Adam
+  // at this learning rate (an interleaved BC term in the actor loss). Not resumable.
+  double bc_reg_lr = 0.0;
   // --- reward allocation: auto = dynamic for rainbow (paper 2.1.3), the scenario's otherwise ---
   std::string reward_allocation = "auto";  // auto | scenario | individual | team | dynamic
   // --- checkpoints ---

@@ -18,6 +18,7 @@
 #include "rl/behaviour_cloning.h"
 #include "rl/checkpoint.h"
 #include "rl/env_adapter.h"
+#include "rl/gumbel_softmax.h"
 #include "rl/maddpg.h"
 #include "rl/prioritized_replay.h"
 #include "rl/replay_state_io.h"
@@ -189,6 +190,7 @@ struct Trainer::Impl {
   bool bit_exact = true, resumed = false;
   std::string last_ckpt;
   std::deque<EpisodeRow> recent;
+  std::unique_ptr<BcRegulariser> bc_reg;  // bc_reg_lr > 0: the BC term of fine-tuning
   int stop_after = -1;
   const std::atomic<bool>* stop_flag = nullptr;
 
@@ -333,10 +335,20 @@ struct Trainer::Impl {
       for (int j = 0; j < n; ++j) {
         const int k = active_list[size_t(j)];
         float* av = s.act.data() + size_t(k) * s.total_act + s.act_off[size_t(i)];
-        if (explore)
+        if (explore) {
           exploratory_action(h, raw + size_t(j) * A, sigma, float(cfg.gumbel_temperature),
                              float(cfg.explore_random), s.explore[size_t(i)], av);
-        else
+          // explore_discrete < 1: this unit-step keeps the noisy commands but flies
+          // the actor's argmax heads (the evaluated policy) instead of the samples.
+          if (cfg.explore_discrete < 1.0 && s.explore[size_t(i)].uniform() >= cfg.explore_discrete) {
+            const float* x = raw + size_t(j) * A;
+            for (int d = 0; d < h.num_discrete; ++d) {
+              const HeadBlock& b = h.discrete[size_t(d)];
+              std::fill(av + b.offset, av + b.offset + b.size, 0.0f);
+              av[b.offset + argmax(x + b.offset, b.size)] = 1.0f;
+            }
+          }
+        } else
           deterministic_action(h, raw + size_t(j) * A, av);
         // Nets see their side in the team-relative frame; blue's command is mirrored back.
         actions[size_t(k) * U + size_t(team_base + i)] = sim::to_world_action(to_uav_action(h, av), s.team);
@@ -355,6 +367,7 @@ struct Trainer::Impl {
                      s.per ? view.weights : nullptr};
       UpdateStats st = s.m->update(mb, s.prio.data());
       if (s.per) r.update_priorities(view.indices, s.prio.data(), cfg.batch_size);
+      if (bc_reg && &s == &red) bc_reg->step(*s.m);
       s.aloss += st.actor_loss;
       s.closs += st.critic_loss;
       s.q += st.mean_q;
@@ -558,8 +571,7 @@ struct Trainer::Impl {
     BcReport rep = behaviour_clone(*red.m, d, bo);
     report_bc(msg, "behaviour cloning", d, rep);
     // DAgger (behaviour_cloning.h): the clone flies, the expert labels, aggregate, re-train.
-    if (cfg.bc_source != "rule") return;
-    for (int it = 1; it <= cfg.bc_dagger_iters && cfg.bc_dagger_episodes > 0; ++it) {
+    for (int it = 1; cfg.bc_source == "rule" && it <= cfg.bc_dagger_iters && cfg.bc_dagger_episodes > 0; ++it) {
       ActorPolicy clone(*red.m, red.spec, "clone");
       DemoOptions dopt;
       dopt.episodes = cfg.bc_dagger_episodes;
@@ -571,6 +583,49 @@ struct Trainer::Impl {
       bo.seed = sim::mix_seed(cfg.seed, uint64_t(it));
       rep = behaviour_clone(*red.m, d, bo);
       report_bc(msg, "DAgger " + std::to_string(it) + " (expert share " + std::to_string(dopt.expert_share).substr(0, 5) + ")", d, rep);
+    }
+    critic_warmup(msg);
+    if (cfg.bc_reg_lr > 0)
+      bc_reg = std::make_unique<BcRegulariser>(std::move(d), *red.m, cfg.bc_batch, float(cfg.bc_reg_lr),
+                                               sim::mix_seed(cfg.seed, 0xb7));
+  }
+
+  // critic_warmup_updates MADDPG updates with the actors' learning rate at 0 (their
+  // parameters and targets stay the clone's), on the replay, which holds the
+  // demonstrations' transitions; the actors' Adam state is then cleared.
+  void critic_warmup(const MessageCallback& msg) {
+    if (cfg.critic_warmup_updates <= 0) return;
+    PrioritizedReplay& r = *red.replay;
+    if (r.sampleable() < size_t(cfg.batch_size)) {
+      if (msg) msg("critic warm-up skipped: the replay holds fewer than batch_size transitions");
+      return;
+    }
+    const int N = red.m->num_agents();
+    std::vector<float> lr(static_cast<size_t>(N));
+    for (int i = 0; i < N; ++i) {
+      lr[size_t(i)] = red.m->nets(i).actor_opt.config().lr;
+      red.m->nets(i).actor_opt.config().lr = 0.0f;
+    }
+    ReplayBatch view = red.batch.view();
+    double closs = 0, q = 0;
+    for (int u = 0; u < cfg.critic_warmup_updates; ++u) {
+      r.sample(cfg.batch_size, cfg.per_beta0, red.sample_rng, view);
+      MaddpgBatch mb{cfg.batch_size, view.obs, view.actions, view.returns, view.next_obs, view.discount,
+                     red.per ? view.weights : nullptr};
+      UpdateStats st = red.m->update(mb, red.prio.data());
+      if (red.per) r.update_priorities(view.indices, red.prio.data(), cfg.batch_size);
+      closs = st.critic_loss;
+      q = st.mean_q;
+    }
+    for (int i = 0; i < N; ++i) {
+      red.m->nets(i).actor_opt.reset();
+      red.m->nets(i).actor_opt.config().lr = lr[size_t(i)];
+    }
+    if (msg) {
+      char buf[200];
+      std::snprintf(buf, sizeof buf, "critic warm-up: %d updates on %zu transitions, last critic loss %.4g, mean Q %.4g",
+                    cfg.critic_warmup_updates, r.sampleable(), closs, q);
+      msg(buf);
     }
   }
 
@@ -638,6 +693,9 @@ TrainSummary Trainer::run(bool resume, const EpisodeCallback& on_episode, const 
   if (resume) {
     if (!fs::exists(latest))
       throw TrainError(m.run_dir.string() + ": nothing to resume (no checkpoints/latest)");
+    if (m.cfg.bc_reg_lr > 0)
+      throw TrainError(m.run_dir.string() + ": bc_reg_lr > 0 cannot resume (the demonstrations of the BC term are "
+                       "not in the checkpoint))");
     // A kill during an atomic write leaves only its PATH.tmp; drop those first.
     for (const fs::path& dir : {m.run_dir, m.ckpt_dir()})
       if (fs::is_directory(dir))

@@ -11,9 +11,11 @@
 #include <fstream>
 #include <sstream>
 
+#include "rl/behaviour_cloning.h"
 #include "rl/checkpoint.h"
 #include "rl/trainer.h"
 #include "sim/arena.h"
+#include "sim/policy.h"
 #include "sim/scenario.h"
 
 namespace skyisle::rl {
@@ -322,6 +324,161 @@ TEST(TrainerRunFolder, DaggerReportsPerHeadAccuracy) {
       EXPECT_NE(m.find("3/3 episodes"), std::string::npos) << m;  // 2 demos + 1 DAgger, aggregated
     }
   EXPECT_TRUE(dagger);
+}
+
+// The BC loss gradient (the term behaviour_clone and the fine-tuning BC term
+// minimise) matches central finite differences; the gradient of another label
+// set does not (negative control).
+TEST(BcTerm, GradientMatchesFiniteDifferences) {
+  sim::Scenario s = load("5v5_rectangle.json");
+  s.max_steps = 60;
+  auto expert = sim::make_policy("rule");
+  auto blue = sim::make_policy("rule");
+  DemoOptions opt;
+  opt.episodes = 1;
+  opt.seed = 5;
+  Demonstrations d = collect_demonstrations(s, *expert, *blue, opt);
+  ASSERT_GT(d.samples(0), 8u);
+  MaddpgConfig mc;
+  mc.hidden = 16;
+  mc.max_batch = 8;
+  mc.seed = 9;
+  Maddpg m(d.spec.agents, mc, nullptr);
+  const int u = 0, b = 8;
+  const HeadLayout& h = d.spec.heads[u];
+  const int A = d.spec.agents[u].action_dim(), K = h.num_discrete;
+  ASSERT_GT(K, 0);
+  std::vector<float> yb(size_t(b) * A), db(size_t(b) * A);
+  std::vector<int> col(b);
+  const float* obs = d.obs[u].data();
+  const float* tgt = d.target[u].data();
+  std::vector<int> lab(d.labels[u].begin(), d.labels[u].begin() + b * K);
+  std::vector<int> wrong = lab;
+  for (int r = 0; r < b; ++r) wrong[size_t(r * K)] = (lab[size_t(r * K)] + 1) % h.discrete[0].size;
+  Mlp& net = m.nets(u).actor;
+  const size_t P = net.num_params();
+  auto loss_at = [&](const std::vector<int>& l) {
+    return bc_loss_gradient(net, h, A, obs, tgt, l.data(), b, yb.data(), db.data(), col.data());
+  };
+  loss_at(lab);
+  std::vector<float> g(net.grads(), net.grads() + P);
+  loss_at(wrong);
+  std::vector<float> gw(net.grads(), net.grads() + P);
+  sim::Rng pick(17);
+  double err = 0, err_wrong = 0, scale = 0;
+  for (int t = 0; t < 60; ++t) {
+    const size_t k = pick.below(uint32_t(P));
+    const float keep = net.params()[k];
+    const float e = 2e-3f;
+    net.params()[k] = keep + e;
+    const double lp = loss_at(lab);
+    net.params()[k] = keep - e;
+    const double lm = loss_at(lab);
+    net.params()[k] = keep;
+    const double fd = (lp - lm) / (2.0 * e);
+    err = std::max(err, std::fabs(fd - g[k]));
+    err_wrong = std::max(err_wrong, std::fabs(fd - gw[k]));
+    scale = std::max(scale, std::fabs(fd));
+  }
+  ASSERT_GT(scale, 1e-3);
+  EXPECT_LT(err, 0.02 * scale + 1e-4) << "max |fd - analytic| " << err << " of " << scale;
+  EXPECT_GT(err_wrong, 0.1 * scale) << "the negative control matched: " << err_wrong;
+}
+
+// The interleaved BC term pulls an actor back toward the demonstrations.
+TEST(BcTerm, RegulariserStepsLowerTheImitationLoss) {
+  sim::Scenario s = load("5v5_rectangle.json");
+  s.max_steps = 80;
+  auto expert = sim::make_policy("rule");
+  auto blue = sim::make_policy("rule");
+  DemoOptions opt;
+  opt.episodes = 2;
+  opt.seed = 6;
+  Demonstrations d = collect_demonstrations(s, *expert, *blue, opt);
+  MaddpgConfig mc;
+  mc.hidden = 32;
+  mc.max_batch = 64;
+  mc.seed = 2;
+  Maddpg m(d.spec.agents, mc, nullptr);
+  double acc0 = 0, mse0 = 0, acc1 = 0, mse1 = 0;
+  imitation_scores(m, d, &acc0, &mse0);
+  BcRegulariser reg(d, m, 64, 3e-3f, 1);
+  const double first = reg.step(m);
+  double last = first;
+  for (int i = 0; i < 150; ++i) last = reg.step(m);
+  imitation_scores(m, d, &acc1, &mse1);
+  EXPECT_LT(last, 0.6 * first) << first << " -> " << last;
+  EXPECT_GT(acc1, acc0 + 0.1) << acc0 << " -> " << acc1;
+}
+
+// explore_discrete = 0 flies the actor's argmax heads in training rollouts: with
+// no command noise and no update, explore_random then changes nothing; with the
+// default (sampled heads) it does.
+TEST(TrainerRunFolder, ExploreDiscreteZeroFliesTheArgmaxHeads) {
+  const sim::Scenario s = load("5v5_rectangle.json");
+  auto run = [&](double discrete, double random, const std::string& name) {
+    TrainConfig c = tiny("rainbow");
+    c.episodes = 2;
+    c.warmup_steps = 1000000;  // no update: the actors stay the clone
+    c.explore_noise = c.explore_noise_final = 0;
+    c.explore_discrete = discrete;
+    c.explore_random = random;
+    fs::path d = fresh_dir(name);
+    Trainer(s, c, d).run(false);
+    return metrics_without_wall(d);
+  };
+  EXPECT_EQ(run(0.0, 0.0, "xd_a"), run(0.0, 0.9, "xd_b"));
+  EXPECT_NE(run(1.0, 0.0, "xd_c"), run(1.0, 0.9, "xd_d"));
+}
+
+// critic_warmup_updates trains the critics on the demonstrations and leaves the
+// cloned actors bit-identical; bc_reg_lr changes the fine-tuned actors and
+// refuses --resume.
+TEST(TrainerRunFolder, CriticWarmupKeepsTheCloneAndBcTermRefusesResume) {
+  const sim::Scenario s = load("5v5_rectangle.json");
+  TrainConfig c = tiny("rainbow");
+  c.episodes = 2;
+  c.bc_episodes = 3;
+  c.bc_checkpoint = 1;
+  c.keep_checkpoints = 10;
+  fs::path plain = fresh_dir("cw_plain");
+  Trainer(s, c, plain).run(false);
+  TrainConfig w = c;
+  w.critic_warmup_updates = 5;
+  std::vector<std::string> msgs;
+  fs::path warm = fresh_dir("cw_warm");
+  Trainer(s, w, warm).run(false, {}, [&](const std::string& m) { msgs.push_back(m); });
+  bool said = false;
+  for (const auto& m : msgs) said = said || m.rfind("critic warm-up: 5 updates", 0) == 0;
+  EXPECT_TRUE(said);
+  LoadedPolicy a = load_policy((plain / "checkpoints" / "ckpt_000000.safetensors").string());
+  LoadedPolicy b = load_policy((warm / "checkpoints" / "ckpt_000000.safetensors").string());
+  for (int i = 0; i < a.nets->num_agents(); ++i) {
+    const Mlp& aa = a.nets->nets(i).actor;
+    const Mlp& ba = b.nets->nets(i).actor;
+    ASSERT_EQ(aa.num_params(), ba.num_params());
+    EXPECT_EQ(0, std::memcmp(aa.params(), ba.params(), aa.num_params() * sizeof(float))) << "actor " << i;
+    EXPECT_NE(0, std::memcmp(a.nets->nets(i).critic.params(), b.nets->nets(i).critic.params(),
+                             a.nets->nets(i).critic.num_params() * sizeof(float)))
+        << "critic " << i;
+  }
+
+  TrainConfig r = c;
+  r.bc_reg_lr = 1e-3;
+  fs::path reg = fresh_dir("bc_reg");
+  Trainer(s, r, reg).run(false);
+  LoadedPolicy pa = load_policy(resolve_checkpoint_path(plain.string()));
+  LoadedPolicy pr = load_policy(resolve_checkpoint_path(reg.string()));
+  EXPECT_NE(0, std::memcmp(pa.nets->nets(0).actor.params(), pr.nets->nets(0).actor.params(),
+                           pa.nets->nets(0).actor.num_params() * sizeof(float)));
+  TrainConfig more = r;
+  more.episodes = 4;
+  try {
+    Trainer(s, more, reg).run(true);
+    FAIL() << "resume with bc_reg_lr must be refused";
+  } catch (const TrainError& e) {
+    EXPECT_NE(std::string(e.what()).find("bc_reg_lr"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
