@@ -1,5 +1,5 @@
 # app/ — the `skyisle` executable: CLI subcommands (and, later, the ImGui panels).
-add_subdirectory(ui)   # skyisle_ui: the ImGui editor, replay viewer, dashboard (issue 5)
+add_subdirectory(ui)   # skyisle_ui: the ImGui editor, replay viewer, dashboard
 set(APP_SOURCES
   main.cpp
   scenario_arg.cpp

@@ -251,7 +251,7 @@ void run_bench_render(BenchRenderOptions o) {
   if (sorted.size() % 2 == 0) median = 0.5 * (sorted[sorted.size() / 2 - 1] + sorted[sorted.size() / 2]);
   std::printf("bench render: %dx%d, %s, %d x %d frames (build + draw + readback), up to %zu triangles/frame\n", w, h,
               s.name.c_str(), o.repeat, o.frames, triangles);
-  std::printf("  frames/s: median %.1f (min %.1f, max %.1f); target >= 60 at 1280x720 (SPEC 7): %s\n", median,
+  std::printf("  frames/s: median %.1f (min %.1f, max %.1f); target >= 60 at 1280x720: %s\n", median,
               sorted.front(), sorted.back(), median >= 60 ? "met" : "NOT met");
 }
 

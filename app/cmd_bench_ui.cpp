@@ -1,7 +1,7 @@
 // app/cmd_bench_ui.cpp — `skyisle bench ui [--size WxH] [--frames N] [--repeat R]
 // [--scenario F]`: full editor frames/s off-screen (ImGui widgets, arena canvas,
-// GL draw on llvmpipe, readback into an Image), SPEC 7 / issue 5 target >= 30
-// frames/s at 1600x900. The mouse sweeps the canvas so hover state changes every
+// GL draw on llvmpipe, readback into an Image), target >= 30 frames/s
+// at 1600x900 (README "Performance"). The mouse sweeps the canvas so hover state changes every
 // frame. Median over repeats.
 #include <CLI/CLI.hpp>
 

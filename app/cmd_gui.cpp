@@ -1,5 +1,5 @@
 // app/cmd_gui.cpp — `skyisle gui [SCENARIO|REPLAY|RUN_DIR]`: the interface in a
-// window where a display exists (issue 5). --frames N --screenshot FILE close it
+// window where a display exists. --frames N --screenshot FILE close it
 // after N frames and save what the window showed (the Xvfb test).
 #include <CLI/CLI.hpp>
 

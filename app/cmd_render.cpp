@@ -1,4 +1,4 @@
-// app/cmd_render.cpp — `skyisle render` (issue 4 CLI):
+// app/cmd_render.cpp — `skyisle render`:
 //   skyisle render REPLAY.skyrep --out DIR [--every K] [--from A --to B]
 //          [--size WxH] [--video OUT.mp4|OUT.gif] [--fps F] [--zoom X,Y,W,H]
 //   skyisle render SCENARIO.json --out FILE.png [--size WxH] [--seed S] [--zoom ...]

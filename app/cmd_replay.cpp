@@ -1,4 +1,4 @@
-// app/cmd_replay.cpp — `skyisle replay info|verify|export FILE` (SPEC 5, issue 2 CLI).
+// app/cmd_replay.cpp — `skyisle replay info|verify|export FILE` (format: sim/replay.h).
 // Every failure (missing, truncated, corrupted file; a re-simulation mismatch; an
 // unwritable output) becomes a CliError: one clear line on stderr and exit 1.
 #include <CLI/CLI.hpp>

@@ -1,6 +1,7 @@
 // app/cmd_validate.cpp — `skyisle validate FILE...`: loads and validates each
 // scenario, printing "FILE: ok (name, NvM, K islands)" or every problem as
-// "FILE: PATH: MESSAGE" (SPEC 3). Exit 0 when all files are valid, 1 otherwise.
+// "FILE: PATH: MESSAGE" (docs/scenario-reference.md). Exit 0 when all files are
+// valid, 1 otherwise.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>

@@ -41,6 +41,6 @@ void add_eval_command(CLI::App& app, CommandResult& result);       // cmd_eval.c
 void add_policy_command(CLI::App& app, CommandResult& result);     // cmd_policy.cpp (rl)
 void add_bench_train_command(CLI::App& bench, CommandResult& result);  // cmd_bench_train.cpp (rl)
 
-void add_experiment_command(CLI::App& app, CommandResult& result); // cmd_experiment.cpp (issue 6)
+void add_experiment_command(CLI::App& app, CommandResult& result); // cmd_experiment.cpp
 
 }  // namespace skyisle::app

@@ -1,4 +1,4 @@
-// bench/bench_rl.cpp — the numerical core of the trainer (issue 3, SPEC 7):
+// bench/bench_rl.cpp — the numerical core of the trainer (README "Performance"):
 // MLP forward+backward at batch 256 for 7v7 / 10v10 critics and actors, one
 // agent's full MADDPG-style update, and PER sampling from a 5e5 buffer.
 // Shapes: per-agent obs 120 (7v7) / 160 (10v10) floats, actions 2 continuous +

@@ -1,9 +1,10 @@
-// bench/bench_sim.cpp — the simulation against its floor (SPEC 7, issue 2
-// acceptance 6): a bare Box2D 2.4.1 b2World::Step with the same number of
-// moving circle bodies, one sensor island and map walls at our scale
-// (sim/box2d_baseline.h), versus a full Arena::step with random actions
-// (physics, sensing, EW, combat, capture, rewards) plus every unit's
-// observation, at 10 v 10 and 50 v 50, and VecEnv on 1 or 2 threads.
+// bench/bench_sim.cpp — the simulation against its floor (README "Performance":
+// an env step should cost at most about twice a bare Box2D step): a bare Box2D
+// 2.4.1 b2World::Step with the same number of moving circle bodies, one sensor
+// island and map walls at our scale (sim/box2d_baseline.h), versus a full
+// Arena::step with random actions (physics, sensing, EW, combat, capture,
+// rewards) plus every unit's observation, at 10 v 10 and 50 v 50, and VecEnv on
+// 1 or 2 threads.
 // Run with --benchmark_repetitions=5 --benchmark_report_aggregates_only=true.
 #include <benchmark/benchmark.h>
 

@@ -1,4 +1,4 @@
-# render/ — off-screen drawing (issue 4). Scene builder (no GL) -> thin GL 3.3 pass
+# render/ — off-screen drawing. Scene builder (no GL) -> thin GL 3.3 pass
 # on an OSMesa context; PNG / video output; image comparison for snapshot tests.
 # Depends on sim, OSMesa, GLU (tessellator only), GLM, libpng + zlib (writing PNGs),
 # stb_image (reading them back).

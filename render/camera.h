@@ -1,7 +1,7 @@
-// render/camera.h — maps map units (origin bottom-left, y up; SPEC 2) to output
-// pixels (origin top-left, y down). The view region is fitted into the map area
-// of the frame (below the HUD strip) preserving aspect ratio, so islands are
-// never stretched whatever the output size.
+// render/camera.h — maps map units (origin bottom-left, y up; README "Frame and
+// units") to output pixels (origin top-left, y down). The view region is fitted
+// into the map area of the frame (below the HUD strip) preserving aspect ratio,
+// so islands are never stretched whatever the output size.
 #pragma once
 #include <string>
 

@@ -1,4 +1,4 @@
-// render/chart.h — line and bar charts drawn by skyisle itself (issue 6: the
+// render/chart.h — line and bar charts drawn by skyisle itself (the
 // experiment report's plots), built as a DrawList like every other frame so they
 // go through the same GL pass and PNG writer. No GL here.
 #pragma once

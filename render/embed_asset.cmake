@@ -1,6 +1,6 @@
 # render/embed_asset.cmake — turns an asset file into a C++ source at build time so
-# the renderer never depends on files beside the binary (ARCHITECTURE: assets are
-# embedded). Run as: cmake -DINPUT=f -DOUTPUT=f.cpp -DSYMBOL=name -P embed_asset.cmake
+# the renderer never depends on files beside the binary (it runs from any
+# directory). Run as: cmake -DINPUT=f -DOUTPUT=f.cpp -DSYMBOL=name -P embed_asset.cmake
 file(READ "${INPUT}" hex HEX)
 string(LENGTH "${hex}" hex_len)
 math(EXPR size "${hex_len} / 2")

@@ -1,6 +1,7 @@
-// render/image_compare.h — tolerant image comparison for snapshot tests (SPEC 6):
-// a pixel differs when any channel differs by more than `channel_threshold`; the
-// images match when at most `max_fraction` of the pixels differ.
+// render/image_compare.h — tolerant image comparison for the snapshot tests
+// (tests/render/, tests/app/): a pixel differs when any channel differs by more
+// than `channel_threshold`; the images match when at most `max_fraction` of the
+// pixels differ.
 #pragma once
 #include <string>
 

@@ -1,5 +1,5 @@
-// render/osmesa_context.h — owns one OSMesa core-profile GL 3.3+ context (SPEC 1,
-// 6: off-screen, no display, no GPU; llvmpipe). Created once and reused; resize()
+// render/osmesa_context.h — owns one OSMesa core-profile GL 3.3+ context (off-screen,
+// no display, no GPU; llvmpipe). Created once and reused; resize()
 // re-binds a new colour buffer of any size. The buffer is top row first.
 #pragma once
 #include <cstdint>

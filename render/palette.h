@@ -1,5 +1,5 @@
 // render/palette.h — every colour and size the renderer uses, in one place
-// (issue 4: "colours and sizes in one palette"). The shipped palette is
+// (so a restyle touches one file). The shipped palette is
 // assets/palette.json, embedded at build time (render/embed_asset.cmake).
 #pragma once
 #include <cstdint>

@@ -1,4 +1,4 @@
-// render/scene.cpp — what a frame shows (issue 4): water and border, islands and
+// render/scene.cpp — what a frame shows: water and border, islands and
 // the capture ring, radar circles, jam sectors, trails, detection links, shots,
 // hits, kill markers, UAV glyphs with HP bars, the HUD. Painter's order below is
 // the layer order. All geometry is expanded to triangles in pixel space.
@@ -302,7 +302,7 @@ void SceneBuilder::build(const FrameView& f, const Camera& cam, DrawList& out) c
     pt.line(c, a, bw, P.map_border);
   }
 
-  // 2. Islands (filled, outlined) and the objective's capture ring (SPEC 2 Capture).
+  // 2. Islands (filled, outlined) and the objective's capture ring (sim/capture.h).
   for (const IslandMesh& m : islands_) {
     Rgba fill = m.objective ? P.objective_fill : P.island_fill;
     if (m.objective && f.captured_by >= 0) fill = P.team(f.captured_by);
@@ -367,7 +367,7 @@ void SceneBuilder::build(const FrameView& f, const Camera& cam, DrawList& out) c
   }
 
   // 5. Detection links: detector -> detected enemy inside its (jammed) radar range
-  //    and in the team picture (SPEC 2 Sensing).
+  //    and in the team picture (sim/sensing.h).
   for (int t = 0; t < 2; ++t) {
     for (int i = 0; i < f.team_size[t]; ++i) {
       const sim::UavState* u = f.uav(t, i);

@@ -1,5 +1,5 @@
 // render/video_writer.h — video by piping raw RGBA frames to the `ffmpeg` binary
-// (SPEC 1: an optional runtime dependency). `.mp4` is H.264 (libx264, yuv420p,
+// (an optional runtime dependency). `.mp4` is H.264 (libx264, yuv420p,
 // padded to even dimensions); `.gif` uses palettegen/paletteuse. ffmpeg writes
 // OUT.part and the file is renamed on a clean finish, so a failure never leaves
 // a half-written video.

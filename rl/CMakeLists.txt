@@ -1,5 +1,5 @@
-# rl/ — the learner (issue 3). Depends on Eigen and on sim's environment interface
-# only (ARCHITECTURE.md); never on GL or ImGui. Explicit source lists, one block
+# rl/ — the learner. Depends on Eigen and on sim's environment interface
+# only; never on GL or ImGui. Explicit source lists, one block
 # per engineer so parallel work does not collide.
 
 # Numerical core: MLP, Adam, Gumbel-softmax heads, sum tree, PER, n-step, safetensors.
@@ -28,7 +28,7 @@ set(RL_TRAINER_SOURCES
 
 add_library(skyisle_rl STATIC ${RL_CORE_SOURCES} ${RL_TRAINER_SOURCES})
 target_compile_options(skyisle_rl PRIVATE ${SKYISLE_WARNINGS})
-# Eigen's GEMM kernels are the hot path of the update (SPEC 7: >= 3x PyTorch CPU);
+# Eigen's GEMM kernels are the hot path of the update (README "Performance": >= 3x PyTorch CPU);
 # AVX2/FMA roughly doubles them, F16C converts replay observations. PUBLIC, so
 # every translation unit that instantiates Eigen templates next to rl/ is compiled
 # the same way (no ODR mix of AVX and SSE instantiations or alignments). Not

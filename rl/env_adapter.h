@@ -1,4 +1,4 @@
-// rl/env_adapter.h — actor outputs <-> sim::UavAction (SPEC 2 "Actions", SPEC 4).
+// rl/env_adapter.h — actor outputs <-> sim::UavAction (README "Observations and actions").
 //
 // One actor output row (and one action vector as the critics see it) is laid out
 //   [ roll_rate, thrust | radar (K+1) | jammer (K+2, fighters) | attack (N+1, fighters) ]

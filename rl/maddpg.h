@@ -1,8 +1,8 @@
 // rl/maddpg.h — MADDPG with per-agent actors and per-agent centralized critics
-// (Lowe et al. 2017; paper section 2, Algorithm 1; SPEC 4), the update the
+// (Lowe et al. 2017; paper section 2, Algorithm 1), the update the
 // Rainbow pieces plug into (IS weights and n-step targets from the replay).
 //
-// Networks (paper 4.1: two hidden layers of 64, ReLU, Adam):
+// Networks (paper 4.2: two hidden layers of 64, ReLU, Adam):
 //   actor_i  : o_i [obs_i] -> 64 -> 64 -> raw [act_i]  (pre-tanh | logits, env_adapter.h)
 //   critic_i : [o_1..o_N | a_1..a_N] [D] -> 64 -> 64 -> Q_i      (CTDE: all agents' obs+actions)
 //   targets  : copies of both, soft-updated  theta' <- tau theta + (1 - tau) theta'.

@@ -1,5 +1,5 @@
 // rl/mlp.h — a multilayer perceptron over ONE flat parameter buffer (llm.c habit):
-// in -> h1 -> ... -> hk -> out, ReLU on hidden layers, linear output (SPEC 4:
+// in -> h1 -> ... -> hk -> out, ReLU on hidden layers, linear output (paper 4.2:
 // actors obs->64->64->actions, critics (all obs+actions)->64->64->1).
 //
 // Parameter layout (PyTorch nn.Linear order, so a checkpoint maps 1:1 onto

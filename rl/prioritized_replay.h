@@ -1,5 +1,5 @@
 // rl/prioritized_replay.h — ONE joint replay buffer of timesteps for all learning
-// agents (SPEC 4 "PER", paper 2.2: a global priority per timestep from the
+// agents (paper 2.1.2 and 2.2 (1): a global priority per timestep from the
 // centralized critics' TD errors, applied to every agent's sample), proportional
 // prioritization over a sum tree, n-step returns computed at sample time
 // (rl/nstep.h), and a uniform mode for the plain `maddpg` variant.

@@ -1,4 +1,4 @@
-# sim/ — the world. Depends on Box2D, GLM, nlohmann-json only (ARCHITECTURE.md).
+# sim/ — the world. Depends on Box2D, GLM, nlohmann-json only (no GL, ImGui or learning).
 # Explicit source lists, one block per area so parallel work does not collide.
 
 # Scenario model, JSON and island geometry (no Box2D needed).

@@ -1,4 +1,4 @@
-// sim/action.h — what one UAV does in one step (SPEC 2 "Actions").
+// sim/action.h — what one UAV does in one step (README "Observations and actions").
 #pragma once
 #include <cstdint>
 

@@ -1,8 +1,9 @@
-// sim/arena.cpp — one battle: the Box2D world plus every rule of SPEC section 2.
+// sim/arena.cpp — one battle: the Box2D world plus every rule of the world
+// (README "The world").
 //
 // Order of one step (all of it on buffers reserved at construction/reset):
 //   1. cooldowns tick; radar and jammer settings are taken from the actions;
-//   2. combat on the state at the start of the step (SPEC 2 Combat): every
+//   2. combat on the state at the start of the step: every
 //      attack of both sides is validated against the team picture the policies
 //      observed, then due missiles resolve together, damage is summed and deaths
 //      are applied only afterwards, so slot order never favours red;
@@ -275,7 +276,8 @@ Arena::Impl::Impl(const Scenario& s) : sc(s) {
 
 // The world is rebuilt at every reset: Box2D's broad-phase tree and contact
 // list depend on their history, so re-creating them makes reset(seed) give the
-// same trajectory whatever ran before (determinism, SPEC / issue 2 acc. 3).
+// same trajectory whatever ran before (determinism: `skyisle replay verify`
+// re-simulates a recorded battle bit for bit).
 // This allocates, but only at reset, never in step().
 void Arena::Impl::build_world() {
   world = std::make_unique<b2World>(b2Vec2(0.0f, 0.0f));
@@ -510,7 +512,7 @@ void Arena::Impl::run_flight(std::span<const UavAction> actions) {
     b2Body* body = bodies[size_t(s)];
     const b2Vec2 p = body->GetPosition();
     double x = from_b2(p.x), y = from_b2(p.y);
-    // Map edge is a wall (SPEC 2): stay inside, slide along it.
+    // Map edge is a wall: stay inside, slide along it.
     if (x < lo_x || x > hi_x || y < lo_y || y > hi_y) {
       x = std::clamp(x, lo_x, hi_x);
       y = std::clamp(y, lo_y, hi_y);

@@ -1,5 +1,5 @@
 // sim/box2d_baseline.h — the bare Box2D reference the env step is compared with
-// (SPEC 7, issue 2 acceptance 6): a b2World at the arena's scale and settings
+// (README "Performance": env step <= ~2 x this): a b2World at the arena's scale and settings
 // (box2d_scale.h; zero gravity, no sleeping, no TOI, 1 velocity + 1 position
 // iteration) with `bodies` moving circle bodies, one sensor island and the
 // four map walls. Each step sets every body's velocity (a constant-rate turn,

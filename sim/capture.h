@@ -1,4 +1,4 @@
-// sim/capture.h — objective-island capture progress (SPEC 2 Capture).
+// sim/capture.h — objective-island capture progress (`capture` in docs/scenario-reference.md).
 // A side holds the island while it has >= 1 alive unit inside and the enemy
 // none. The holder's progress rises by 1/capture_steps per held step; if the
 // other side still had progress stored, that progress first decays to 0 at the

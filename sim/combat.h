@@ -1,4 +1,5 @@
-// sim/combat.h — attack validity and hit chance (SPEC 2 Combat, paper Table 4).
+// sim/combat.h — attack validity and hit chance (paper Table 4;
+// parameters: `combat` in docs/scenario-reference.md).
 #pragma once
 #include "sim/scenario.h"
 #include "sim/world.h"

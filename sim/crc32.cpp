@@ -1,5 +1,5 @@
 // sim/crc32.cpp — table-driven CRC-32; the table is built at compile time so
-// there is no mutable global state (ARCHITECTURE.md anti-patterns).
+// there is no mutable global state (safe from any thread, no init order).
 #include "sim/crc32.h"
 
 #include <array>

@@ -1,4 +1,5 @@
-// sim/electronic_warfare.h — MaCA-style electronic warfare (SPEC 2, on by default).
+// sim/electronic_warfare.h — MaCA-style electronic warfare (on by default;
+// parameters: `ew` in docs/scenario-reference.md).
 // K frequency points; a fighter's jammer spot-jams one frequency (action 1..K)
 // or barrages all (action K+1) inside jam_range and the jam_sector half-angle
 // around its heading. A radar inside that zone, switched on, has its range

@@ -1,7 +1,7 @@
 // sim/geometry.cpp — island outlines, polygon checks and convex decomposition.
 // Everything that reaches Box2D passes through here first: b2PolygonShape::Set
 // keeps at most 8 points, welds close points and silently substitutes a box for
-// degenerate input in release builds (SPEC 1), so we validate and split ourselves.
+// degenerate input in release builds, so we validate and split ourselves.
 #include "sim/geometry.h"
 
 #include <algorithm>

@@ -1,6 +1,6 @@
 // sim/geometry.h — island outlines and polygon checks, before anything reaches Box2D.
 // Box2D 2.4's b2PolygonShape::Set silently keeps 8 points, merges close points and
-// substitutes a box for degenerate input (SPEC 1), so every polygon is validated
+// substitutes a box for degenerate input, so every polygon is validated
 // here and split into convex pieces of at most 8 vertices.
 #pragma once
 #include <string>

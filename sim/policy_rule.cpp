@@ -36,7 +36,7 @@ void RulePolicy::reset(const Scenario& s, int team, uint64_t seed) {
   n_enemy_ = s.team(other_team(team)).size;
   const int k = std::max(1, s.ew.frequencies);
 
-  // Hop pattern (SPEC 2: "rule-driven radars hop frequency in a pattern"): one
+  // Hop pattern (paper 3.3 (2): enemy radar frequencies vary periodically): one
   // team-wide cyclic sequence, a fresh permutation of 1..K per episode; unit i
   // runs it at phase i. All units hop together every ew.hop_period steps.
   hop_sequence_.resize(size_t(k));
@@ -207,9 +207,10 @@ void RulePolicy::act(const Scenario& s, const WorldState& w, int team, std::span
 
 void RulePolicy::choose_jammer(const Scenario& s, const WorldState& w, int unit,
                                UavAction& a) const {
-  // Paper 3.3 (2) + SPEC 2 EW: predict each enemy radar's frequency at the step
-  // the jam acts; spot-jam the frequency with the largest expected range cut,
-  // or barrage when that is worth more. Spot on f cuts a radar on f to
+  // Paper 3.3 (2), with the jamming rules of sim/electronic_warfare.h: predict
+  // each enemy radar's frequency at the step the jam acts; spot-jam the
+  // frequency with the largest expected range cut, or barrage when that is
+  // worth more. Spot on f cuts a radar on f to
   // spot_factor; barrage cuts every radar in the sector to barrage_factor, so
   // with probability p of a right guess spot pays when p (1 - spot) > 1 - barrage.
   const UavState& u = w.uav(team_, unit);

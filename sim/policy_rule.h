@@ -1,4 +1,4 @@
-// sim/policy_rule.h — the rule-based expert of paper 3.3 (SPEC 2 "Rule-based
+// sim/policy_rule.h — the rule-based expert of paper 3.3 (README "Rule-based
 // expert"): attack assignment with caps, tracking by the nearest free fighter,
 // recon guidance, hopping radars, jamming from the order-2 frequency model,
 // evasion from two-step heading estimates, and holding the objective island.

@@ -1,6 +1,6 @@
 // sim/random.h — the per-environment random number generator.
 // Every Arena, policy and trainer owns one of these; there is no global RNG
-// (ARCHITECTURE.md: "Global RNG state" is an anti-pattern). PCG32 (O'Neill 2014):
+// (shared RNG state would make one run's numbers depend on what else ran). PCG32 (O'Neill 2014):
 // small state, fast, bit-identical across compilers, serialisable as two words.
 #pragma once
 #include <cmath>

@@ -1,4 +1,4 @@
-// sim/replay.cpp — the `.skyrep` recorder, reader, verifier and exporters (SPEC 5).
+// sim/replay.cpp — the `.skyrep` recorder, reader, verifier and exporters.
 // The byte layout is documented at the top of sim/replay.h; this file is the one
 // place that writes or reads it. Reading is two passes: first the framing (record
 // tags and lengths, checked against the file size before anything is allocated)

@@ -1,4 +1,4 @@
-// sim/replay.h — the `.skyrep` episode recording (SPEC 5). Binary, little-endian,
+// sim/replay.h — the `.skyrep` episode recording. Binary, little-endian,
 // every field serialised explicitly (sim/binary_io.h; never a struct memcpy).
 //   0  8  magic "SKYREP\0\1"
 //   8  4  u32 format version (1)

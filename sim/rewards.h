@@ -1,5 +1,5 @@
 // sim/rewards.h — per-unit rewards of one step (paper Table 1) and their
-// allocation modes (SPEC 2 Rewards, paper 2.1.3).
+// allocation modes (README "Rewards", paper 2.1.3).
 //
 // Raw reward r_i of unit i in a step, from the step's events:
 //   +kill           per Kill event where i is the shooter (only fighters shoot)

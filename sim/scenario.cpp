@@ -1,7 +1,8 @@
 // sim/scenario.cpp — scenario defaults that depend on other fields, and the
-// semantic validation of SPEC section 2 (the JSON layer is scenario_json.cpp).
-// Every rule names the JSON path of the field, so the CLI, the editor and the
-// loader all report the same "islands[1].vertices[3]: ..." lines (SPEC 3).
+// semantic validation of the rules in docs/scenario-reference.md (the JSON layer
+// is scenario_json.cpp). Every rule names the JSON path of the field, so the
+// CLI, the editor and the loader all report the same "islands[1].vertices[3]:
+// ..." lines.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -141,7 +142,7 @@ double distance_to(const Polygon& p, Vec2 q) {
 void check_team(std::vector<Problem>& out, const Scenario& s, int t, bool map_ok) {
   const TeamParams& tp = s.team(t);
   const std::string base = t == 0 ? "teams.red" : "teams.blue";
-  // SPEC 2: each side has recon UAVs (2 in the paper); a side with none has no
+  // Each side has recon UAVs (2 in the paper, 4.3); a side with none has no
   // long-range picture, which the rule-based expert and observations assume.
   if (tp.recon >= 1 && tp.size >= 1 && tp.recon > tp.size)
     out.push_back({base + ".recon", "must be <= size (" + std::to_string(tp.size) + "), got " +
@@ -211,7 +212,7 @@ void check_island(std::vector<Problem>& out, const Scenario& s, size_t i, bool m
       out.push_back({base + ".solid", "an objective island cannot be solid (no unit could enter it to capture)"});
   }
   if (is.blocks_sight && !is.solid)
-    out.push_back({base + ".blocks_sight", "needs \"solid\": true (SPEC 2: a solid island cuts radar line of sight)"});
+    out.push_back({base + ".blocks_sight", "needs \"solid\": true (only a solid island cuts radar line of sight)"});
   if (!ok) return;
 
   const Polygon outline = island_outline(is);
@@ -257,10 +258,10 @@ std::vector<Problem> validate_scenario(const Scenario& s) {
                      "must be <= max_speed (" + num(u->max_speed) + "), got " + num(u->min_speed)});
   }
   const EwParams& ew = s.ew;
-  // SPEC 2: a spot-jammed radar shrinks more than a barrage-jammed one.
+  // A spot-jammed radar shrinks more than a barrage-jammed one.
   if (std::isfinite(ew.spot_factor) && std::isfinite(ew.barrage_factor) && ew.spot_factor > ew.barrage_factor)
     out.push_back({"ew.spot_factor", "must be <= barrage_factor (" + num(ew.barrage_factor) +
-                                         "): spot jamming shrinks radar range more than barrage (SPEC 2), got " +
+                                         "): spot jamming shrinks radar range more than barrage, got " +
                                          num(ew.spot_factor)});
   return out;
 }

@@ -1,6 +1,7 @@
 // sim/scenario.h — the constant model of a battle (MuJoCo's mjModel idea): every
-// parameter of SPEC section 2 with its default, so a caller names only what
-// differs. A Scenario never changes during an episode; the Arena's WorldState does.
+// parameter of the world (docs/scenario-reference.md) with its default, so a
+// caller names only what differs. A Scenario never changes during an episode;
+// the Arena's WorldState does.
 // JSON names: scenario_json.cpp; angles are `*_deg` there, radians here.
 #pragma once
 #include <optional>

@@ -1,7 +1,7 @@
-// sim/scenario_json.cpp — scenario files (SPEC 3): parse with every problem
+// sim/scenario_json.cpp — scenario files (docs/scenario-reference.md): parse with every problem
 // reported by JSON path, then validate; canonical save (every field, fixed key
 // order, shortest round-trip numbers) written atomically.
-// Angles are degrees in JSON (`*_deg`) and radians in the struct (SPEC 2).
+// Angles are degrees in JSON (`*_deg`) and radians in the struct.
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -388,7 +388,7 @@ void read_islands(Reader& r, const Json& doc, Scenario& s) {
       }
     }
   }
-  // SPEC 2: the objective is "the central island by default". When the file
+  // The objective is the central island by default. When the file
   // says nothing about objectives, the island nearest the map centre is it;
   // saving writes the flags explicitly, so this applies to hand-written files only.
   if (!any_objective_key && !s.islands.empty()) {

@@ -1,4 +1,4 @@
-// sim/sensing.h — radar detection geometry (SPEC 2 Sensing). The team picture,
+// sim/sensing.h — radar detection geometry (paper Table 4 ranges). The team picture,
 // line of sight (Box2D ray casts), noise and comm delay live in the Arena,
 // which owns the Box2D world; this is the per-pair rule they all use.
 #pragma once

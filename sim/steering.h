@@ -30,7 +30,7 @@ void steer(const UavState& u, double desired_heading, double desired_speed,
            const SteeringLimits& lim, UavAction& out);
 
 // A repulsive vector that grows from 0 at `margin` to 1 at the map edge (the
-// edge is a wall, SPEC 2), pointing into the map.
+// edge is a wall), pointing into the map.
 Vec2 edge_repulsion(Vec2 pos, Vec2 map_size, double margin);
 
 // Repulsion from solid islands: for each outline whose boundary lies within

@@ -1,5 +1,5 @@
 // sim/types.h — small value types shared by the whole simulation.
-// Frame (SPEC 2): map units (u), origin bottom-left, x right, y up. Angles are
+// Frame (README "Frame and units"): map units (u), origin bottom-left, x right, y up. Angles are
 // radians inside the code, measured counter-clockwise from +x; JSON uses degrees.
 #pragma once
 #include <cmath>

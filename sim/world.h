@@ -24,7 +24,7 @@ struct UavState {
   int16_t death_step = -1;    // step at which it was destroyed (-1 alive); clamps at 32767
 };
 
-// What a team knows of one enemy slot (the shared team picture, SPEC 2 Sensing).
+// What a team knows of one enemy slot (the shared team picture: the union of the team's radars).
 struct Track {
   bool seen = false;          // detected by some friendly radar (possibly k steps late)
   float x = 0, y = 0, heading = 0;  // as detected (noise applied when configured)
@@ -68,7 +68,7 @@ struct WorldState {
   std::vector<float> episode_reward;// per uav, summed
   std::vector<Event> events;        // this step's events (capacity reserved once)
 
-  // Objective island (SPEC 2 Capture). progress in [0, 1] for `holder`.
+  // Objective island (sim/capture.h). progress in [0, 1] for `holder`.
   int capture_holder = -1;          // team whose progress is stored, -1 none
   float capture_progress = 0;
   bool contested = false;

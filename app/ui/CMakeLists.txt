@@ -1,5 +1,5 @@
-# app/ui/ — the Dear ImGui interface (issue 5): scenario editor, replay viewer,
-# training dashboard, headless UI scripts. Renders through OSMesa (SPEC 1, 6).
+# app/ui/ — the Dear ImGui interface: scenario editor, replay viewer,
+# training dashboard, headless UI scripts. Renders through OSMesa (no display or GPU needed).
 find_library(SKYISLE_IMGUI_LIB NAMES imgui PATHS /usr/lib/x86_64-linux-gnu REQUIRED)
 find_path(SKYISLE_IMGUI_INCLUDE imgui.h PATH_SUFFIXES imgui REQUIRED)
 # Debian's libimgui.a leaves stb_rect_pack / stb_truetype to the system libstb.

@@ -1,4 +1,4 @@
-// app/ui/dashboard.h — the training dashboard (issue 5): run folders written by
+// app/ui/dashboard.h — the training dashboard: run folders written by
 // `skyisle train` (config.json, metrics.csv, summary.json, checkpoints/), curves
 // of average reward and preservation rate per episode with several runs overlaid,
 // losses, config, checkpoint list; live reload when metrics.csv changes.
@@ -11,8 +11,8 @@
 
 namespace skyisle::app::ui {
 
-// One run folder as read from disk. Columns follow issue 3's metrics.csv header
-// (by name, so extra or reordered columns are fine).
+// One run folder as read from disk. Columns follow the metrics.csv header of `skyisle train`
+// (README "Files", run folder; by name, so extra or reordered columns are fine).
 struct RunData {
   std::string dir, name;
   std::vector<double> episode, env_steps, avg_reward, preservation, win, actor_loss, critic_loss, mean_q;

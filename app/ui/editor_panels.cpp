@@ -20,8 +20,8 @@ const ImVec4 kOkColour(0.55f, 0.85f, 0.45f, 1.0f);
 const ImVec4 kDefaultColour(0.55f, 0.58f, 0.62f, 1.0f);
 
 
-// One row of a parameter table: name, value widget, default (issue 5: "every
-// parameter with its default shown"). The widget label is the JSON path.
+// One row of a parameter table: name, value widget, default (the editor shows
+// every parameter with its default). The widget label is the JSON path.
 void default_cell(const std::string& text) {
   ImGui::TableNextColumn();
   ImGui::TextColored(kDefaultColour, "%s", text.c_str());
@@ -44,7 +44,7 @@ void row_double(EditorState& ed, const char* path, double& v, double def) {
   default_cell(fmt_num(def));
 }
 
-// Angles are radians inside and degrees in the file (SPEC 2), so the row shows degrees.
+// Angles are radians inside and degrees in the file (`*_deg` fields), so the row shows degrees.
 void row_angle(EditorState& ed, const char* path, double& rad, double def_rad) {
   ImGui::TableNextRow();
   ImGui::TableNextColumn();

@@ -1,6 +1,6 @@
-// app/ui/editor_panels.h — the scenario editor's panels (issue 5): islands list,
-// inspector, teams, rules (every parameter of SPEC 2 with its default shown) and
-// the live validation messages with their JSON paths.
+// app/ui/editor_panels.h — the scenario editor's panels: islands list,
+// inspector, teams, rules (every parameter of docs/scenario-reference.md with
+// its default shown) and the live validation messages with their JSON paths.
 #pragma once
 #include "app/ui/editor_state.h"
 #include "app/ui/layout.h"

@@ -181,7 +181,8 @@ void EditorState::add_island(sim::IslandShape shape) {
   sim::Island is;
   is.shape = shape;
   is.center = free_spot(scenario, is.size);
-  // SPEC 2: the central island is the objective by default.
+  // A new island is the objective while the scenario has none (in the paper
+  // the objective is the island in the middle of the map).
   const bool has_objective = scenario.objective_index() >= 0;
   is.objective = !has_objective;
   is.name = std::string(sim::kIslandShapeNames[int(shape)]) + "-" + std::to_string(scenario.islands.size() + 1);
@@ -228,7 +229,7 @@ void EditorState::move_selected(int delta) {
 
 bool EditorState::finish_polygon() {
   sim::Polygon p = polygon_draft;
-  // Clicks may go either way round; islands are stored CCW (SPEC 2).
+  // Clicks may go either way round; islands are stored CCW (docs/scenario-reference.md, `islands`).
   if (p.size() >= 3 && sim::signed_area(p) < 0) std::reverse(p.begin(), p.end());
   const std::string why = p.size() < 3 ? "a polygon needs at least 3 vertices" : sim::polygon_problem(p);
   if (!why.empty()) {

@@ -1,8 +1,9 @@
 // app/ui/editor_state.h — the application state of the scenario editor. The UI
-// is a pure function of it (ARCHITECTURE.md, ImGui habits): panels edit
-// `scenario` in place and no widget keeps a mirror. Undo/redo keeps canonical JSON
-// snapshots (sim::scenario_to_json) next to the Scenario they came from, so an
-// undo restores the exact bytes that were saved, valid or not.
+// is a pure function of it (immediate mode, one source of truth): panels edit
+// `scenario` in place and no widget keeps a mirror that could drift from it.
+// Undo/redo keeps canonical JSON snapshots (sim::scenario_to_json) next to the
+// Scenario they came from, so an undo restores the exact bytes that were saved,
+// valid or not.
 #pragma once
 #include <string>
 #include <vector>

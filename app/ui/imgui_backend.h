@@ -1,8 +1,9 @@
 // app/ui/imgui_backend.h — one Dear ImGui context drawn with the OpenGL3 backend
 // into whatever GL context is current (OSMesa here). Headless reproducibility
-// (ARCHITECTURE.md, ImGui habits): fixed DisplaySize and DeltaTime = 1/60, no ini
-// file, the embedded ProggyClean font, no clock reads. Input is fed by the caller
-// (a UI script or the GLFW window) through the io struct before new_frame().
+// (the same script gives the same pixels on every run): fixed DisplaySize and
+// DeltaTime = 1/60, no ini file, the embedded ProggyClean font, no clock reads.
+// Input is fed by the caller (a UI script or the GLFW window) through the io
+// struct before new_frame().
 #pragma once
 #include <imgui.h>
 

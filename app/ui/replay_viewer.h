@@ -1,4 +1,4 @@
-// app/ui/replay_viewer.h — the replay viewer (issue 5): open a .skyrep, play /
+// app/ui/replay_viewer.h — the replay viewer: open a .skyrep, play /
 // pause / speed / step, a timeline scrubber with kill and capture markers, a unit
 // inspector (state, reward so far), an event log, and export of the current
 // frame or a range to PNG / video. The arena is the render module's scene

@@ -1,4 +1,4 @@
-// app/ui/ui_script.h — headless UI sessions (issue 5): a JSON list of steps played
+// app/ui/ui_script.h — headless UI sessions (tests/ui/README.md): a JSON list of steps played
 // through the real interface, one ImGui frame per input event, so a script does
 // exactly what a user with a mouse and keyboard would. Steps:
 //   {"move":[x,y]} {"down":0} {"up":0} {"click":[x,y]}

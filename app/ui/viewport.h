@@ -2,7 +2,8 @@
 // the editor's mouse tools (select, move, rotate, polygon vertex handles, polygon
 // placement). Drawn with ImGui's draw list inside the Viewport window, so every
 // mouse event reaches ImGui first and the canvas only reacts to what ImGui hands
-// its item (the WantCaptureMouse discipline, ARCHITECTURE.md).
+// its item (ImGui's WantCaptureMouse discipline: a widget over the canvas gets
+// the click, never both).
 #pragma once
 #include <imgui.h>
 
@@ -23,7 +24,7 @@ struct ViewportDrag {
 // Water, grid, islands (filled through their convex pieces, outlined, the
 // objective marked) and both spawn zones.
 void draw_arena(ImDrawList* dl, const MapView& view, const sim::Scenario& s, int selected);
-// The editor's Viewport window (issue 5: moving/rotating by mouse, vertex handles).
+// The editor's Viewport window (moving/rotating by mouse, vertex handles).
 void draw_editor_viewport(EditorState& ed, ViewportDrag& drag, const Layout& layout);
 
 // Handle geometry shared by drawing and hit-testing.

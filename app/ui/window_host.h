@@ -1,5 +1,5 @@
-// app/ui/window_host.h — `skyisle gui`: the same UiApp in a GLFW window (issue 5,
-// window mode). The UI is still rendered by OSMesa (one GL implementation, so
+// app/ui/window_host.h — `skyisle gui`: the same UiApp in a GLFW window (window
+// mode). The UI is still rendered by OSMesa (one GL implementation, so
 // libGL and libOSMesa never fight over the gl* symbols) and each frame's pixels
 // are put into the window with XPutImage; GLFW provides the window and input.
 #pragma once

@@ -177,7 +177,7 @@ class Battle {
     d["obs_size"] = L.size;
     d["obs_names"] = L.names;
     d["radar_choices"] = A.radar_choices;
-    // Recon carry no jammer and no weapon (SPEC world rules; README "Actions").
+    // Recon carry no jammer and no weapon (README "Observations and actions").
     d["jammer_choices"] = type == sim::UavType::Fighter ? A.jammer_choices : 0;
     d["attack_choices"] = type == sim::UavType::Fighter ? A.attack_choices : 0;
     return d;

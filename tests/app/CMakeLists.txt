@@ -1,7 +1,7 @@
 # tests for app/ (added with the module)
-include(${CMAKE_CURRENT_SOURCE_DIR}/ui_tests.cmake)   # ui_tests (issue 5, app/ui)
+include(${CMAKE_CURRENT_SOURCE_DIR}/ui_tests.cmake)   # ui_tests (app/ui)
 
-# app_tests: statistics and the experiment runner/report (issue 6).
+# app_tests: statistics and the experiment runner/report.
 add_executable(app_tests
   test_statistics.cpp
   test_experiment.cpp

@@ -1,5 +1,5 @@
 // tests/app/test_editor_state.cpp — EditorState: undo/redo snapshots, dirty flag,
-// save refusal, polygon placement (issue 5).
+// save refusal, polygon placement.
 #include <gtest/gtest.h>
 
 #include "app/ui/editor_state.h"
@@ -58,7 +58,7 @@ TEST(EditorState, SaveRefusedWhileInvalidAndFileUntouched) {
 TEST(EditorState, PolygonDraftIsOrientedAndChecked) {
   EditorState ed;
   ed.placing_polygon = true;
-  // Clockwise clicks are stored CCW (SPEC 2).
+  // Clockwise clicks are stored CCW (docs/scenario-reference.md, `islands`).
   ed.polygon_draft = {{100, 100}, {100, 200}, {200, 200}, {200, 100}};
   ASSERT_TRUE(ed.finish_polygon());
   ASSERT_EQ(ed.scenario.islands.size(), 1u);

@@ -1,5 +1,6 @@
 // tests/app/test_ui_script.cpp — scripted sessions through the real interface
-// (issue 5 acceptance 2, 3, 5) and script step errors.
+// (tests/ui/: building a scenario from nothing, undo/redo, bad input) and script
+// step errors.
 #include <gtest/gtest.h>
 
 #include "sim/scenario.h"

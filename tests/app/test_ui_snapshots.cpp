@@ -1,5 +1,5 @@
-// tests/app/test_ui_snapshots.cpp — UI snapshot tests against tests/golden/ui/
-// (issue 5 acceptance 1): the editor with each shipped shape, the inspector of a
+// tests/app/test_ui_snapshots.cpp — UI snapshot tests against the PNG goldens in
+// tests/golden/ui/: the editor with each shipped shape, the inspector of a
 // polygon island, the replay viewer mid-battle, the dashboard with two runs
 // overlaid. A mismatch writes ACTUAL and DIFF PNGs beside the temp dir and fails.
 // SKYISLE_UPDATE_GOLDENS=1 rewrites the goldens (then look at them).

@@ -1,5 +1,5 @@
 // tests/app/test_ui_window.cpp — `skyisle gui` in a real X window under Xvfb for
-// a few frames; the screenshot is read back from the X server (issue 5).
+// a few frames; the screenshot is read back from the X server.
 #include <gtest/gtest.h>
 
 #include <cstdlib>

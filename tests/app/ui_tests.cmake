@@ -1,4 +1,4 @@
-# UI tests (issue 5): headless ImGui sessions over OSMesa — scripted editing,
+# UI tests: headless ImGui sessions over OSMesa — scripted editing,
 # undo/redo, bad input, snapshot goldens (tests/golden/ui/).
 add_executable(ui_tests
   ${CMAKE_CURRENT_LIST_DIR}/test_editor_state.cpp

@@ -1,4 +1,4 @@
-# Tests for render/ (issue 4). Headless: OSMesa needs no display and no GPU.
+# Tests for render/. Headless: OSMesa needs no display and no GPU.
 set(RENDER_TESTS
   test_palette.cpp
   test_camera.cpp

@@ -1,4 +1,4 @@
-// tests/render/test_snapshots.cpp — golden-image tests (SPEC 6, issue 4). Every
+// tests/render/test_snapshots.cpp — golden-image tests (tests/golden/). Every
 // golden comes from a committed fixture (a .skyrep replay or a scenario JSON's
 // initial state), never a live battle. On a mismatch the actual and diff images
 // are written under the build dir and their paths printed.
@@ -101,7 +101,7 @@ TEST(Snapshot, CaptureInProgress) {
   check_golden("capture_in_progress", render_replay_frame(r, int(r.frames.size()) - 1, kW, kH));
 }
 
-// Acceptance 1: changing a palette colour makes the snapshots fail.
+// The goldens are sensitive: changing a palette colour makes the snapshots fail.
 TEST(Snapshot, ChangingAPaletteColourFailsTheComparison) {
   if (updating()) GTEST_SKIP() << "updating goldens";
   const std::string file = std::string(SKYISLE_SCENARIO_DIR) + "/7v7_ellipse.json";

@@ -40,7 +40,8 @@ if(TARGET skyisle_rl_portable)
   gtest_discover_tests(rl_portable_tests DISCOVERY_TIMEOUT 60 TEST_PREFIX portable.)
 endif()
 
-# A real SIGKILL of `skyisle train` mid-run, then --resume (trainer; issue 3 acceptance 4).
+# A real SIGKILL of `skyisle train` mid-run, then --resume: the resumed run must
+# end exactly where an uninterrupted run ends.
 if(TARGET skyisle)
   add_test(NAME rl_kill_resume
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/kill_resume_test.sh $<TARGET_FILE:skyisle>

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # tests/rl/kill_resume_test.sh — SIGKILLs a real `skyisle train` mid-run, resumes
 # it, and checks that it ends exactly where an uninterrupted run with the same
-# seed ends (issue 3 acceptance 4): metrics.csv identical except the wall_s
+# seed ends: metrics.csv identical except the wall_s
 # column, the same final checkpoint tensors, and no *.tmp file left behind.
 # usage: kill_resume_test.sh SKYISLE_BIN SCENARIO WORKDIR
 set -euo pipefail

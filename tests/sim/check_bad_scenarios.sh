@@ -2,7 +2,7 @@
 # tests/sim/check_bad_scenarios.sh CHECKER BAD_DIR [GOOD_DIR...]
 # Runs the ASan/UBSan scenario checker over every broken scenario: each must fail
 # cleanly (exit 1, a "FILE: ..." message, no sanitizer report), and every file in
-# the GOOD_DIRs must pass (exit 0). SPEC 3: bad input is reported, never a crash.
+# the GOOD_DIRs must pass (exit 0). Bad input is reported, never a crash.
 set -u
 checker=$1; bad_dir=$2; shift 2
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1

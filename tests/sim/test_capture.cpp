@@ -1,5 +1,5 @@
 // tests/sim/test_capture.cpp — capture progress, freeze while contested, decay,
-// flip, and capture ending the episode (SPEC 2 Capture).
+// flip, and capture ending the episode (sim/capture.h).
 #include <gtest/gtest.h>
 
 #include "sim/capture.h"

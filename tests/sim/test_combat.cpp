@@ -1,5 +1,5 @@
 // tests/sim/test_combat.cpp — attack validity (each reason), hit chance, missiles,
-// cooldown, simultaneous resolution and missile delay (SPEC 2 Combat, paper Table 4).
+// cooldown, simultaneous resolution and missile delay (paper Table 4).
 #include <gtest/gtest.h>
 
 #include <cmath>

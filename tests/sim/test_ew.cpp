@@ -1,5 +1,5 @@
 // tests/sim/test_ew.cpp — electronic warfare: spot / barrage range reduction,
-// frequency and sector rules, Jam events, passive bearing sensing (SPEC 2).
+// frequency and sector rules, Jam events, passive bearing sensing.
 #include <gtest/gtest.h>
 
 #include <cmath>

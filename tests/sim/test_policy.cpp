@@ -1,6 +1,7 @@
 // tests/sim/test_policy.cpp — the scripted policies on the real arena: idle,
-// random, and the rule-based expert (paper 3.3) against them and itself
-// (issue 2 acceptance 4), plus the expert's single rules on hand-made states.
+// random, and the rule-based expert (paper 3.3) against them and itself (it
+// beats idle and random, rule vs rule is about even; README "Rule-based expert"),
+// plus the expert's single rules on hand-made states.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,5 +1,5 @@
-// tests/sim/test_replay.cpp — the `.skyrep` recorder on real battles (SPEC 5; issue 2
-// acceptance 3 and 5): round trip against the live states, byte-identical files
+// tests/sim/test_replay.cpp — the `.skyrep` recorder on real battles (format:
+// sim/replay.h): round trip against the live states, byte-identical files
 // for identical inputs, re-simulation verify (and its failure on an altered action),
 // truncated and corrupted real files, exports, and the writer's atomic rename.
 #include <gtest/gtest.h>

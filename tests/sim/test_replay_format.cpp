@@ -1,4 +1,4 @@
-// tests/sim/test_replay_format.cpp — the binary layer under `.skyrep` (SPEC 5):
+// tests/sim/test_replay_format.cpp — the binary layer under `.skyrep` (sim/replay.h):
 // CRC-32, little-endian field coding, and the reader's framing checks (magic,
 // version, truncation, checksum, absurd lengths) on hand-built byte streams, so
 // they hold independently of the arena.

@@ -1,4 +1,4 @@
-// tests/sim/test_scenario.cpp — scenario defaults and semantic validation (SPEC 2).
+// tests/sim/test_scenario.cpp — scenario defaults and semantic validation (docs/scenario-reference.md).
 #include <gtest/gtest.h>
 
 #include <functional>

@@ -1,5 +1,5 @@
 // tests/sim/test_scenario_json.cpp — scenario files: parse errors by path, the
-// shipped scenarios, canonical save and round trips (SPEC 3).
+// shipped scenarios, canonical save and round trips (docs/scenario-reference.md).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -50,7 +50,7 @@ TEST(ScenarioJson, MinimalFileGetsEveryStructDefault) {
   Scenario expected;
   Island is;
   is.shape = IslandShape::Rectangle;
-  is.objective = true;  // SPEC 2: the central island is the objective by default
+  is.objective = true;  // the central island is the objective by default
   expected.islands.push_back(is);
   // The canonical form names every field, so equal text = equal scenarios.
   EXPECT_EQ(scenario_to_json(s), scenario_to_json(expected));

@@ -1,5 +1,5 @@
 // tests/sim/test_sensing.cpp — radar ranges, team picture, Detect events, cone,
-// line of sight, comm delay and noise (SPEC 2 Sensing, paper Table 4).
+// line of sight, comm delay and noise (paper Table 4).
 #include <gtest/gtest.h>
 
 #include <cmath>
