@@ -7,6 +7,7 @@
 #include <string>
 #include <variant>
 
+#include "sim/geometry.h"
 #include "sim/scenario_fields.h"
 #include "ui_test_util.h"
 
