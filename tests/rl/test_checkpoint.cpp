@@ -144,7 +144,9 @@ TEST(Checkpoint, SizesAreCheckedAgainstLimitsAndTensorsBeforeAllocation) {
   // One more unit than stored: the tensors it promises are missing.
   e = with_spec("extra.safetensors", [](nlohmann::json& s) { s["units"].push_back(s["units"][0]); });
   EXPECT_NE(e.find("extra.safetensors: tensor 'red.agent"), std::string::npos) << e;
-  EXPECT_NE(e.find("missing"), std::string::npos) << e;
+  // The first tensor that disagrees with the spec is named (a critic's input
+  // width grows with every unit), with the metadata key that promised it.
+  EXPECT_NE(e.find("metadata key 'red.spec'"), std::string::npos) << e;
   // An absurd observation size: over the limit.
   e = with_spec("obs.safetensors", [](nlohmann::json& s) { s["units"][0]["obs"] = 2000000000; });
   EXPECT_NE(e.find("obs.safetensors: metadata key 'red.spec': unit 0 observation size 2000000000"),

@@ -201,7 +201,7 @@ TEST(Safetensors, DeeplyNestedHeaderIsRefusedBeforeParsing) {
   EXPECT_NE(error_of(with_header(deep, 0)).find("ck.safetensors: header JSON is nested deeper than 8 levels"),
             std::string::npos);
   // Brackets inside strings do not count.
-  EXPECT_EQ(error_of(with_header(R"({"__metadata__":{"k":"[[[[[[[[[[[["[[["},)"
+  EXPECT_EQ(error_of(with_header(R"({"__metadata__":{"k":"[[[[[[[[[[[[[[["},)"
                                  R"("a":{"dtype":"F32","shape":[1],"data_offsets":[0,4]}})", 4)),
             "");
 }

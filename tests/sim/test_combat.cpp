@@ -160,7 +160,7 @@ TEST(Combat, HitProbabilityIsDrawnFromTheArenaRng) {
   Scenario s = duel_scenario();
   s.combat.hit_probability = 0.3;
   s.combat.cooldown_steps = 0;
-  s.combat.missiles = 2000;
+  s.combat.missiles = 1000;  // the upper end of its range: one per shot below
   s.combat.damage = 0.001;  // never kill: count hits
   Duel d(s);
   d.red().radar = 1;

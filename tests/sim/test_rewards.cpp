@@ -210,6 +210,7 @@ TEST(Rewards, MissionShapingTelescopesOverAnArenaEpisode) {
   Scenario s = duel_scenario();
   s.max_steps = 40;
   RewardParams& p = s.rewards;
+  p.profile = RewardProfile::Mission;
   p.kill = p.failed_attack = p.detect = p.destroyed = p.survive = p.capture = 0.0;
   p.win = p.loss = p.hold = 0.0;
   p.approach = 10.0;

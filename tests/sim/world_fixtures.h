@@ -21,6 +21,10 @@ inline Scenario duel_scenario(int per_side = 2, int recon = 1) {
   isl.size = {160, 100};
   isl.objective = true;
   s.islands.push_back(isl);
+  // The world tests check the event rewards of paper Table 1 (plus the capture
+  // bonus); the `mission` profile's outcome and shaping terms have their own
+  // tests in test_rewards.cpp.
+  s.rewards.profile = RewardProfile::Default;
   return s;
 }
 
