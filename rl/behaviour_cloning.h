@@ -1,4 +1,4 @@
-// rl/behaviour_cloning.h — the behaviour-cloning warm start (paper 2.2 (3), SPEC 4):
+// rl/behaviour_cloning.h — the behaviour-cloning warm start (paper 2.2 (3)):
 // collect demonstrations from an expert acting for red (the rule-based expert of
 // paper 3.3, or a converged checkpoint whose episodes are kept when their task
 // success is >= 75 %), then pre-train the actors by supervised learning:

@@ -1,5 +1,5 @@
 // rl/train_config.h — every hyperparameter of a training run, with the paper's
-// Table 2 values as defaults (SPEC 4), a JSON form (RUN_DIR/config.json) and the
+// Table 2 values as defaults, a JSON form (RUN_DIR/config.json) and the
 // `--set key=value` overrides of `skyisle train`. Where the paper is silent the
 // defaults follow the public MADDPG code (Lowe et al. 2017: gradient clip 0.5,
 // logit regulariser 1e-3) or are ours and say so.

@@ -1,4 +1,4 @@
-// rl/trainer.h — the headless training loop (paper Algorithm 1, SPEC 4):
+// rl/trainer.h — the headless training loop (paper Algorithm 1):
 // vectorised rollouts over `envs` arenas, red = the MADDPG learner, blue =
 // `rule`/`idle`/`random` | `maddpg` learning at the same time | a frozen
 // checkpoint; replay (uniform or PER, 1- or n-step), updates every `train_every`
