@@ -67,9 +67,14 @@ TEST(EditorRows, EveryTableFieldHasAnEditorRow) {
     const bool for_primitive = f.applies != sim::Applies::Polygon;
     const bool for_polygon = f.applies != sim::Applies::Primitive;
     for (const std::string& l : expected_labels("", f)) {
-      if (for_primitive && l.rfind("vertices", 0) != 0) EXPECT_TRUE(rectangle.count(l)) << "rectangle inspector: " << l;
-      if (for_polygon) EXPECT_TRUE(polygon.count(l)) << "polygon inspector: " << l;
-      if (!for_polygon) EXPECT_FALSE(polygon.count(l)) << "polygon inspector shows primitive-only " << l;
+      if (for_primitive && l.rfind("vertices", 0) != 0) {
+        EXPECT_TRUE(rectangle.count(l)) << "rectangle inspector: " << l;
+      }
+      if (for_polygon) {
+        EXPECT_TRUE(polygon.count(l)) << "polygon inspector: " << l;
+      } else {
+        EXPECT_FALSE(polygon.count(l)) << "polygon inspector shows primitive-only " << l;
+      }
       ++rows;
     }
   }

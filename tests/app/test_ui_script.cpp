@@ -23,7 +23,7 @@ void write_canonical(const std::string& from, const std::string& to) {
 TEST(UiScript, CreatesScenarioFromNothingThroughTheUi) {
   testing::TempCwd tmp("create");
   HeadlessUi ui(1600, 900);
-  ScriptRunner r(ui, {"frames", false});
+  ScriptRunner r(ui, {"frames", false, {}});
   r.run(load_script(src("tests/ui/create_scenario.json")), "create_scenario.json");
   ASSERT_TRUE(fs::exists("created_scenario.json"));
   const sim::ScenarioLoad l = sim::load_scenario_file("created_scenario.json");
@@ -51,7 +51,7 @@ TEST(UiScript, UndoRedoRoundTripRestoresTheOriginalBytes) {
   write_canonical(src("scenarios/7v7_triangle.json"), "orig.json");
   HeadlessUi ui(1600, 900);
   ASSERT_TRUE(ui.app().editor.open("orig.json"));
-  ScriptRunner r(ui, {"frames", false});
+  ScriptRunner r(ui, {"frames", false, {}});
   r.run(load_script(src("tests/ui/undo_redo.json")), "undo_redo.json");
   EXPECT_EQ(read_bytes("undone.json"), read_bytes("orig.json"));
   const sim::ScenarioLoad redone = sim::load_scenario_file("redone.json");
@@ -75,7 +75,7 @@ TEST(UiScript, BadInputsShowErrorsAndChangeNothingOnDisk) {
   HeadlessUi ui(1600, 900);
   ASSERT_TRUE(ui.app().editor.open("orig.json"));
   const std::vector<sim::Vec2> vertices = ui.app().editor.scenario.islands[0].vertices;
-  ScriptRunner r(ui, {"frames", false});
+  ScriptRunner r(ui, {"frames", false, {}});
   r.run(load_script(src("tests/ui/bad_inputs.json")), "bad_inputs.json");
   EXPECT_EQ(read_bytes("orig.json"), orig);
   EXPECT_EQ(ui.app().editor.scenario.islands[0].vertices, vertices);   // drag was undone

@@ -38,7 +38,7 @@ class TempCwd {
 };
 
 inline void run_steps(HeadlessUi& ui, const nlohmann::json& steps, const std::string& frames_dir = "") {
-  ScriptRunner r(ui, {frames_dir, false});
+  ScriptRunner r(ui, {frames_dir, false, {}});
   r.run(steps, "<test>");
 }
 
