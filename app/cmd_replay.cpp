@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "app/battle_output.h"
 #include "app/commands.h"
 #include "sim/replay.h"
 
@@ -31,10 +32,9 @@ sim::Replay load(const std::string& path) {
   }
 }
 
-const char* outcome_name(sim::Outcome o) {
-  return o == sim::Outcome::Win ? "win" : o == sim::Outcome::Loss ? "loss" : "draw";
-}
-const char* end_reason_name(sim::EndReason r) {
+// The words `replay info` and `replay export` print ("time limit", "not finished");
+// simulate and eval write end_reason_name's identifiers (battle_output.h).
+const char* end_reason_text(sim::EndReason r) {
   switch (r) {
     case sim::EndReason::Elimination: return "elimination";
     case sim::EndReason::Capture: return "capture";
@@ -49,7 +49,7 @@ nlohmann::ordered_json metrics_json(const sim::EpisodeMetrics& m) {
           {"kills", m.kills},                   {"losses", m.losses},
           {"shots", m.shots},                   {"hits", m.hits},
           {"failed_attacks", m.failed_attacks}, {"detections", m.detections},
-          {"length", m.length},                 {"end_reason", end_reason_name(m.end_reason)}};
+          {"length", m.length},                 {"end_reason", end_reason_text(m.end_reason)}};
 }
 
 void run_info(const ReplayOptions& o) {
@@ -86,7 +86,7 @@ void run_info(const ReplayOptions& o) {
               h.team_size[1], h.blue_policy.c_str());
   std::printf("  seed: %llu\n", static_cast<unsigned long long>(h.seed));
   std::printf("  frames: %zu (steps 0..%d), episode %s (%s)\n", frames, last_step, ended,
-              end_reason_name(r.metrics[0].end_reason));
+              end_reason_text(r.metrics[0].end_reason));
   for (int t = 0; t < 2; ++t) {
     const sim::EpisodeMetrics& m = r.metrics[t];
     std::printf(
