@@ -199,10 +199,26 @@ double bc_loss_gradient(Mlp& net, const HeadLayout& h, int A, const float* obs, 
   return l;
 }
 
-BcRegulariser::BcRegulariser(Demonstrations d, const Maddpg& m, int batch, float lr, uint64_t seed)
-    : d_(std::move(d)), batch_(std::min(batch, m.config().max_batch)), rng_(sim::mix_seed(seed, 0xb7e9)) {
+BcRegulariser::BcRegulariser(Demonstrations d, const Maddpg& m, int batch, float lr, uint64_t seed,
+                             size_t own_capacity, double own_share)
+    : d_(std::move(d)),
+      own_cap_(own_capacity),
+      own_share_(own_share),
+      batch_(std::min(batch, m.config().max_batch)),
+      rng_(sim::mix_seed(seed, 0xb7e9)) {
   const int N = int(d_.spec.agents.size());
   if (N != m.num_agents()) throw std::invalid_argument("BcRegulariser: demonstrations and networks differ");
+  own_.spec = d_.spec;
+  own_.obs.resize(size_t(N));
+  own_.target.resize(size_t(N));
+  own_.labels.resize(size_t(N));
+  own_next_.assign(size_t(N), 0);
+  own_count_.assign(size_t(N), 0);
+  for (int u = 0; u < N && own_cap_ > 0; ++u) {
+    own_.obs[size_t(u)].assign(own_cap_ * size_t(d_.spec.agents[size_t(u)].obs_dim), 0.0f);
+    own_.target[size_t(u)].assign(own_cap_ * size_t(d_.spec.agents[size_t(u)].action_dim()), 0.0f);
+    own_.labels[size_t(u)].assign(own_cap_ * size_t(d_.spec.heads[size_t(u)].num_discrete), 0);
+  }
   size_t maxo = 0, maxa = 0, maxh = 1;
   for (int u = 0; u < N; ++u) {
     AdamConfig ac;
@@ -223,22 +239,41 @@ BcRegulariser::BcRegulariser(Demonstrations d, const Maddpg& m, int batch, float
   col_.assign(B, 0);
 }
 
+void BcRegulariser::add_own(int u, const float* obs, const float* action_vec) {
+  if (own_cap_ == 0) return;
+  const size_t U = size_t(u);
+  const int O = own_.spec.agents[U].obs_dim, A = own_.spec.agents[U].action_dim();
+  const HeadLayout& h = own_.spec.heads[U];
+  const size_t i = own_next_[U];
+  std::copy_n(obs, O, own_.obs[U].data() + i * size_t(O));
+  std::copy_n(action_vec, A, own_.target[U].data() + i * size_t(A));
+  for (int k = 0; k < h.num_discrete; ++k)
+    own_.labels[U][i * size_t(h.num_discrete) + size_t(k)] =
+        argmax(action_vec + h.discrete[size_t(k)].offset, h.discrete[size_t(k)].size);
+  own_next_[U] = (i + 1) % own_cap_;
+  own_count_[U] = std::min(own_cap_, own_count_[U] + 1);
+  ++own_added_;
+}
+
 double BcRegulariser::step(Maddpg& m) {
   const int N = int(d_.spec.agents.size());
   double loss = 0;
   int n = 0;
   for (int u = 0; u < N; ++u) {
-    const size_t S = d_.samples(u);
-    if (S == 0) continue;
+    const size_t S = d_.samples(u), SO = own_count_[size_t(u)];
+    if (S == 0 && SO == 0) continue;
     const HeadLayout& h = d_.spec.heads[size_t(u)];
     const int O = d_.spec.agents[size_t(u)].obs_dim, A = d_.spec.agents[size_t(u)].action_dim();
     const int K = h.num_discrete;
     const int b = batch_;
     for (int r = 0; r < b; ++r) {
-      const size_t s = rng_.below(uint32_t(S));
-      std::copy_n(d_.obs[size_t(u)].data() + s * size_t(O), O, xb_.data() + size_t(r) * O);
-      std::copy_n(d_.target[size_t(u)].data() + s * size_t(A), A, tb_.data() + size_t(r) * A);
-      std::copy_n(d_.labels[size_t(u)].data() + s * size_t(K), K, lb_.data() + size_t(r) * K);
+      // Own successful steps with probability own_share (always when there are no expert labels).
+      const bool own = SO > 0 && (S == 0 || rng_.uniform() < own_share_);
+      const Demonstrations& src = own ? own_ : d_;
+      const size_t s = rng_.below(uint32_t(own ? SO : S));
+      std::copy_n(src.obs[size_t(u)].data() + s * size_t(O), O, xb_.data() + size_t(r) * O);
+      std::copy_n(src.target[size_t(u)].data() + s * size_t(A), A, tb_.data() + size_t(r) * A);
+      std::copy_n(src.labels[size_t(u)].data() + s * size_t(K), K, lb_.data() + size_t(r) * K);
     }
     Mlp& net = m.nets(u).actor;
     loss += bc_loss_gradient(net, h, A, xb_.data(), tb_.data(), lb_.data(), b, yb_.data(), db_.data(), col_.data());

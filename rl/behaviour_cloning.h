@@ -92,14 +92,33 @@ double bc_loss_gradient(Mlp& net, const HeadLayout& h, int A, const float* obs, 
 // Rajeswaran et al. 2018; TD3+BC, Fujimoto & Gu 2021), interleaved with the
 // MADDPG updates: step() takes one Adam step (its own optimiser per actor, at
 // lr) of every actor on `batch` samples drawn uniformly from the demonstrations.
+//
+// Self-imitation (Oh et al. 2018, "Self-Imitation Learning"; filtered behaviour
+// cloning): with own_capacity > 0 the regulariser also keeps a ring of the
+// learner's own unit-steps from episodes it won (add_own), labelled with the
+// actions it actually flew, exploration included. A row of a batch is drawn
+// from that ring with probability own_share once it holds samples, else from
+// the expert's labels. Cloning its own successful battles moves the policy
+// towards the explored behaviour that won, beyond the expert that taught it.
 class BcRegulariser {
  public:
-  BcRegulariser(Demonstrations d, const Maddpg& m, int batch, float lr, uint64_t seed);
+  BcRegulariser(Demonstrations d, const Maddpg& m, int batch, float lr, uint64_t seed, size_t own_capacity = 0,
+                double own_share = 0.0);
   double step(Maddpg& m);  // mean BC loss over units, before the step
   const Demonstrations& demonstrations() const { return d_; }
+  // One unit-step of agent u: its observation and the action vector it flew
+  // (continuous commands, one-hot discrete blocks). Overwrites the oldest when full.
+  void add_own(int u, const float* obs, const float* action_vec);
+  size_t own_samples(int u) const { return own_count_[size_t(u)]; }
+  int64_t own_added() const { return own_added_; }
 
  private:
   Demonstrations d_;
+  Demonstrations own_;                  // ring storage, sized once to own_capacity
+  size_t own_cap_ = 0;
+  double own_share_ = 0.0;
+  std::vector<size_t> own_next_, own_count_;
+  int64_t own_added_ = 0;
   int batch_;
   sim::Rng rng_;
   std::vector<Adam> opts_;

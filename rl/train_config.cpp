@@ -66,6 +66,10 @@ const std::vector<Field>& fields() {
       {"bc_checkpoint", &TrainConfig::bc_checkpoint},
       {"critic_warmup_updates", &TrainConfig::critic_warmup_updates},
       {"bc_reg_lr", &TrainConfig::bc_reg_lr},
+      {"bc_reg_steps", &TrainConfig::bc_reg_steps},
+      {"sil_share", &TrainConfig::sil_share},
+      {"sil_filter", &TrainConfig::sil_filter},
+      {"sil_capacity", &TrainConfig::sil_capacity},
       {"reward_allocation", &TrainConfig::reward_allocation},
       {"checkpoint_every", &TrainConfig::checkpoint_every},
       {"keep_checkpoints", &TrainConfig::keep_checkpoints},
@@ -240,6 +244,12 @@ void validate_config(const TrainConfig& c) {
   require(c.explore_discrete >= 0 && c.explore_discrete <= 1, "explore_discrete", "must be in [0, 1]");
   require(c.critic_warmup_updates >= 0, "critic_warmup_updates", "must be >= 0");
   require(c.bc_reg_lr >= 0, "bc_reg_lr", "must be >= 0");
+  require(c.bc_reg_steps >= 1 && c.bc_reg_steps <= 64, "bc_reg_steps", "must be in 1..64");
+  require(c.sil_share >= 0 && c.sil_share <= 1, "sil_share", "must be in [0, 1]");
+  require(c.sil_share == 0 || c.bc_reg_lr > 0, "sil_share", "needs bc_reg_lr > 0 (self-imitation is part of the BC term)");
+  require(c.sil_filter == "win" || c.sil_filter == "capture", "sil_filter",
+          "must be win or capture, got '" + c.sil_filter + "'");
+  require(c.sil_capacity >= 1, "sil_capacity", "must be >= 1");
   require(!c.bc_source.empty(), "bc_source", "must be rule or a checkpoint path");
   require(c.bc_episodes >= 0, "bc_episodes", "must be >= 0");
   require(c.bc_epochs >= 0, "bc_epochs", "must be >= 0");

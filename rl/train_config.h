@@ -84,6 +84,14 @@ struct TrainConfig {
   // random bc_batch of the warm start's expert-labelled states, with its own Adam
   // at this learning rate (an interleaved BC term in the actor loss). Not resumable.
   double bc_reg_lr = 0.0;
+  int bc_reg_steps = 1;             // BC-term steps after every MADDPG update (ours)
+  // Self-imitation in the BC term (docs/training.md; Oh et al. 2018): > 0 keeps the
+  // learner's own unit-steps of won episodes and draws this share of every BC-term
+  // batch from them (needs bc_reg_lr > 0). sil_filter: which episodes count,
+  // win | capture; sil_capacity: unit-steps kept per agent (a ring).
+  double sil_share = 0.0;
+  std::string sil_filter = "win";
+  int sil_capacity = 50000;
   // --- reward allocation: auto = dynamic for rainbow (paper 2.1.3), the scenario's otherwise ---
   std::string reward_allocation = "auto";  // auto | scenario | individual | team | dynamic
   // --- checkpoints ---

@@ -191,6 +191,12 @@ struct Trainer::Impl {
   std::string last_ckpt;
   std::deque<EpisodeRow> recent;
   std::unique_ptr<BcRegulariser> bc_reg;  // bc_reg_lr > 0: the BC term of fine-tuning
+  // Self-imitation (sil_share > 0): red's unit-steps of the episode in flight in
+  // each env (observations, flown action vectors, alive flags), sized once.
+  std::vector<std::vector<float>> sil_obs, sil_act;  // [E][max_steps * total]
+  std::vector<std::vector<uint8_t>> sil_alive;       // [E][max_steps * N]
+  std::vector<int> sil_len;
+  int sil_episodes = 0;
   int stop_after = -1;
   const std::atomic<bool>* stop_flag = nullptr;
 
@@ -241,6 +247,12 @@ struct Trainer::Impl {
       m.buffer += b.buffer;
       m.nets += b.nets;
       m.batch += b.batch;
+    }
+    if (cfg.sil_share > 0) {
+      // Self-imitation: the ring of own unit-steps and one episode in flight per env.
+      double per_step = 0;
+      for (const auto& a : make_team_spec(arenas[0], 0).agents) per_step += double(a.obs_dim + 2 * a.action_dim());
+      m.buffer += 4.0 * per_step * (double(cfg.sil_capacity) + double(cfg.envs) * double(cfg.max_steps));
     }
     const double avail = available_memory_bytes();
     if (avail <= 0 || m.total() <= 0.8 * avail) return;
@@ -367,7 +379,8 @@ struct Trainer::Impl {
                      s.per ? view.weights : nullptr};
       UpdateStats st = s.m->update(mb, s.prio.data());
       if (s.per) r.update_priorities(view.indices, s.prio.data(), cfg.batch_size);
-      if (bc_reg && &s == &red) bc_reg->step(*s.m);
+      if (bc_reg && &s == &red)
+        for (int b = 0; b < cfg.bc_reg_steps; ++b) bc_reg->step(*s.m);
       s.aloss += st.actor_loss;
       s.closs += st.critic_loss;
       s.q += st.mean_q;
@@ -385,6 +398,7 @@ struct Trainer::Impl {
       arenas[size_t(k)].reset(seed);
       if (!blue_scripted.empty()) blue_scripted[size_t(k)]->reset(arenas[size_t(k)], 1, sim::mix_seed(seed, 7));
       active[size_t(k)] = 1;
+      if (!sil_len.empty()) sil_len[size_t(k)] = 0;
     }
     for (;;) {
       active_list.clear();
@@ -404,6 +418,7 @@ struct Trainer::Impl {
         sim::Arena& a = arenas[size_t(k)];
         std::span<sim::UavAction> all(actions.data() + size_t(k) * U, size_t(U));
         if (!blue_scripted.empty()) blue_scripted[size_t(k)]->act(a, 1, all.subspan(size_t(NR)));
+        if (!sil_len.empty()) record_own_step(k);
         a.step(all);
         if (a.state().done()) {
           observe(red, k, red.final_obs.data() + size_t(k) * red.total_obs);
@@ -427,6 +442,7 @@ struct Trainer::Impl {
         if (ws.done()) {
           active[size_t(k)] = 0;
           ep_metrics[size_t(k)] = a.metrics(0);
+          if (!sil_len.empty()) keep_own_episode(k);
         }
       }
       while (steps_since_train >= cfg.train_every) {
@@ -435,6 +451,41 @@ struct Trainer::Impl {
         if (blue_net) train_side(blue);
       }
     }
+  }
+
+  // ---------- self-imitation ----------
+  void setup_self_imitation() {
+    if (!bc_reg || cfg.sil_share <= 0) return;
+    const size_t E = size_t(cfg.envs), T = size_t(cfg.max_steps);
+    sil_obs.assign(E, std::vector<float>(T * size_t(red.total_obs)));
+    sil_act.assign(E, std::vector<float>(T * size_t(red.total_act)));
+    sil_alive.assign(E, std::vector<uint8_t>(T * red.spec.agents.size()));
+    sil_len.assign(E, 0);
+  }
+
+  // Before env k steps: what red observed and flew, and who was alive to fly it.
+  void record_own_step(int k) {
+    const size_t K = size_t(k), t = size_t(sil_len[K]);
+    if (t >= size_t(cfg.max_steps)) return;
+    std::copy_n(red.obs.data() + K * red.total_obs, red.total_obs, sil_obs[K].data() + t * red.total_obs);
+    std::copy_n(red.act.data() + K * red.total_act, red.total_act, sil_act[K].data() + t * red.total_act);
+    const size_t N = red.spec.agents.size();
+    for (size_t u = 0; u < N; ++u) sil_alive[K][t * N + u] = arenas[K].state().uav(0, int(u)).alive ? 1 : 0;
+    ++sil_len[K];
+  }
+
+  // A finished episode of env k that passes sil_filter goes into the BC term's own ring.
+  void keep_own_episode(int k) {
+    const sim::EpisodeMetrics& em = ep_metrics[size_t(k)];
+    if (em.outcome != sim::Outcome::Win || (cfg.sil_filter == "capture" && !em.captured)) return;
+    const size_t K = size_t(k), N = red.spec.agents.size();
+    for (int t = 0; t < sil_len[K]; ++t) {
+      const float* o = sil_obs[K].data() + size_t(t) * red.total_obs;
+      const float* a = sil_act[K].data() + size_t(t) * red.total_act;
+      for (size_t u = 0; u < N; ++u)
+        if (sil_alive[K][size_t(t) * N + u]) bc_reg->add_own(int(u), o + red.obs_off[u], a + red.act_off[u]);
+    }
+    ++sil_episodes;
   }
 
   // ---------- run folder ----------
@@ -587,7 +638,9 @@ struct Trainer::Impl {
     critic_warmup(msg);
     if (cfg.bc_reg_lr > 0)
       bc_reg = std::make_unique<BcRegulariser>(std::move(d), *red.m, cfg.bc_batch, float(cfg.bc_reg_lr),
-                                               sim::mix_seed(cfg.seed, 0xb7));
+                                               sim::mix_seed(cfg.seed, 0xb7),
+                                               cfg.sil_share > 0 ? size_t(cfg.sil_capacity) : 0, cfg.sil_share);
+    setup_self_imitation();
   }
 
   // critic_warmup_updates MADDPG updates with the actors' learning rate at 0 (their
@@ -812,6 +865,10 @@ TrainSummary Trainer::run(bool resume, const EpisodeCallback& on_episode, const 
   sum.bit_exact_resume = m.bit_exact;
   sum.last_checkpoint = m.last_ckpt;
   sum.interrupted = interrupted;
+  if (m.bc_reg && m.cfg.sil_share > 0 && on_message)
+    on_message("self-imitation: " + std::to_string(m.sil_episodes) + " won episodes kept, " +
+               std::to_string(m.bc_reg->own_added()) + " unit-steps added (" +
+               std::to_string(m.bc_reg->own_samples(0)) + " held for agent 0)");
   std::string warning;
   if (sum.updates == 0 && m.cfg.episodes > 0) {
     warning = "0 updates: warm-up never reached (" + std::to_string(m.red.replay->steps_added()) +

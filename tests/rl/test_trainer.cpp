@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <atomic>
 #include <vector>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -409,6 +410,100 @@ TEST(BcTerm, RegulariserStepsLowerTheImitationLoss) {
   imitation_scores(m, d, &acc1, &mse1);
   EXPECT_LT(last, 0.6 * first) << first << " -> " << last;
   EXPECT_GT(acc1, acc0 + 0.1) << acc0 << " -> " << acc1;
+}
+
+// Self-imitation: own unit-steps added with add_own pull the actor toward the
+// actions it flew there (here: every radar choice moved one frequency up from the
+// expert's), at own_share 1; at own_share 0 the same ring is ignored (control).
+TEST(BcTerm, SelfImitationClonesTheLearnersOwnSteps) {
+  sim::Scenario s = load("5v5_rectangle.json");
+  s.max_steps = 80;
+  auto expert = sim::make_policy("rule");
+  auto blue = sim::make_policy("rule");
+  DemoOptions opt;
+  opt.episodes = 2;
+  opt.seed = 6;
+  Demonstrations d = collect_demonstrations(s, *expert, *blue, opt);
+  // "Own" steps: the expert's states with the radar head's label shifted by one.
+  Demonstrations own = d;
+  for (size_t u = 0; u < own.obs.size(); ++u) {
+    const HeadLayout& h = own.spec.heads[u];
+    const int A = own.spec.agents[u].action_dim(), K = h.num_discrete;
+    const HeadBlock& radar = h.discrete[0];
+    for (size_t r = 0; r < own.samples(int(u)); ++r) {
+      int& l = own.labels[u][r * size_t(K)];
+      l = (l + 1) % radar.size;
+      float* t = own.target[u].data() + r * size_t(A) + radar.offset;
+      std::fill(t, t + radar.size, 0.0f);
+      t[l] = 1.0f;
+    }
+  }
+  auto radar_accuracy_on_own = [&](double share) {
+    MaddpgConfig mc;
+    mc.hidden = 32;
+    mc.max_batch = 64;
+    mc.seed = 2;
+    Maddpg m(d.spec.agents, mc, nullptr);
+    BcRegulariser reg(d, m, 64, 3e-3f, 1, 4096, share);
+    for (size_t u = 0; u < own.obs.size(); ++u) {
+      const int O = own.spec.agents[u].obs_dim, A = own.spec.agents[u].action_dim();
+      for (size_t r = 0; r < own.samples(int(u)); ++r)
+        reg.add_own(int(u), own.obs[u].data() + r * size_t(O), own.target[u].data() + r * size_t(A));
+    }
+    EXPECT_EQ(reg.own_samples(0), std::min<size_t>(4096, own.samples(0)));
+    for (int i = 0; i < 200; ++i) reg.step(m);
+    double acc = 0, mse = 0, head[kHeadKinds];
+    imitation_scores(m, own, &acc, &mse, head);
+    return head[int(HeadKind::Radar)];
+  };
+  const double with_own = radar_accuracy_on_own(1.0), without = radar_accuracy_on_own(0.0);
+  EXPECT_GT(with_own, 0.6) << with_own;
+  EXPECT_LT(without, 0.4) << without;
+}
+
+// With sil_share > 0 the trainer keeps the unit-steps of won episodes only: the
+// number it reports equals the wins in metrics.csv (sil_filter win) or the
+// captures (sil_filter capture), and is not 0 against an idle blue.
+TEST(TrainerRunFolder, SelfImitationKeepsWonEpisodes) {
+  const sim::Scenario s = load("5v5_rectangle.json");
+  auto kept = [&](const std::string& filter, const std::string& name, int* wins, int* captures) {
+    TrainConfig c = tiny("rainbow");
+    c.blue = "idle";
+    c.episodes = 4;
+    c.max_steps = 500;
+    c.bc_episodes = 4;
+    c.bc_epochs = 20;
+    c.bc_reg_lr = 1e-3;
+    c.sil_share = 0.5;
+    c.sil_filter = filter;
+    std::vector<std::string> msgs;
+    fs::path dir = fresh_dir(name);
+    Trainer(s, c, dir).run(false, {}, [&](const std::string& m) { msgs.push_back(m); });
+    std::string said;
+    for (const auto& m : msgs)
+      if (m.rfind("self-imitation:", 0) == 0) said = m;
+    EXPECT_FALSE(said.empty());
+    int episodes = -1;
+    std::sscanf(said.c_str(), "self-imitation: %d won", &episodes);
+    *wins = *captures = 0;
+    std::istringstream in(read(dir / "metrics.csv"));
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+      std::istringstream ls(line);
+      std::string f[6];
+      for (auto& x : f) std::getline(ls, x, ',');
+      *wins += std::stoi(f[4]);
+      *captures += std::stoi(f[5]);
+    }
+    return episodes;
+  };
+  int wins = 0, captures = 0;
+  const int by_win = kept("win", "sil_win", &wins, &captures);
+  EXPECT_GT(by_win, 0);
+  EXPECT_EQ(by_win, wins);
+  EXPECT_EQ(kept("capture", "sil_capture", &wins, &captures), captures);
+  EXPECT_LT(captures, wins);  // the two filters differ here
 }
 
 // explore_discrete = 0 flies the actor's argmax heads in training rollouts: with
