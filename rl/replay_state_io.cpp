@@ -25,15 +25,18 @@ void ReplayStateIO::save(const PrioritizedReplay& r, const std::string& p, Safet
   auto rows = [&](const auto& v) { return int64_t(C ? v.size() / C : 0); };
   // obs and act_half hold IEEE float16 (rl/float16.h): tagged F16 so other
   // safetensors readers decode them as numbers (files before this read as U16).
-  w.add(p + ".obs", DType::F16, {int64_t(n), rows(r.obs_)}, r.obs_.data(), n * size_t(rows(r.obs_)) * 2);
-  w.add(p + ".act_half", DType::F16, {int64_t(n), rows(r.act_half_)}, r.act_half_.data(),
-        n * size_t(rows(r.act_half_)) * 2);
-  w.add(p + ".act_idx", DType::U8, {int64_t(n), rows(r.act_idx_)}, r.act_idx_.data(), n * size_t(rows(r.act_idx_)));
-  w.add(p + ".rew", DType::F32, {int64_t(n), rows(r.rew_)}, r.rew_.data(), n * size_t(rows(r.rew_)) * 4);
-  w.add(p + ".next", DType::U32, {int64_t(n)}, r.next_.data(), n * 4);
-  w.add(p + ".flags", DType::U8, {int64_t(n)}, r.flags_.data(), n);
-  w.add(p + ".stream", DType::U16, {int64_t(n)}, r.stream_.data(), n * 2);
-  w.add(p + ".seq", DType::U64, {int64_t(n)}, r.seq_.data(), n * 8);
+  // The buffer's arrays are views (SafetensorsWriter::add_view): the checkpoint
+  // streams them from the buffer instead of holding a copy of it.
+  w.add_view(p + ".obs", DType::F16, {int64_t(n), rows(r.obs_)}, r.obs_.data(), n * size_t(rows(r.obs_)) * 2);
+  w.add_view(p + ".act_half", DType::F16, {int64_t(n), rows(r.act_half_)}, r.act_half_.data(),
+             n * size_t(rows(r.act_half_)) * 2);
+  w.add_view(p + ".act_idx", DType::U8, {int64_t(n), rows(r.act_idx_)}, r.act_idx_.data(),
+             n * size_t(rows(r.act_idx_)));
+  w.add_view(p + ".rew", DType::F32, {int64_t(n), rows(r.rew_)}, r.rew_.data(), n * size_t(rows(r.rew_)) * 4);
+  w.add_view(p + ".next", DType::U32, {int64_t(n)}, r.next_.data(), n * 4);
+  w.add_view(p + ".flags", DType::U8, {int64_t(n)}, r.flags_.data(), n);
+  w.add_view(p + ".stream", DType::U16, {int64_t(n)}, r.stream_.data(), n * 2);
+  w.add_view(p + ".seq", DType::U64, {int64_t(n)}, r.seq_.data(), n * 8);
   std::vector<double> leaves(n);
   for (size_t i = 0; i < n; ++i) leaves[i] = r.tree_.get(i);
   w.add_f64(p + ".leaves", {int64_t(n)}, leaves.data());

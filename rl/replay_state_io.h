@@ -17,6 +17,7 @@ namespace skyisle::rl {
 struct ReplayStateIO {
   // Bytes the state would take in a checkpoint (for the size policy).
   static size_t state_bytes(const PrioritizedReplay& r);
+  // Adds the buffer's arrays as views: `r` must not change until w.write() returns.
   static void save(const PrioritizedReplay& r, const std::string& prefix, SafetensorsWriter& w);
   // The buffer must have been constructed with the same ReplayConfig; throws
   // SafetensorsError (via the reader) or std::runtime_error naming the mismatch.

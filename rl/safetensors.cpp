@@ -114,8 +114,8 @@ size_t TensorInfo::numel() const { return numel_of(shape); }
 
 // ---------------------------------------------------------------- writer
 
-void SafetensorsWriter::add(const std::string& name, DType dtype, const std::vector<int64_t>& shape,
-                            const void* data, size_t nbytes) {
+void SafetensorsWriter::check_new(const std::string& name, DType dtype, const std::vector<int64_t>& shape,
+                                  size_t nbytes) const {
   if (name.empty() || name == "__metadata__")
     throw std::invalid_argument("safetensors: invalid tensor name '" + name + "'");
   for (const Entry& e : entries_)
@@ -128,10 +128,22 @@ void SafetensorsWriter::add(const std::string& name, DType dtype, const std::vec
   if (nbytes != want)
     throw std::invalid_argument("safetensors: tensor '" + name + "': " + std::to_string(nbytes) +
                                 " bytes for shape " + shape_str(shape) + " of " + dtype_name(dtype));
-  Entry e{name, dtype, shape, {}};
+}
+
+void SafetensorsWriter::add(const std::string& name, DType dtype, const std::vector<int64_t>& shape,
+                            const void* data, size_t nbytes) {
+  check_new(name, dtype, shape, nbytes);
+  Entry e{name, dtype, shape, {}, nullptr, nbytes};
   e.bytes.resize(nbytes);
   if (nbytes) std::memcpy(e.bytes.data(), data, nbytes);
   entries_.push_back(std::move(e));
+}
+
+void SafetensorsWriter::add_view(const std::string& name, DType dtype, const std::vector<int64_t>& shape,
+                                 const void* data, size_t nbytes) {
+  check_new(name, dtype, shape, nbytes);
+  static const uint8_t kEmpty = 0;  // a valid pointer for a zero-byte view
+  entries_.push_back(Entry{name, dtype, shape, {}, nbytes ? static_cast<const uint8_t*>(data) : &kEmpty, nbytes});
 }
 
 void SafetensorsWriter::add_f32(const std::string& n, const std::vector<int64_t>& s, const float* d) {
@@ -154,7 +166,7 @@ void SafetensorsWriter::set_metadata(const std::string& key, const std::string& 
   metadata_[key] = value;
 }
 
-std::vector<uint8_t> SafetensorsWriter::serialize() const {
+std::string SafetensorsWriter::header() const {
   nlohmann::ordered_json h = nlohmann::ordered_json::object();
   if (!metadata_.empty()) {
     nlohmann::ordered_json m = nlohmann::ordered_json::object();
@@ -166,26 +178,34 @@ std::vector<uint8_t> SafetensorsWriter::serialize() const {
     nlohmann::ordered_json t;
     t["dtype"] = dtype_name(e.dtype);
     t["shape"] = e.shape;
-    t["data_offsets"] = {off, off + e.bytes.size()};
+    t["data_offsets"] = {off, off + e.size};
     h[e.name] = t;
-    off += e.bytes.size();
+    off += e.size;
   }
-  std::string header = h.dump();
-  header.append((8 - header.size() % 8) % 8, ' ');  // spec: pad with spaces to 8 bytes
-  std::vector<uint8_t> out(8 + header.size() + off);
-  const uint64_t n = header.size();
+  std::string json = h.dump();
+  json.append((8 - json.size() % 8) % 8, ' ');  // spec: pad with spaces to 8 bytes
+  const uint64_t n = json.size();
+  std::string out(8, '\0');
   std::memcpy(out.data(), &n, 8);
-  std::memcpy(out.data() + 8, header.data(), header.size());
-  size_t pos = 8 + header.size();
+  return out + json;
+}
+
+std::vector<uint8_t> SafetensorsWriter::serialize() const {
+  const std::string head = header();
+  size_t total = head.size();
+  for (const Entry& e : entries_) total += e.size;
+  std::vector<uint8_t> out(total);
+  std::memcpy(out.data(), head.data(), head.size());
+  size_t pos = head.size();
   for (const Entry& e : entries_) {
-    if (!e.bytes.empty()) std::memcpy(out.data() + pos, e.bytes.data(), e.bytes.size());
-    pos += e.bytes.size();
+    if (e.size) std::memcpy(out.data() + pos, e.data(), e.size);
+    pos += e.size;
   }
   return out;
 }
 
 void SafetensorsWriter::write(const std::filesystem::path& path) const {
-  const std::vector<uint8_t> bytes = serialize();
+  const std::string head = header();
   const std::filesystem::path tmp = path.string() + ".tmp";
   const std::string p = path.string();
   auto sys_fail = [&](const char* what) {
@@ -196,16 +216,20 @@ void SafetensorsWriter::write(const std::filesystem::path& path) const {
   };
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) sys_fail("cannot create temporary file");
-  size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t w = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (w < 0) {
-      if (errno == EINTR) continue;
-      ::close(fd);
-      sys_fail("write failed");
+  auto write_all = [&](const uint8_t* data, size_t n) {
+    size_t done = 0;
+    while (done < n) {
+      const ssize_t w = ::write(fd, data + done, n - done);
+      if (w < 0) {
+        if (errno == EINTR) continue;
+        ::close(fd);
+        sys_fail("write failed");
+      }
+      done += size_t(w);
     }
-    done += size_t(w);
-  }
+  };
+  write_all(reinterpret_cast<const uint8_t*>(head.data()), head.size());
+  for (const Entry& e : entries_) write_all(e.data(), e.size);
   if (::fsync(fd) != 0) {
     ::close(fd);
     sys_fail("fsync failed");

@@ -48,6 +48,11 @@ class SafetensorsWriter {
   // a name "__metadata__", or nbytes != numel(shape) * dtype_size(dtype).
   void add(const std::string& name, DType dtype, const std::vector<int64_t>& shape,
            const void* data, size_t nbytes);
+  // The same checks, without the copy: `data` must stay valid and unchanged until
+  // write() or serialize() has returned. write() streams such a tensor from its
+  // source, so a checkpoint of a large replay buffer never holds a second copy.
+  void add_view(const std::string& name, DType dtype, const std::vector<int64_t>& shape,
+                const void* data, size_t nbytes);
   void add_f32(const std::string& name, const std::vector<int64_t>& shape, const float* data);
   void add_f64(const std::string& name, const std::vector<int64_t>& shape, const double* data);
   void add_i64(const std::string& name, const std::vector<int64_t>& shape, const int64_t* data);
@@ -57,11 +62,22 @@ class SafetensorsWriter {
 
   // Serialised file bytes (header + data).
   std::vector<uint8_t> serialize() const;
-  // Atomic write (see header comment). Throws SafetensorsError naming the path.
+  // Atomic write (see header comment), streamed tensor by tensor: the header,
+  // then each tensor's bytes from where they live. Throws SafetensorsError naming the path.
   void write(const std::filesystem::path& path) const;
 
  private:
-  struct Entry { std::string name; DType dtype; std::vector<int64_t> shape; std::vector<uint8_t> bytes; };
+  struct Entry {
+    std::string name;
+    DType dtype;
+    std::vector<int64_t> shape;
+    std::vector<uint8_t> bytes;          // owned copy (add)
+    const uint8_t* view = nullptr;       // or the caller's bytes (add_view)
+    size_t size = 0;
+    const uint8_t* data() const { return view ? view : bytes.data(); }
+  };
+  void check_new(const std::string& name, DType dtype, const std::vector<int64_t>& shape, size_t nbytes) const;
+  std::string header() const;            // 8-byte length + padded JSON header
   std::vector<Entry> entries_;
   std::map<std::string, std::string> metadata_;
 };

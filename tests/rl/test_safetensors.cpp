@@ -102,6 +102,41 @@ TEST(Safetensors, RoundTripThroughAFile) {
   fs::remove_all(dir);
 }
 
+// A view (add_view) is written from the caller's bytes at write time, giving
+// the same file as a copy (add); the writer checks views like copies.
+TEST(Safetensors, ViewsAreStreamedFromTheirSourceAndGiveTheSameFile) {
+  std::vector<float> big(4096);
+  for (size_t i = 0; i < big.size(); ++i) big[i] = float(i) * 0.5f;
+  const uint8_t small[3] = {7, 8, 9};
+  SafetensorsWriter copy, view;
+  for (SafetensorsWriter* w : {&copy, &view}) w->set_metadata("k", "v");
+  copy.add("big", DType::F32, {64, 64}, big.data(), big.size() * 4);
+  view.add_view("big", DType::F32, {64, 64}, big.data(), big.size() * 4);
+  copy.add_u8("small", {3}, small);
+  view.add_view("small", DType::U8, {3}, small, 3);
+  copy.add("empty", DType::F32, {0}, nullptr, 0);
+  view.add_view("empty", DType::F32, {0}, nullptr, 0);
+  EXPECT_EQ(copy.serialize(), view.serialize());
+  const auto dir = std::filesystem::temp_directory_path() / "skyisle_safetensors_view";
+  std::filesystem::create_directories(dir);
+  copy.write(dir / "copy.safetensors");
+  view.write(dir / "view.safetensors");
+  auto bytes = [](const std::filesystem::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::vector<char>((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  EXPECT_EQ(bytes(dir / "copy.safetensors"), bytes(dir / "view.safetensors"));
+  // The view reads the source when written, not when added.
+  big[5] = -1.0f;
+  view.write(dir / "view2.safetensors");
+  SafetensorsFile f = SafetensorsFile::read(dir / "view2.safetensors");
+  float got[4096];
+  f.read_f32("big", {64, 64}, got);
+  EXPECT_EQ(got[5], -1.0f);
+  EXPECT_THROW(view.add_view("big", DType::F32, {1}, big.data(), 4), std::invalid_argument);  // duplicate
+  EXPECT_THROW(view.add_view("odd", DType::F32, {2}, big.data(), 4), std::invalid_argument);  // wrong size
+}
+
 TEST(Safetensors, DtypeShapeAndMissingTensorErrorsNameTheTensor) {
   const SafetensorsFile f = SafetensorsFile::parse(sample_writer().serialize(), "ck.safetensors");
   float out[6];
