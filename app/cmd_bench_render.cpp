@@ -11,7 +11,7 @@
 // and --video it runs PNG frames, video, and both at once, into a scratch folder
 // that is removed afterwards. --baseline also runs each case the way `render`
 // first worked (all on the GL thread, stb_image_write's PNG encoder, x264
-// preset veryfast), interleaved with the current path, and prints the ratio.
+// preset veryfast, RGBA frames piped to ffmpeg), interleaved with the current path, and prints the ratio.
 #include <CLI/CLI.hpp>
 #include <sys/resource.h>
 #include <unistd.h>
@@ -120,6 +120,7 @@ void bench_replay_case(const std::string& label, const BenchRenderOptions& o, co
   base.encode_threads = 0;
   base.png = render::PngOptions::stb_baseline();
   base.x264_preset = "veryfast";
+  base.video_yuv = false;
   std::vector<ReplayRun> runs, base_runs;
   for (int r = 0; r < o.repeat; ++r) {
     runs.push_back(run_replay_job(o.replay, ro));
@@ -272,7 +273,7 @@ void add_bench_render_command(CLI::App& bench, CommandResult& result) {
   c->add_option("--every", o->every, "With --replay: draw every K-th frame")->capture_default_str();
   c->add_option("--fps", o->fps, "With --replay: video frame rate")->capture_default_str();
   c->add_flag("--baseline", o->baseline,
-              "With --replay: also time the first `render` path (GL thread only, stb PNG, x264 veryfast) and the ratio");
+              "With --replay: also time the first `render` path (GL thread only, stb PNG, RGBA pipe, x264 veryfast) and the ratio");
   c->add_option("--threads", o->threads, "With --replay: encoder threads (-1: one per core, 0: GL thread only)")
       ->capture_default_str();
   c->add_option("--png-level", o->png_level, "With --replay: zlib level 0..9 (default: the renderer's)");

@@ -75,7 +75,8 @@ RenderReport render_replay_to_frames(const sim::Replay& replay, const RenderOpti
                         : scene.default_camera(opt.width, opt.height);
   std::unique_ptr<VideoWriter> video;
   if (!opt.video_path.empty())
-    video = std::make_unique<VideoWriter>(opt.video_path, opt.width, opt.height, opt.fps, opt.x264_preset);
+    video = std::make_unique<VideoWriter>(opt.video_path, opt.width, opt.height, opt.fps, opt.x264_preset,
+                                          opt.video_yuv);
 
   RenderReport rep;
   rep.gl = "OSMesa";

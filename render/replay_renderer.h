@@ -31,6 +31,10 @@ struct RenderOptions {
   int encode_threads = -1;
   PngOptions png = PngOptions::fast();
   std::string x264_preset = kFastX264Preset;  // .mp4 only
+  // .mp4 of even size: convert frames to yuv420p before the pipe (VideoWriter);
+  // false pipes RGBA and lets ffmpeg convert (the first render path, for
+  // `bench render --baseline`).
+  bool video_yuv = true;
 };
 
 struct RenderReport {

@@ -3,6 +3,8 @@
 // becomes an error message, not a killed process.
 #include "render/video_writer.h"
 
+#include <algorithm>
+
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
@@ -45,7 +47,7 @@ bool ends_with(const std::string& s, const std::string& suffix) {
 }  // namespace
 
 VideoWriter::VideoWriter(const std::string& path, int width, int height, double fps,
-                         const std::string& x264_preset)
+                         const std::string& x264_preset, bool convert_yuv)
     : path_(path), part_(path + ".part"), log_(path + ".ffmpeg.log"), width_(width), height_(height) {
   bool mp4 = ends_with(path, ".mp4"), gif = ends_with(path, ".gif");
   if (!mp4 && !gif) throw std::runtime_error(path + ": video must end in .mp4 or .gif");
@@ -60,6 +62,11 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, double 
   std::vector<std::string> args = {ffmpeg, "-hide_banner", "-loglevel", "error", "-nostdin", "-y",
                                    "-f", "rawvideo", "-pix_fmt", "rgba", "-s", size, "-r", rate,
                                    "-i", "pipe:0"};
+  yuv_ = convert_yuv && mp4 && width % 2 == 0 && height % 2 == 0;
+  if (yuv_) {
+    args[size_t(std::find(args.begin(), args.end(), std::string("rgba")) - args.begin())] = "yuv420p";
+    yuv_buf_.resize(size_t(width) * size_t(height) * 3 / 2);
+  }
   if (mp4) {
     // yuv420p needs even dimensions: pad by one pixel when odd (only then: the
     // filter costs a frame copy).
@@ -117,16 +124,44 @@ std::string VideoWriter::ffmpeg_log_tail() const {
   return all.empty() ? "(no output)" : all;
 }
 
+void VideoWriter::rgba_to_yuv420p(const Image& frame, uint8_t* out) {
+  const int W = frame.width, H = frame.height;
+  uint8_t* Y = out;
+  uint8_t* U = out + size_t(W) * size_t(H);
+  uint8_t* V = U + size_t(W / 2) * size_t(H / 2);
+  for (int y = 0; y < H; y += 2) {
+    const uint8_t* r0 = frame.rgba.data() + size_t(y) * size_t(W) * 4;
+    const uint8_t* r1 = r0 + size_t(W) * 4;
+    uint8_t* y0 = Y + size_t(y) * size_t(W);
+    uint8_t* y1 = y0 + W;
+    uint8_t* u = U + size_t(y / 2) * size_t(W / 2);
+    uint8_t* v = V + size_t(y / 2) * size_t(W / 2);
+    for (int x = 0; x < W; ++x) {
+      y0[x] = uint8_t(((66 * r0[4 * x] + 129 * r0[4 * x + 1] + 25 * r0[4 * x + 2] + 128) >> 8) + 16);
+      y1[x] = uint8_t(((66 * r1[4 * x] + 129 * r1[4 * x + 1] + 25 * r1[4 * x + 2] + 128) >> 8) + 16);
+    }
+    for (int x = 0; x < W / 2; ++x) {
+      const uint8_t* a = r0 + 8 * x;
+      const uint8_t* b = r1 + 8 * x;
+      const int R = a[0] + a[4] + b[0] + b[4], G = a[1] + a[5] + b[1] + b[5], B = a[2] + a[6] + b[2] + b[6];
+      // Sums of four pixels: the coefficients' >> 8 becomes >> 10 (rounded).
+      u[x] = uint8_t(((-38 * R - 74 * G + 112 * B + 512) >> 10) + 128);
+      v[x] = uint8_t(((112 * R - 94 * G - 18 * B + 512) >> 10) + 128);
+    }
+  }
+}
+
 void VideoWriter::add_frame(const Image& frame) {
   if (fd_ < 0) throw std::runtime_error(path_ + ": video already finished");
   if (frame.width != width_ || frame.height != height_)
     throw std::runtime_error(path_ + ": frame size differs from the video size");
+  if (yuv_) rgba_to_yuv420p(frame, yuv_buf_.data());
   sigset_t block, old;
   sigemptyset(&block);
   sigaddset(&block, SIGPIPE);
   pthread_sigmask(SIG_BLOCK, &block, &old);
-  const uint8_t* p = frame.rgba.data();
-  size_t left = frame.rgba.size();
+  const uint8_t* p = yuv_ ? yuv_buf_.data() : frame.rgba.data();
+  size_t left = yuv_ ? yuv_buf_.size() : frame.rgba.size();
   int err = 0;
   while (left > 0) {
     ssize_t n = ::write(fd_, p, left);

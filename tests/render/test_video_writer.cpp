@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "render/video_writer.h"
 
@@ -52,6 +53,61 @@ TEST(VideoWriter, Mp4HasTheFramesWeWrote) {
   EXPECT_TRUE(std::filesystem::exists(path));
   EXPECT_FALSE(std::filesystem::exists(path + ".part"));
   EXPECT_EQ(ffprobe_frames(path), 10);
+}
+
+// The RGBA -> yuv420p conversion of even-sized .mp4 frames gives the BT.601
+// limited-range values of the primaries (the ones swscale gives).
+TEST(VideoWriter, Yuv420pConversionGivesBt601Values) {
+  struct Case {
+    uint8_t r, g, b, y, u, v;
+  } cases[] = {{255, 255, 255, 235, 128, 128}, {0, 0, 0, 16, 128, 128}, {255, 0, 0, 82, 90, 240},
+               {0, 255, 0, 145, 54, 34},      {0, 0, 255, 41, 240, 110}};
+  for (const Case& c : cases) {
+    Image img(4, 2);
+    for (int y = 0; y < 2; ++y)
+      for (int x = 0; x < 4; ++x) {
+        uint8_t* p = img.pixel(x, y);
+        p[0] = c.r, p[1] = c.g, p[2] = c.b, p[3] = 255;
+      }
+    std::vector<uint8_t> out(4 * 2 * 3 / 2);
+    VideoWriter::rgba_to_yuv420p(img, out.data());
+    for (int i = 0; i < 8; ++i) EXPECT_NEAR(out[size_t(i)], c.y, 1) << int(c.r) << "," << int(c.g) << "," << int(c.b);
+    for (int i = 8; i < 10; ++i) EXPECT_NEAR(out[size_t(i)], c.u, 1) << int(c.r) << "," << int(c.g) << "," << int(c.b);
+    for (int i = 10; i < 12; ++i) EXPECT_NEAR(out[size_t(i)], c.v, 1) << int(c.r) << "," << int(c.g) << "," << int(c.b);
+  }
+}
+
+// An even-sized .mp4 goes through that conversion: decoded, its picture is the
+// one we drew (red above, blue below; rows not flipped, planes not swapped).
+TEST(VideoWriter, EvenSizedMp4DecodesToTheColoursWeDrew) {
+  if (find_on_path("ffmpeg").empty()) GTEST_SKIP() << "ffmpeg absent";
+  const int W = 64, H = 48;
+  std::string path = out_dir() + "/halves.mp4";
+  std::filesystem::remove(path);
+  {
+    VideoWriter v(path, W, H, 10);
+    Image img(W, H);
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W; ++x) {
+        uint8_t* p = img.pixel(x, y);
+        const bool top = y < H / 2;
+        p[0] = top ? 220 : 20, p[1] = 30, p[2] = top ? 20 : 220, p[3] = 255;
+      }
+    for (int k = 0; k < 3; ++k) v.add_frame(img);
+    v.finish();
+  }
+  std::string cmd = "ffmpeg -v error -i '" + path + "' -frames:v 1 -f rawvideo -pix_fmt rgb24 -";
+  FILE* p = popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  std::vector<uint8_t> rgb(size_t(W) * H * 3);
+  const size_t got = fread(rgb.data(), 1, rgb.size(), p);
+  pclose(p);
+  ASSERT_EQ(got, rgb.size());
+  auto px = [&](int x, int y, int c) { return int(rgb[(size_t(y) * W + size_t(x)) * 3 + size_t(c)]); };
+  EXPECT_NEAR(px(10, 6, 0), 220, 25);
+  EXPECT_NEAR(px(10, 6, 2), 20, 25);
+  EXPECT_NEAR(px(10, 40, 0), 20, 25);
+  EXPECT_NEAR(px(10, 40, 2), 220, 25);
 }
 
 TEST(VideoWriter, GifHasTheFramesWeWrote) {
