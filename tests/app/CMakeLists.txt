@@ -16,9 +16,8 @@ gtest_discover_tests(app_tests DISCOVERY_TIMEOUT 60)
 
 # End to end: the smoke budget of every shipped plan trains, evaluates and reports,
 # each plan in another of the three settings (README "Experiments"): ablation in
-# `paper` (blue co-trained, evaluated against it and the rule expert) once
-# `eval --blue maddpg` exists; `rule-blue` until then.
-set(SKYISLE_EXPERIMENT_TEST_SETTING rule-blue)
+# `paper` (blue co-trained, evaluated against it and the rule expert).
+set(SKYISLE_EXPERIMENT_TEST_SETTING paper)
 foreach(plan_setting table5:rule-blue ablation:${SKYISLE_EXPERIMENT_TEST_SETTING} shapes:mission)
   string(REPLACE ":" ";" ps ${plan_setting})
   list(GET ps 0 plan)
