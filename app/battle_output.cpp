@@ -6,6 +6,7 @@
 
 #include "app/commands.h"
 #include "rl/trainer.h"
+#include "sim/atomic_file.h"
 
 namespace skyisle::app {
 namespace fs = std::filesystem;
@@ -85,7 +86,7 @@ void write_json_output(const std::string& out, const nlohmann::ordered_json& j, 
     return;
   }
   try {
-    rl::write_file_atomic(out, text);
+    sim::write_file_atomic(out, text);
   } catch (const std::exception& e) {
     throw CliError(std::string(option) + ": " + out + ": cannot write: " + e.what());
   }

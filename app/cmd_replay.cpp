@@ -12,6 +12,7 @@
 
 #include "app/battle_output.h"
 #include "app/commands.h"
+#include "sim/atomic_file.h"
 #include "sim/replay.h"
 
 namespace skyisle::app {
@@ -106,25 +107,12 @@ void run_verify(const ReplayOptions& o, CommandResult& result) {
   result.exit_code = 0;
 }
 
-// OUT.tmp then rename: a failed export never leaves a half-written OUT.
+// OUT.tmp then rename (sim/atomic_file.h): a failed export never leaves a half-written OUT.
 void write_atomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) throw CliError(tmp + ": cannot open for writing: " + std::strerror(errno));
-  bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-  int err = errno;
-  if (std::fclose(f) != 0 && ok) {
-    ok = false;
-    err = errno;
-  }
-  if (!ok) {
-    std::remove(tmp.c_str());
-    throw CliError(tmp + ": write failed: " + std::strerror(err));
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    err = errno;
-    std::remove(tmp.c_str());
-    throw CliError(path + ": cannot rename " + tmp + " into place: " + std::strerror(err));
+  try {
+    sim::write_file_atomic(path, text);
+  } catch (const sim::FileError& e) {
+    throw CliError(e.what());
   }
 }
 

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "rl/trainer.h"
+#include "sim/atomic_file.h"
 
 #ifdef SKYISLE_HAVE_MPI
 // The C API only: OpenMPI's deprecated C++ bindings warn under -Wextra.
@@ -88,7 +89,7 @@ void unpack_runs(const ExperimentOptions& o, const std::string& buf) {
       throw std::runtime_error("gathered file with a bad path: " + rel);
     const fs::path dst = fs::path(o.out_dir) / rel;
     fs::create_directories(dst.parent_path());
-    rl::write_file_atomic(dst, buf.substr(pos, m));
+    sim::write_file_atomic(dst, buf.substr(pos, m));
     pos += m;
   }
 }

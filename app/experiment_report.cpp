@@ -13,6 +13,7 @@
 #include "render/gl_renderer.h"
 #include "render/png_writer.h"
 #include "rl/trainer.h"
+#include "sim/atomic_file.h"
 
 namespace skyisle::app {
 namespace fs = std::filesystem;
@@ -424,7 +425,7 @@ std::vector<std::string> write_report(const ExperimentPlan& plan, const Experime
          << (f.ok ? fmt(f.preservation) : "missing") << " |";
     md << "\n";
   }
-  rl::write_file_atomic(fs::path(out_dir) / "REPORT.md", md.str());
+  sim::write_file_atomic(fs::path(out_dir) / "REPORT.md", md.str());
   return plots;
 }
 

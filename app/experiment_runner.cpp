@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "rl/trainer.h"
+#include "sim/atomic_file.h"
 
 extern char** environ;
 
@@ -83,7 +84,7 @@ void write_job_scenario(const ExperimentPlan& plan, const ExperimentOptions& o, 
   if (!j.is_object() || (j.contains("rewards") && !j["rewards"].is_object()))
     throw std::runtime_error(src.string() + ": rewards: expected an object");
   j["rewards"]["profile"] = st.reward_profile;
-  rl::write_file_atomic(job_scenario(plan, o, job), j.dump(2) + "\n");
+  sim::write_file_atomic(job_scenario(plan, o, job), j.dump(2) + "\n");
 }
 
 // `train` writes summary.json when it stops, also when it is interrupted; the run

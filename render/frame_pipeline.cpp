@@ -122,7 +122,7 @@ void FramePipeline::png_worker() {
       const double encode = since(t0);
       std::snprintf(name, sizeof name, "/frame_%06d.png", s.step);
       auto t1 = std::chrono::steady_clock::now();
-      write_file_atomic(opt_.frames_dir + name, bytes);
+      write_png_file(opt_.frames_dir + name, bytes);
       const double write = since(t1);
       std::lock_guard<std::mutex> lk(m_);
       times_.encode += encode;

@@ -22,6 +22,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "sim/atomic_file.h"
+
 namespace skyisle::render {
 
 PngOptions PngOptions::fast() {
@@ -136,25 +138,15 @@ std::runtime_error png_error(const std::string& path, const char* what, const ch
 }  // namespace
 
 void write_png(const std::string& path, const Image& img, bool flip_rows) {
-  write_file_atomic(path, encode_png(img, flip_rows));
+  write_png_file(path, encode_png(img, flip_rows));
 }
 
-void write_file_atomic(const std::string& path, const std::vector<unsigned char>& png) {
-  std::string tmp = path;
-  tmp += ".tmp";
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) throw png_error(path, "cannot write PNG", std::strerror(errno));
-  bool ok = std::fwrite(png.data(), 1, png.size(), f) == png.size();
-  int err = errno;
-  ok = (std::fclose(f) == 0) && ok;
-  if (!ok) {
-    std::remove(tmp.c_str());
-    throw png_error(path, "cannot write PNG", std::strerror(err));
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    err = errno;
-    std::remove(tmp.c_str());
-    throw png_error(path, "cannot rename PNG into place", std::strerror(err));
+void write_png_file(const std::string& path, const std::vector<unsigned char>& png) {
+  // Frames are cheap to render again: renamed into place, not fsync'ed (sim/atomic_file.h).
+  try {
+    sim::write_file_atomic(path, png, sim::Sync::RenameOnly);
+  } catch (const sim::FileError& e) {
+    throw std::runtime_error(std::string(e.what()) + " (PNG)");
   }
 }
 

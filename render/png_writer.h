@@ -38,8 +38,9 @@ void encode_png_into(const Image& img, std::vector<unsigned char>& out, const Pn
 // Atomic: writes PATH.tmp then renames, so a failure never leaves a half-written
 // PNG. Throws std::runtime_error naming the path and the OS reason.
 void write_png(const std::string& path, const Image& img, bool flip_rows = false);
-// The atomic write of already-encoded bytes (PATH.tmp, then rename).
-void write_file_atomic(const std::string& path, const std::vector<unsigned char>& bytes);
+// The atomic write of already-encoded bytes (PATH.tmp, then rename; not
+// fsync'ed: frames are cheap to make again). Throws std::runtime_error naming the path.
+void write_png_file(const std::string& path, const std::vector<unsigned char>& bytes);
 // Reads any PNG as RGBA (tests, image comparison). Throws naming the path.
 Image read_png(const std::string& path);
 

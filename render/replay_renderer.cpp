@@ -117,7 +117,7 @@ RenderReport render_replay_to_frames(const sim::Replay& replay, const RenderOpti
         encode_png_into(serial_img, png, opt.png);
         rep.stages.encode += seconds_since(t1);
         auto t2 = clock::now();
-        write_file_atomic(opt.frames_dir + name, png);
+        write_png_file(opt.frames_dir + name, png);
         rep.stages.write += seconds_since(t2);
         ++rep.pngs;
       }

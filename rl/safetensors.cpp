@@ -15,6 +15,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "sim/atomic_file.h"
+
 namespace skyisle::rl {
 
 static_assert(std::endian::native == std::endian::little,
@@ -206,42 +208,13 @@ std::vector<uint8_t> SafetensorsWriter::serialize() const {
 
 void SafetensorsWriter::write(const std::filesystem::path& path) const {
   const std::string head = header();
-  const std::filesystem::path tmp = path.string() + ".tmp";
-  const std::string p = path.string();
-  auto sys_fail = [&](const char* what) {
-    const std::string err = std::strerror(errno);
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
-    throw SafetensorsError(p + ": " + what + ": " + err);
-  };
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) sys_fail("cannot create temporary file");
-  auto write_all = [&](const uint8_t* data, size_t n) {
-    size_t done = 0;
-    while (done < n) {
-      const ssize_t w = ::write(fd, data + done, n - done);
-      if (w < 0) {
-        if (errno == EINTR) continue;
-        ::close(fd);
-        sys_fail("write failed");
-      }
-      done += size_t(w);
-    }
-  };
-  write_all(reinterpret_cast<const uint8_t*>(head.data()), head.size());
-  for (const Entry& e : entries_) write_all(e.data(), e.size);
-  if (::fsync(fd) != 0) {
-    ::close(fd);
-    sys_fail("fsync failed");
-  }
-  if (::close(fd) != 0) sys_fail("close failed");
-  if (::rename(tmp.c_str(), path.c_str()) != 0) sys_fail("rename failed");
-  // Make the rename itself durable.
-  const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : ".";
-  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dfd >= 0) {
-    ::fsync(dfd);
-    ::close(dfd);
+  try {
+    sim::AtomicFile f(path);
+    f.write(head.data(), head.size());
+    for (const Entry& e : entries_) f.write(e.data(), e.size);
+    f.commit();
+  } catch (const sim::FileError& e) {
+    throw SafetensorsError(e.what());
   }
 }
 

@@ -24,37 +24,23 @@
 #include "rl/replay_state_io.h"
 #include "rl/worker_pool.h"
 #include "sim/arena.h"
+#include "sim/atomic_file.h"
 #include "sim/policy.h"
 #include "sim/side_frame.h"
 
 namespace skyisle::rl {
 namespace fs = std::filesystem;
 
-void write_file_atomic(const fs::path& path, const std::string& content) {
-  const fs::path tmp = path.string() + ".tmp";
-  int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd < 0) throw TrainError(tmp.string() + ": cannot create file");
-  size_t done = 0;
-  while (done < content.size()) {
-    ssize_t n = ::write(fd, content.data() + done, content.size() - done);
-    if (n <= 0) {
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      throw TrainError(tmp.string() + ": write failed");
-    }
-    done += size_t(n);
-  }
-  ::fsync(fd);
-  ::close(fd);
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw TrainError(path.string() + ": cannot rename temp file into place");
+namespace {
+
+// Run-folder files (sim/atomic_file.h), a failure reported as a TrainError.
+void write_run_file(const fs::path& path, const std::string& content) {
+  try {
+    sim::write_file_atomic(path, content);
+  } catch (const sim::FileError& e) {
+    throw TrainError(e.what());
   }
 }
-
-namespace {
 
 constexpr const char* kCsvHeader =
     "episode,env_steps,avg_reward,preservation,win,captured,kills,losses,actor_loss,critic_loss,"
@@ -533,7 +519,7 @@ struct Trainer::Impl {
     } catch (const SafetensorsError& e) {
       throw TrainError(e.what());
     }
-    write_file_atomic(ckpt_dir() / "latest", std::string(name) + "\n");
+    write_run_file(ckpt_dir() / "latest", std::string(name) + "\n");
     last_ckpt = (ckpt_dir() / name).string();
     // Keep the newest keep_checkpoints files (names sort by episode).
     std::vector<std::string> all;
@@ -727,7 +713,7 @@ struct Trainer::Impl {
     if (kept < episodes_done)
       throw TrainError(p.string() + ": holds " + std::to_string(kept) + " episode rows but the checkpoint is at episode " +
                        std::to_string(episodes_done));
-    write_file_atomic(p, out);
+    write_run_file(p, out);
   }
 };
 
@@ -764,12 +750,12 @@ TrainSummary Trainer::run(bool resume, const EpisodeCallback& on_episode, const 
   } else {
     if (fs::exists(latest))
       throw TrainError(m.run_dir.string() + ": already holds a run (checkpoints/latest); use --resume or another --out");
-    write_file_atomic(m.run_dir / "config.json", config_to_json(m.cfg));
-    write_file_atomic(m.run_dir / "metrics.csv", kCsvHeader);
+    write_run_file(m.run_dir / "config.json", config_to_json(m.cfg));
+    write_run_file(m.run_dir / "metrics.csv", kCsvHeader);
     m.warm_start(on_message);
     if (m.cfg.bc_checkpoint == 1 && m.cfg.uses_bc()) m.save_checkpoint();  // episode 0: BC only
   }
-  write_file_atomic(m.run_dir / "config.json", config_to_json(m.cfg));
+  write_run_file(m.run_dir / "config.json", config_to_json(m.cfg));
   std::FILE* csv = std::fopen((m.run_dir / "metrics.csv").c_str(), "a");
   if (!csv) throw TrainError((m.run_dir / "metrics.csv").string() + ": cannot open for appending");
   const auto t0 = std::chrono::steady_clock::now();
@@ -894,7 +880,7 @@ TrainSummary Trainer::run(bool resume, const EpisodeCallback& on_episode, const 
   j["last_checkpoint"] = sum.last_checkpoint;
   j["interrupted"] = sum.interrupted;
   if (!warning.empty()) j["warning"] = warning;
-  write_file_atomic(m.run_dir / "summary.json", j.dump(2) + "\n");
+  write_run_file(m.run_dir / "summary.json", j.dump(2) + "\n");
   return sum;
 }
 

@@ -96,7 +96,4 @@ class Trainer {
   std::unique_ptr<Impl> impl_;
 };
 
-// Writes `content` to PATH.tmp, fsyncs and renames it over PATH.
-void write_file_atomic(const std::filesystem::path& path, const std::string& content);
-
 }  // namespace skyisle::rl

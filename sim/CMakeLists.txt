@@ -8,6 +8,7 @@ set(SIM_SCENARIO_SOURCES
   scenario_json.cpp
   geometry.cpp
   spawn.cpp
+  atomic_file.cpp
 )
 
 # The Box2D arena and battle rules.

@@ -19,6 +19,7 @@
 #include <utility>
 #include <variant>
 
+#include "sim/atomic_file.h"
 #include "sim/geometry.h"
 #include "sim/scenario.h"
 #include "sim/scenario_fields.h"
@@ -717,32 +718,12 @@ std::string scenario_to_json(const Scenario& s) {
 }
 
 bool save_scenario_file(const Scenario& s, const std::string& path, std::string* error) {
-  namespace fs = std::filesystem;
-  const std::string text = scenario_to_json(s);
-  // Write beside the target and rename over it: a crash or a full disk leaves
+  // PATH.tmp renamed over PATH (sim/atomic_file.h): a crash or a full disk leaves
   // the old file (or none), never a half-written scenario.
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) {
-      if (error) *error = path + ": cannot write " + tmp + ": " + std::strerror(errno);
-      return false;
-    }
-    out.write(text.data(), std::streamsize(text.size()));
-    out.flush();
-    if (!out) {
-      if (error) *error = path + ": write failed";
-      out.close();
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      return false;
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    if (error) *error = path + ": cannot replace file: " + ec.message();
-    fs::remove(tmp, ec);
+  try {
+    write_file_atomic(path, scenario_to_json(s));
+  } catch (const FileError& e) {
+    if (error) *error = e.what();
     return false;
   }
   return true;

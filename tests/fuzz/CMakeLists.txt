@@ -17,7 +17,7 @@ add_library(skyisle_sim_fuzz STATIC ${FUZZ_SIM_SOURCES})
 target_compile_options(skyisle_sim_fuzz PUBLIC ${SKYISLE_FUZZ_FLAGS})
 target_link_libraries(skyisle_sim_fuzz PUBLIC box2d::box2d glm::glm nlohmann_json::nlohmann_json Threads::Threads)
 
-add_library(skyisle_safetensors_fuzz STATIC ${CMAKE_SOURCE_DIR}/rl/safetensors.cpp)
+add_library(skyisle_safetensors_fuzz STATIC ${CMAKE_SOURCE_DIR}/rl/safetensors.cpp ${CMAKE_SOURCE_DIR}/sim/atomic_file.cpp)
 target_compile_options(skyisle_safetensors_fuzz PUBLIC ${SKYISLE_FUZZ_FLAGS})
 target_link_libraries(skyisle_safetensors_fuzz PUBLIC nlohmann_json::nlohmann_json)
 

@@ -46,7 +46,7 @@ TEST(PngWriter, EveryFilterAndLevelRoundTripsAndIsRepeatable) {
         encode_png_into(a, again, o);
         EXPECT_EQ(bytes, again);
         std::string path = out_dir() + "/options.png";
-        write_file_atomic(path, bytes);
+        write_png_file(path, bytes);
         EXPECT_EQ(read_png(path).rgba, a.rgba) << int(f) << " " << level << " " << rle;
       }
   PngOptions bad;

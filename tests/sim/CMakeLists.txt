@@ -5,6 +5,7 @@ set(SIM_SCENARIO_TESTS
   test_scenario.cpp
   test_scenario_json.cpp
   test_scenario_fields.cpp
+  test_atomic_file.cpp
 )
 set(SIM_WORLD_TESTS
   test_flight.cpp
