@@ -327,18 +327,23 @@ TEST(TrainerRunFolder, DaggerReportsPerHeadAccuracy) {
   EXPECT_TRUE(dagger);
 }
 
+// The rule expert flying red against itself on 5v5_rectangle, cut at max_steps.
+Demonstrations rule_demonstrations(int max_steps, int episodes, uint64_t seed) {
+  sim::Scenario s = load("5v5_rectangle.json");
+  s.max_steps = max_steps;
+  auto expert = sim::make_policy("rule");
+  auto blue = sim::make_policy("rule");
+  DemoOptions opt;
+  opt.episodes = episodes;
+  opt.seed = seed;
+  return collect_demonstrations(s, *expert, *blue, opt);
+}
+
 // The BC loss gradient (the term behaviour_clone and the fine-tuning BC term
 // minimise) matches central finite differences; the gradient of another label
 // set does not (negative control).
 TEST(BcTerm, GradientMatchesFiniteDifferences) {
-  sim::Scenario s = load("5v5_rectangle.json");
-  s.max_steps = 60;
-  auto expert = sim::make_policy("rule");
-  auto blue = sim::make_policy("rule");
-  DemoOptions opt;
-  opt.episodes = 1;
-  opt.seed = 5;
-  Demonstrations d = collect_demonstrations(s, *expert, *blue, opt);
+  Demonstrations d = rule_demonstrations(60, 1, 5);
   ASSERT_GT(d.samples(0), 8u);
   MaddpgConfig mc;
   mc.hidden = 16;
@@ -388,14 +393,7 @@ TEST(BcTerm, GradientMatchesFiniteDifferences) {
 
 // The interleaved BC term pulls an actor back toward the demonstrations.
 TEST(BcTerm, RegulariserStepsLowerTheImitationLoss) {
-  sim::Scenario s = load("5v5_rectangle.json");
-  s.max_steps = 80;
-  auto expert = sim::make_policy("rule");
-  auto blue = sim::make_policy("rule");
-  DemoOptions opt;
-  opt.episodes = 2;
-  opt.seed = 6;
-  Demonstrations d = collect_demonstrations(s, *expert, *blue, opt);
+  Demonstrations d = rule_demonstrations(80, 2, 6);
   MaddpgConfig mc;
   mc.hidden = 32;
   mc.max_batch = 64;
@@ -416,14 +414,7 @@ TEST(BcTerm, RegulariserStepsLowerTheImitationLoss) {
 // actions it flew there (here: every radar choice moved one frequency up from the
 // expert's), at own_share 1; at own_share 0 the same ring is ignored (control).
 TEST(BcTerm, SelfImitationClonesTheLearnersOwnSteps) {
-  sim::Scenario s = load("5v5_rectangle.json");
-  s.max_steps = 80;
-  auto expert = sim::make_policy("rule");
-  auto blue = sim::make_policy("rule");
-  DemoOptions opt;
-  opt.episodes = 2;
-  opt.seed = 6;
-  Demonstrations d = collect_demonstrations(s, *expert, *blue, opt);
+  Demonstrations d = rule_demonstrations(80, 2, 6);
   // "Own" steps: the expert's states with the radar head's label shifted by one.
   Demonstrations own = d;
   for (size_t u = 0; u < own.obs.size(); ++u) {
