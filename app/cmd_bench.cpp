@@ -17,6 +17,7 @@
 
 #include "app/commands.h"
 #include "app/scenario_arg.h"
+#include "app/statistics.h"
 #include "sim/box2d_baseline.h"
 #include "sim/vec_env.h"
 
@@ -45,12 +46,6 @@ sim::Scenario builtin_10v10() {
   isl.objective = true;
   s.islands.push_back(isl);
   return s;
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 using Clock = std::chrono::steady_clock;

@@ -27,6 +27,7 @@
 
 #include "app/commands.h"
 #include "app/scenario_arg.h"
+#include "app/statistics.h"
 #include "render/frame_renderer.h"
 #include "render/replay_renderer.h"
 #include "render/video_writer.h"
@@ -47,12 +48,6 @@ struct BenchRenderOptions {
   int threads = -1, png_level = -1;
   std::string preset;
 };
-
-double median_of(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 // One `render REPLAY` job as the command runs it, start to last byte written.
 struct ReplayRun {
@@ -132,7 +127,7 @@ void bench_replay_case(const std::string& label, const BenchRenderOptions& o, co
     c.median = v[v.size() / 2];
     c.frames = c.median.report.frames;
     for (const auto& r : v) fps.push_back(c.frames / r.seconds);
-    c.fps = median_of(fps);
+    c.fps = median(fps);
     return c;
   };
   std::vector<double> fps, base_fps;
@@ -248,12 +243,11 @@ void run_bench_render(BenchRenderOptions o) {
   }
   std::vector<double> sorted = fps;
   std::sort(sorted.begin(), sorted.end());
-  double median = sorted[sorted.size() / 2];
-  if (sorted.size() % 2 == 0) median = 0.5 * (sorted[sorted.size() / 2 - 1] + sorted[sorted.size() / 2]);
+  const double median_fps = median(fps);
   std::printf("bench render: %dx%d, %s, %d x %d frames (build + draw + readback), up to %zu triangles/frame\n", w, h,
               s.name.c_str(), o.repeat, o.frames, triangles);
-  std::printf("  frames/s: median %.1f (min %.1f, max %.1f); target >= 60 at 1280x720: %s\n", median,
-              sorted.front(), sorted.back(), median >= 60 ? "met" : "NOT met");
+  std::printf("  frames/s: median %.1f (min %.1f, max %.1f); target >= 60 at 1280x720: %s\n", median_fps,
+              sorted.front(), sorted.back(), median_fps >= 60 ? "met" : "NOT met");
 }
 
 }  // namespace

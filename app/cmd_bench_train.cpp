@@ -24,6 +24,7 @@
 
 #include "app/commands.h"
 #include "app/scenario_arg.h"
+#include "app/statistics.h"
 #include "rl/actor_policy.h"
 #include "rl/maddpg.h"
 #include "rl/prioritized_replay.h"
@@ -47,11 +48,6 @@ double peak_rss_mb() {
   while (std::getline(in, line))
     if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
   return 0;
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0 : v[v.size() / 2];
 }
 
 // fp32 GEMM peak probe: C = A B at n x n x n with Eigen, once per worker thread

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "app/statistics.h"
 #include "app/ui/ui_app.h"
 #include "render/camera.h"
 
@@ -64,9 +65,9 @@ void add_bench_ui_command(CLI::App& bench, CommandResult& result) {
       fps.push_back(double(o->frames) / s);
     }
     std::sort(fps.begin(), fps.end());
-    const double median = fps[fps.size() / 2];
+    const double mid = median(fps);
     std::printf("bench ui: %dx%d editor, %d frames x %d repeats: median %.1f frames/s (min %.1f, max %.1f); target >= 30: %s\n",
-                w, h, o->frames, o->repeat, median, fps.front(), fps.back(), median >= 30.0 ? "met" : "NOT met");
+                w, h, o->frames, o->repeat, mid, fps.front(), fps.back(), mid >= 30.0 ? "met" : "NOT met");
     result.exit_code = 0;
   });
 }

@@ -21,5 +21,8 @@ MeanCi wilson_ci95(int successes, int trials);
 // The interval of a quantity known to lie in [lo, hi] (a preservation rate in
 // [0, 1], a count >= 0), cut to that range; the mean is unchanged.
 MeanCi clamp_ci(MeanCi m, double lo, double hi);
+// The median the benchmarks quote: the middle value, the mean of the two middle
+// ones for an even count, 0 for none.
+double median(std::vector<double> v);
 
 }  // namespace skyisle::app
