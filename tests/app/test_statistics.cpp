@@ -73,13 +73,9 @@ TEST(Statistics, ClampCiCutsTheIntervalNotTheMean) {
   EXPECT_DOUBLE_EQ(m.hi, 1.0);
 }
 
-namespace skyisle::app {
-namespace {
 // The benchmarks' median: middle value, mean of the two middle ones, 0 for none.
 TEST(Statistics, MedianOfOddEvenAndEmpty) {
   EXPECT_DOUBLE_EQ(median({3, 1, 2}), 2.0);
   EXPECT_DOUBLE_EQ(median({4, 1, 3, 2}), 2.5);
   EXPECT_DOUBLE_EQ(median({}), 0.0);
 }
-}  // namespace
-}  // namespace skyisle::app
