@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "sim/atomic_file.h"
+#include "sim/json_depth.h"
 
 namespace skyisle::rl {
 
@@ -64,27 +65,6 @@ bool checked_bytes(const std::vector<int64_t>& shape, size_t elem_size, size_t* 
   }
   *out = n;
   return true;
-}
-
-// Deepest bracket nesting of a JSON text, strings skipped (a pre-scan, so a
-// deeply nested header is refused before the parser builds it).
-int json_depth(const char* p, size_t n) {
-  int depth = 0, max_depth = 0;
-  bool in_string = false;
-  for (size_t i = 0; i < n; ++i) {
-    const char c = p[i];
-    if (in_string) {
-      if (c == '\\') ++i;
-      else if (c == '"') in_string = false;
-    } else if (c == '"') {
-      in_string = true;
-    } else if (c == '{' || c == '[') {
-      max_depth = std::max(max_depth, ++depth);
-    } else if (c == '}' || c == ']') {
-      --depth;
-    }
-  }
-  return max_depth;
 }
 
 constexpr int kMaxHeaderDepth = 8;  // the format needs 3: {tensor: {shape: [..]}}
@@ -252,7 +232,7 @@ SafetensorsFile SafetensorsFile::parse(std::vector<uint8_t> bytes, const std::st
   if (n > kMaxHeader) fail(source, "header length " + std::to_string(n) + " exceeds 100 MB");
   const char* hb = reinterpret_cast<const char*>(f.data_.data() + 8);
   if (hb[0] != '{') fail(source, "header does not start with '{' (not a safetensors file)");
-  if (json_depth(hb, size_t(n)) > kMaxHeaderDepth)
+  if (sim::json_depth(std::string_view(hb, size_t(n))) > kMaxHeaderDepth)
     fail(source, "header JSON is nested deeper than " + std::to_string(kMaxHeaderDepth) +
                      " levels (safetensors headers need 3)");
   nlohmann::json h;

@@ -21,6 +21,7 @@
 
 #include "sim/binary_io.h"
 #include "sim/crc32.h"
+#include "sim/json_depth.h"
 
 namespace skyisle::sim {
 namespace {
@@ -225,7 +226,13 @@ EpisodeMetrics metrics_from_json(const Source& src, const nlohmann::json& j, con
   return m;
 }
 
+// The header holds the canonical scenario (about 6 levels deep); the
+// trailer's metrics 3. Deeper text is refused before parsing (sim/json_depth.h).
+constexpr int kMaxHeaderDepth = 40, kMaxTrailerDepth = 8;
+
 ReplayHeader decode_header(const Source& src, std::string_view text) {
+  if (json_depth(text) > kMaxHeaderDepth)
+    src.fail("header JSON is nested deeper than " + std::to_string(kMaxHeaderDepth) + " levels");
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
@@ -619,6 +626,8 @@ Replay parse_replay(std::span<const unsigned char> bytes, const std::string& sou
   if (n_frames != frame_at.size())
     src.corrupt(trailer_at, "trailer says " + std::to_string(n_frames) + " frames, the file holds " +
                                 std::to_string(frame_at.size()));
+  if (json_depth(mtext) > kMaxTrailerDepth)
+    src.fail("trailer metrics JSON is nested deeper than " + std::to_string(kMaxTrailerDepth) + " levels");
   nlohmann::json mj;
   try {
     mj = nlohmann::json::parse(mtext);

@@ -83,13 +83,13 @@ TEST(BinaryIo, ReaderRefusesToPassItsEnd) {
 // of `payload` bytes each, and a trailer with a correct CRC. Its contents are not
 // a valid episode, so reading it must fail in the content pass, after framing and
 // checksum passed.
-std::vector<unsigned char> framed_file(int frames, size_t payload, bool with_trailer = true) {
+std::vector<unsigned char> framed_file(int frames, size_t payload, bool with_trailer = true,
+                                       const std::string& header = "{}") {
   std::vector<unsigned char> b;
   ByteWriter w(b);
   const unsigned char magic[8] = {'S', 'K', 'Y', 'R', 'E', 'P', 0, 1};
   w.bytes(magic, 8);
   w.u32(1);
-  const std::string header = "{}";
   w.u32(uint32_t(header.size()));
   w.bytes(header.data(), header.size());
   for (int f = 0; f < frames; ++f) {
@@ -131,6 +131,17 @@ TEST(ReplayFraming, WellFramedFileReachesTheContentChecks) {
   // Framing and CRC are fine, so the first complaint is the empty header object.
   EXPECT_NE(e.find("header.format: missing"), std::string::npos) << e;
   EXPECT_EQ(e.rfind("t.skyrep: ", 0), 0u) << e;
+}
+
+// Absurdly nested header or trailer JSON is refused by a pre-scan, before the
+// recursive parser sees it; a string full of brackets is not nesting.
+TEST(ReplayFraming, DeeplyNestedJsonIsRefusedBeforeParsing) {
+  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  std::string e = parse_error(framed_file(2, 8, true, deep));
+  EXPECT_NE(e.find("header JSON is nested deeper than 40 levels"), std::string::npos) << e;
+  e = parse_error(framed_file(2, 8, true, "{\"x\": \"" + std::string(500, '[') + "\"}"));
+  EXPECT_EQ(e.find("nested deeper"), std::string::npos) << e;
+  EXPECT_NE(e.find("header.format: missing"), std::string::npos) << e;
 }
 
 TEST(ReplayFraming, EveryTruncationIsReported) {
