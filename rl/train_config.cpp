@@ -26,6 +26,7 @@ const std::vector<Field>& fields() {
   static const std::vector<Field> f = {
       {"variant", &TrainConfig::variant},
       {"blue", &TrainConfig::blue},
+      {"blue_curriculum", &TrainConfig::blue_curriculum},
       {"episodes", &TrainConfig::episodes},
       {"max_steps", &TrainConfig::max_steps},
       {"seed", &TrainConfig::seed},
@@ -211,8 +212,49 @@ void apply_setting(TrainConfig& c, const std::string& kv) {
   set_value(c, kv.substr(0, eq), kv.substr(eq + 1));
 }
 
+std::vector<CurriculumStage> parse_curriculum(const std::string& text) {
+  std::vector<CurriculumStage> out;
+  if (text.empty()) return out;
+  const std::string bad = "expects stages NAME:EPISODES separated by commas (NAME idle, random or rule), got '";
+  size_t at = 0;
+  while (at <= text.size()) {
+    const size_t comma = std::min(text.find(',', at), text.size());
+    const std::string item = text.substr(at, comma - at);
+    const size_t colon = item.find(':');
+    if (colon == std::string::npos) throw ConfigError("config key 'blue_curriculum' " + bad + text + "'");
+    CurriculumStage st;
+    st.blue = item.substr(0, colon);
+    if (st.blue != "idle" && st.blue != "random" && st.blue != "rule")
+      throw ConfigError("config key 'blue_curriculum': stage '" + item + "': " + bad + text + "'");
+    try {
+      size_t used = 0;
+      st.episodes = std::stoi(item.substr(colon + 1), &used);
+      if (used != item.size() - colon - 1) throw std::invalid_argument("trailing");
+    } catch (const std::exception&) {
+      throw ConfigError("config key 'blue_curriculum': stage '" + item + "': episodes must be an integer");
+    }
+    if (st.episodes < 1) throw ConfigError("config key 'blue_curriculum': stage '" + item + "': episodes must be >= 1");
+    out.push_back(st);
+    at = comma + 1;
+  }
+  return out;
+}
+
+const std::string& curriculum_blue(const std::vector<CurriculumStage>& stages, const std::string& final_blue,
+                                   int episode) {
+  int end = 0;
+  for (const CurriculumStage& st : stages) {
+    end += st.episodes;
+    if (episode < end) return st.blue;
+  }
+  return final_blue;
+}
+
 void validate_config(const TrainConfig& c) {
   parse_variant(c.variant);
+  parse_curriculum(c.blue_curriculum);
+  require(c.blue_curriculum.empty() || c.blue == "idle" || c.blue == "random" || c.blue == "rule",
+          "blue_curriculum", "needs a scripted blue (idle, random or rule) after its stages, not '" + c.blue + "'");
   require(!c.blue.empty(), "blue", "must name a policy (idle, random, rule, maddpg) or a checkpoint");
   require(c.episodes >= 1, "episodes", "must be >= 1");
   require(c.max_steps >= 1, "max_steps", "must be >= 1");

@@ -26,6 +26,10 @@ struct TrainConfig {
   // --- run shape (paper Table 2) ---
   std::string variant = "rainbow";  // maddpg | maddpg+per | maddpg+per+nstep | rainbow
   std::string blue = "rule";        // idle | random | rule | maddpg | PATH.safetensors (frozen)
+  // Opponent curriculum (ours; docs/training.md): "idle:50,random:100" flies the
+  // first 50 episodes against idle, the next 100 against random, then `blue`
+  // (which must then be a scripted policy). Empty: `blue` throughout.
+  std::string blue_curriculum;
   int episodes = 100;               // paper Table 2
   int max_steps = 13000;            // paper Table 2 (steps per episode; truncation)
   uint64_t seed = 1;
@@ -117,6 +121,16 @@ void set_value(TrainConfig& c, const std::string& key, const std::string& value)
 
 // Range and enumeration checks of the whole config; throws ConfigError naming the key.
 void validate_config(const TrainConfig& c);
+
+// blue_curriculum as stages; throws ConfigError naming the key.
+struct CurriculumStage {
+  std::string blue;
+  int episodes = 0;
+};
+std::vector<CurriculumStage> parse_curriculum(const std::string& text);
+// The scripted blue policy of episode `episode` (0-based) under that curriculum.
+const std::string& curriculum_blue(const std::vector<CurriculumStage>& stages, const std::string& final_blue,
+                                   int episode);
 
 std::string config_to_json(const TrainConfig& c);   // canonical, every key
 // Parses a JSON object; unknown keys and wrong types are errors naming `source`.

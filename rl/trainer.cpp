@@ -110,7 +110,7 @@ sim::RewardAllocation allocation_for(const TrainConfig& c, sim::RewardAllocation
 }
 
 // Keys that must agree between a checkpoint and the config of the resumed run.
-const char* kResumeKeys[] = {"variant", "blue", "seed", "envs", "hidden", "buffer_size", "batch_size",
+const char* kResumeKeys[] = {"variant", "blue", "blue_curriculum", "seed", "envs", "hidden", "buffer_size", "batch_size",
                              "nstep", "max_steps", "reward_allocation", "train_every",
                              "updates_per_round", "warmup_steps"};
 
@@ -183,11 +183,13 @@ struct Trainer::Impl {
   std::vector<std::vector<uint8_t>> sil_alive;       // [E][max_steps * N]
   std::vector<int> sil_len;
   int sil_episodes = 0;
+  std::vector<CurriculumStage> curriculum;  // blue_curriculum, parsed
   int stop_after = -1;
   const std::atomic<bool>* stop_flag = nullptr;
 
   Impl(const sim::Scenario& s, const TrainConfig& c, fs::path dir) : scenario(s), cfg(c), run_dir(std::move(dir)) {
     validate_config(cfg);
+    curriculum = parse_curriculum(cfg.blue_curriculum);
     scenario.max_steps = cfg.max_steps;
     scenario.rewards.allocation = allocation_for(cfg, s.rewards.allocation);
     // Potential-based shaping is policy-invariant only with the learner's own
@@ -382,6 +384,11 @@ struct Trainer::Impl {
     for (int k = 0; k < R; ++k) {
       const uint64_t seed = sim::mix_seed(cfg.seed ^ 0x5eedULL, uint64_t(episodes_done + k));
       arenas[size_t(k)].reset(seed);
+      if (!curriculum.empty()) {
+        // Opponent curriculum: a new scripted blue when this episode's stage changes it.
+        const std::string& b = curriculum_blue(curriculum, cfg.blue, episodes_done + k);
+        if (b != blue_scripted[size_t(k)]->name()) blue_scripted[size_t(k)] = sim::make_policy(b);
+      }
       if (!blue_scripted.empty()) blue_scripted[size_t(k)]->reset(arenas[size_t(k)], 1, sim::mix_seed(seed, 7));
       active[size_t(k)] = 1;
       if (!sil_len.empty()) sil_len[size_t(k)] = 0;

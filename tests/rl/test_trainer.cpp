@@ -497,6 +497,47 @@ TEST(TrainerRunFolder, SelfImitationKeepsWonEpisodes) {
   EXPECT_LT(captures, wins);  // the two filters differ here
 }
 
+// blue_curriculum: the first stage's episodes are those of a run against that
+// opponent (same seed, nothing learned differs yet), the later ones are not;
+// bad stages are refused naming the key.
+TEST(TrainerRunFolder, BlueCurriculumFliesItsStagesInOrder) {
+  const sim::Scenario s = load("5v5_rectangle.json");
+  auto rows_of = [&](const std::string& blue, const std::string& curriculum, const std::string& name) {
+    TrainConfig c = tiny("maddpg");  // no warm start: its demonstrations face `blue`
+    c.episodes = 4;
+    c.blue = blue;
+    c.blue_curriculum = curriculum;
+    fs::path d = fresh_dir(name);
+    Trainer(s, c, d).run(false);
+    std::istringstream in(metrics_without_wall(d));
+    std::vector<std::string> rows;
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) rows.push_back(line);
+    return rows;
+  };
+  const auto idle = rows_of("idle", "", "cur_idle");
+  const auto staged = rows_of("rule", "idle:2", "cur_staged");
+  const auto rule = rows_of("rule", "", "cur_rule");
+  ASSERT_EQ(staged.size(), 4u);
+  EXPECT_EQ(staged[0], idle[0]);
+  EXPECT_EQ(staged[1], idle[1]);
+  EXPECT_NE(staged[0], rule[0]);
+  EXPECT_NE(staged[2], idle[2]);
+  for (const char* bad : {"idle", "idle:0", "idel:5", "idle:5,", "rule:x"}) {
+    TrainConfig c = tiny("rainbow");
+    c.blue_curriculum = bad;
+    EXPECT_THROW(validate_config(c), ConfigError) << bad;
+  }
+  TrainConfig m = tiny("rainbow");
+  m.blue = "maddpg";
+  m.blue_curriculum = "idle:5";
+  EXPECT_THROW(validate_config(m), ConfigError);
+  EXPECT_EQ(curriculum_blue(parse_curriculum("idle:2,random:3"), "rule", 1), "idle");
+  EXPECT_EQ(curriculum_blue(parse_curriculum("idle:2,random:3"), "rule", 4), "random");
+  EXPECT_EQ(curriculum_blue(parse_curriculum("idle:2,random:3"), "rule", 5), "rule");
+}
+
 // explore_discrete = 0 flies the actor's argmax heads in training rollouts: with
 // no command noise and no update, explore_random then changes nothing; with the
 // default (sampled heads) it does.
