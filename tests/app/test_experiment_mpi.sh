@@ -62,7 +62,7 @@ for _ in $(seq 1 1200); do   # up to 10 minutes
   sleep 0.5
 done
 [ -n "$rank1" ] || { cat "$work/killed.log"; fail "never saw rank 1 training"; }
-kill -KILL "$rank1"
+kill -KILL "$rank1" 2>/dev/null || fail "rank 1 (pid $rank1) ended before it could be killed"
 if wait "$mpi_pid"; then fail "mpirun exited 0 although rank 1 was killed"; fi
 # No run may go on writing after the job died (children die with their rank).
 for _ in $(seq 1 60); do
@@ -70,7 +70,9 @@ for _ in $(seq 1 60); do
   sleep 0.5
 done
 pgrep -f -- "$work/killed/runs/" >/dev/null && fail "runs of the killed job are still running"
-done_before=$(compgen -G "$work/killed/runs/*/eval_rule.json" | wc -l)
+# A run is finished when its last evaluation (against the rule expert, the last
+# of the plan's eval_blue list) is written; compgen fails when there is none yet.
+done_before=$( (compgen -G "$work/killed/runs/*/eval_rule.json" || true) | wc -l)
 total=$(ls -d "$work/single/runs"/*/ | wc -l)
 echo "killed with $done_before of $total runs finished"
 [ "$done_before" -lt "$total" ] || fail "the plan had finished before the kill; nothing to resume"
