@@ -132,7 +132,7 @@ void add_train_command(CLI::App& app, CommandResult&) {
   CLI::App* c = app.add_subcommand("train", "Train red with Rainbow-MADDPG (or an ablation variant), headless");
   c->add_option("scenario", a->scenario, "Scenario JSON file")->required();
   a->o_variant = c->add_option("--variant", a->variant, "maddpg | maddpg+per | maddpg+per+nstep | rainbow");
-  a->o_blue = c->add_option("--blue", a->blue, "Blue side: idle | random | rule | maddpg | CHECKPOINT");
+  a->o_blue = c->add_option("--blue", a->blue, "Blue side: idle | random | rule | maddpg (learning alongside) | self (snapshots of red, docs/training.md) | CHECKPOINT");
   a->o_episodes = c->add_option("--episodes", a->episodes, "Episodes (paper Table 2: 100)");
   a->o_max_steps = c->add_option("--max-steps", a->max_steps, "Steps per episode (paper Table 2: 13000)");
   a->o_seed = c->add_option("--seed", a->seed, "Seed of the run");

@@ -27,6 +27,8 @@ const std::vector<Field>& fields() {
       {"variant", &TrainConfig::variant},
       {"blue", &TrainConfig::blue},
       {"blue_curriculum", &TrainConfig::blue_curriculum},
+      {"self_play_every", &TrainConfig::self_play_every},
+      {"self_play_pool", &TrainConfig::self_play_pool},
       {"episodes", &TrainConfig::episodes},
       {"max_steps", &TrainConfig::max_steps},
       {"seed", &TrainConfig::seed},
@@ -255,7 +257,9 @@ void validate_config(const TrainConfig& c) {
   parse_curriculum(c.blue_curriculum);
   require(c.blue_curriculum.empty() || c.blue == "idle" || c.blue == "random" || c.blue == "rule",
           "blue_curriculum", "needs a scripted blue (idle, random or rule) after its stages, not '" + c.blue + "'");
-  require(!c.blue.empty(), "blue", "must name a policy (idle, random, rule, maddpg) or a checkpoint");
+  require(!c.blue.empty(), "blue", "must name a policy (idle, random, rule, maddpg, self) or a checkpoint");
+  require(c.self_play_every >= 1, "self_play_every", "must be >= 1");
+  require(c.self_play_pool >= 1 && c.self_play_pool <= 1000, "self_play_pool", "must be in 1..1000");
   require(c.episodes >= 1, "episodes", "must be >= 1");
   require(c.max_steps >= 1, "max_steps", "must be >= 1");
   require(c.envs >= 1 && c.envs <= 256, "envs", "must be in 1..256");

@@ -25,7 +25,13 @@ Variant parse_variant(const std::string& s);
 struct TrainConfig {
   // --- run shape (paper Table 2) ---
   std::string variant = "rainbow";  // maddpg | maddpg+per | maddpg+per+nstep | rainbow
-  std::string blue = "rule";        // idle | random | rule | maddpg | PATH.safetensors (frozen)
+  std::string blue = "rule";        // idle | random | rule | maddpg | self | PATH.safetensors (frozen)
+  // blue = self (ours; docs/training.md): blue flies frozen snapshots of red's own
+  // actors (the side-symmetric frame), one drawn per episode round from a pool of
+  // the last self_play_pool snapshots, one taken every self_play_every episodes
+  // (the first right after the warm start).
+  int self_play_every = 20;
+  int self_play_pool = 5;
   // Opponent curriculum (ours; docs/training.md): "idle:50,random:100" flies the
   // first 50 episodes against idle, the next 100 against random, then `blue`
   // (which must then be a scripted policy). Empty: `blue` throughout.

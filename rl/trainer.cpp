@@ -184,6 +184,11 @@ struct Trainer::Impl {
   std::vector<int> sil_len;
   int sil_episodes = 0;
   std::vector<CurriculumStage> curriculum;  // blue_curriculum, parsed
+  // Self-play (blue = self): snapshots of red's actor parameters, oldest first.
+  bool self_play = false;
+  std::deque<std::vector<float>> self_pool;
+  int next_snapshot = 0;
+  sim::Rng self_rng;
   int stop_after = -1;
   const std::atomic<bool>* stop_flag = nullptr;
 
@@ -208,6 +213,21 @@ struct Trainer::Impl {
     if (b == "maddpg") {
       blue_net = true;
       setup_learner(blue, 1, "maddpg", 202);  // the paper's opponent: standard MADDPG
+    } else if (b == "self") {
+      // Red's own actors fly blue through the side-symmetric frame: the teams must match.
+      blue_net = true;
+      self_play = true;
+      blue.team = 1;
+      blue.spec = make_team_spec(arenas[0], 1);
+      check_team_compatible(red.spec, blue.spec, "blue = self", "the blue side of this scenario");
+      MaddpgConfig mc;
+      mc.hidden = cfg.hidden;
+      mc.max_batch = std::max(cfg.batch_size, cfg.envs);
+      mc.seed = sim::mix_seed(cfg.seed, 303);
+      blue.m = std::make_unique<Maddpg>(blue.spec.agents, mc, pool.get());
+      blue.nets = blue.m.get();
+      blue.init_buffers(E);
+      self_rng = sim::Rng(sim::mix_seed(cfg.seed, 0x5e1f));
     } else if (sim::make_policy(b)) {
       for (int k = 0; k < E; ++k) blue_scripted.push_back(sim::make_policy(b));
     } else if (fs::exists(b) || b.find(".safetensors") != std::string::npos) {
@@ -220,7 +240,7 @@ struct Trainer::Impl {
       blue.init_buffers(E);
     } else {
       throw ConfigError("config key 'blue': '" + b + "' is neither a policy (" +
-                        std::string(sim::scripted_policy_names()) + ", maddpg) nor a checkpoint file");
+                        std::string(sim::scripted_policy_names()) + ", maddpg, self) nor a checkpoint file");
     }
   }
 
@@ -376,8 +396,35 @@ struct Trainer::Impl {
     }
   }
 
+  // ---------- self-play ----------
+  void snapshot_red() {
+    std::vector<float> p;
+    for (int i = 0; i < red.m->num_agents(); ++i) {
+      const Mlp& a = red.m->nets(i).actor;
+      p.insert(p.end(), a.params(), a.params() + a.num_params());
+    }
+    self_pool.push_back(std::move(p));
+    if (int(self_pool.size()) > cfg.self_play_pool) self_pool.pop_front();
+  }
+
+  // Before a round: take a snapshot when one is due, then fly a uniformly drawn one.
+  void pick_self_opponent() {
+    if (self_pool.empty() || episodes_done >= next_snapshot) {
+      snapshot_red();
+      next_snapshot = episodes_done + cfg.self_play_every;
+    }
+    const std::vector<float>& p = self_pool[self_rng.below(uint32_t(self_pool.size()))];
+    size_t at = 0;
+    for (int i = 0; i < blue.m->num_agents(); ++i) {
+      Mlp& a = blue.m->nets(i).actor;
+      std::copy_n(p.data() + at, a.num_params(), a.params());
+      at += a.num_params();
+    }
+  }
+
   // One round: episodes [episodes_done, episodes_done + R).
   void run_round(int R) {
+    if (self_play) pick_self_opponent();
     const int U = arenas[0].num_uavs();
     const int NR = arenas[0].team_size(0);
     for (NetSide* s : {&red, &blue}) s->aloss = s->closs = s->q = 0, s->n_upd = 0;
@@ -739,6 +786,9 @@ TrainSummary Trainer::run(bool resume, const EpisodeCallback& on_episode, const 
   if (resume) {
     if (!fs::exists(latest))
       throw TrainError(m.run_dir.string() + ": nothing to resume (no checkpoints/latest)");
+    if (m.self_play)
+      throw TrainError(m.run_dir.string() + ": blue = self cannot resume (the pool of snapshots is not in the "
+                       "checkpoint)");
     if (m.cfg.bc_reg_lr > 0)
       throw TrainError(m.run_dir.string() + ": bc_reg_lr > 0 cannot resume (the demonstrations of the BC term are "
                        "not in the checkpoint))");

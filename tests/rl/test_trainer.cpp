@@ -538,6 +538,29 @@ TEST(TrainerRunFolder, BlueCurriculumFliesItsStagesInOrder) {
   EXPECT_EQ(curriculum_blue(parse_curriculum("idle:2,random:3"), "rule", 5), "rule");
 }
 
+// blue = self flies snapshots of red's own actors: with the post-warm-start
+// snapshot as the only one, the run equals one against that clone loaded as a
+// frozen checkpoint; resuming such a run is refused (the pool is not saved).
+TEST(TrainerRunFolder, SelfPlayFliesSnapshotsOfRed) {
+  const sim::Scenario s = load("5v5_rectangle.json");
+  TrainConfig c = tiny("rainbow");
+  c.episodes = 2;
+  c.bc_checkpoint = 1;
+  c.keep_checkpoints = 10;
+  const fs::path clone = fresh_dir("sp_clone");
+  Trainer(s, c, clone).run(false);
+  TrainConfig frozen = c;
+  frozen.blue = (clone / "checkpoints" / "ckpt_000000.safetensors").string();
+  TrainConfig self = c;
+  self.blue = "self";
+  self.self_play_pool = 1;
+  const fs::path a = fresh_dir("sp_frozen"), b = fresh_dir("sp_self");
+  Trainer(s, frozen, a).run(false);
+  Trainer(s, self, b).run(false);
+  EXPECT_EQ(metrics_without_wall(a), metrics_without_wall(b));
+  EXPECT_THROW(Trainer(s, self, b).run(true), TrainError);
+}
+
 // explore_discrete = 0 flies the actor's argmax heads in training rollouts: with
 // no command noise and no update, explore_random then changes nothing; with the
 // default (sampled heads) it does.
