@@ -11,17 +11,8 @@
 namespace skyisle::app {
 namespace fs = std::filesystem;
 
-const char* outcome_name(sim::Outcome o) {
-  return o == sim::Outcome::Win ? "win" : o == sim::Outcome::Loss ? "loss" : "draw";
-}
-
-const char* end_reason_name(sim::EndReason r) {
-  switch (r) {
-    case sim::EndReason::Elimination: return "elimination";
-    case sim::EndReason::Capture: return "capture";
-    case sim::EndReason::TimeLimit: return "time_limit";
-    default: return "running";
-  }
+const char* battle_end_name(sim::EndReason r) {
+  return r == sim::EndReason::None ? "running" : sim::end_reason_name(r);
 }
 
 const char* winner_name(int winner) { return winner == 0 ? "red" : winner == 1 ? "blue" : "draw"; }
@@ -71,7 +62,7 @@ nlohmann::ordered_json episode_json(int episode, const sim::EpisodeResult& r, co
   nlohmann::ordered_json j = {{"episode", episode},
                               {"seed", r.seeds.arena},
                               {"winner", winner_name(r.winner)},
-                              {"end", end_reason_name(r.metrics[0].end_reason)},
+                              {"end", battle_end_name(r.metrics[0].end_reason)},
                               {"length", r.metrics[0].length},
                               {"red", metrics_json(r.metrics[0])},
                               {"blue", metrics_json(r.metrics[1])}};

@@ -16,8 +16,8 @@
 
 namespace skyisle::app {
 
-const char* outcome_name(sim::Outcome o);        // "win" | "loss" | "draw"
-const char* end_reason_name(sim::EndReason r);   // "elimination" | "capture" | "time_limit" | "running"
+// sim::end_reason_name, but "running" for a battle that has not ended.
+const char* battle_end_name(sim::EndReason r);   // "elimination" | "capture" | "time_limit" | "running"
 const char* winner_name(int winner);             // "red" | "blue" | "draw"
 
 // BASE with _NNNN (the 0-based episode) before its extension: out.mp4 -> out_0003.mp4.

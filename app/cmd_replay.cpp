@@ -34,7 +34,7 @@ sim::Replay load(const std::string& path) {
 }
 
 // The words `replay info` and `replay export` print ("time limit", "not finished");
-// simulate and eval write end_reason_name's identifiers (battle_output.h).
+// simulate and eval write battle_end_name's identifiers (battle_output.h).
 const char* end_reason_text(sim::EndReason r) {
   switch (r) {
     case sim::EndReason::Elimination: return "elimination";

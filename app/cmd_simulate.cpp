@@ -111,7 +111,7 @@ void run_simulate(const SimulateOptions& o, CommandResult& result) {
         "%.2f kills %d losses %d | blue %s avg_reward %.2f preservation %.2f kills %d losses %d%s%s\n",
         e, (unsigned long long)r.seeds.arena,
         winner == 0 ? "red wins" : winner == 1 ? "blue wins" : "draw",
-        end_reason_name(m[0].end_reason), m[0].length, red_name.c_str(), m[0].average_reward,
+        battle_end_name(m[0].end_reason), m[0].length, red_name.c_str(), m[0].average_reward,
         m[0].preservation, m[0].kills, m[0].losses, blue_name.c_str(), m[1].average_reward,
         m[1].preservation, m[1].kills, m[1].losses, path.empty() ? "" : " | recorded ",
         path.c_str());

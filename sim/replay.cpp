@@ -65,18 +65,6 @@ const char* event_name(EventType t) {
 }
 constexpr uint8_t kMaxEventType = uint8_t(EventType::Captured);
 
-const char* outcome_name(Outcome o) {
-  return o == Outcome::Win ? "win" : o == Outcome::Loss ? "loss" : "draw";
-}
-const char* end_reason_name(EndReason r) {
-  switch (r) {
-    case EndReason::None: return "none";
-    case EndReason::Elimination: return "elimination";
-    case EndReason::Capture: return "capture";
-    case EndReason::TimeLimit: return "time_limit";
-  }
-  return "none";
-}
 
 // Shortest text that reads back to the same float (C++17 to_chars), so exports
 // are exact and readable ("0.3", not "0.30000001192092896").

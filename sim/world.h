@@ -59,6 +59,20 @@ struct Event {
 enum class Outcome : int8_t { Loss = -1, Draw = 0, Win = 1 };
 enum class EndReason : uint8_t { None, Elimination, Capture, TimeLimit };
 
+// The names replays, JSON output and the Python module use for them.
+inline const char* outcome_name(Outcome o) {
+  return o == Outcome::Win ? "win" : o == Outcome::Loss ? "loss" : "draw";
+}
+inline const char* end_reason_name(EndReason r) {
+  switch (r) {
+    case EndReason::None: return "none";
+    case EndReason::Elimination: return "elimination";
+    case EndReason::Capture: return "capture";
+    case EndReason::TimeLimit: return "time_limit";
+  }
+  return "none";
+}
+
 struct WorldState {
   int step = 0;
   int team_size[2] = {0, 0};

@@ -21,20 +21,6 @@ sim::Scenario scenario_or_raise(const std::string& json_text, const std::string&
   throw pyb::value_error(msg);
 }
 
-const char* outcome_name(sim::Outcome o) {
-  return o == sim::Outcome::Win ? "win" : o == sim::Outcome::Loss ? "loss" : "draw";
-}
-
-const char* end_reason_name(sim::EndReason r) {
-  switch (r) {
-    case sim::EndReason::None: return "none";
-    case sim::EndReason::Elimination: return "elimination";
-    case sim::EndReason::Capture: return "capture";
-    case sim::EndReason::TimeLimit: return "time_limit";
-  }
-  return "none";
-}
-
 const char* event_name(sim::EventType t) {
   switch (t) {
     case sim::EventType::Detect: return "detect";

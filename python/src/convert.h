@@ -20,8 +20,6 @@ namespace pyb = pybind11;
 // every problem as "SOURCE: PATH: MESSAGE".
 sim::Scenario scenario_or_raise(const std::string& json_text, const std::string& source);
 
-const char* outcome_name(sim::Outcome o);
-const char* end_reason_name(sim::EndReason r);
 const char* event_name(sim::EventType t);
 const char* team_name(int team);
 
