@@ -299,10 +299,12 @@ void run_bench_sim(const BenchSimOptions& o) {
 CLI::App* add_bench_command(CLI::App& app, CommandResult& result) {
   (void)result;
   CLI::App* bench = app.add_subcommand("bench", "Benchmarks (simulation; training and rendering add theirs)");
+  bench->footer("Example: skyisle bench sim --threads 2   (README \"Performance\")");
   bench->require_subcommand(1);
   auto opts = std::make_shared<BenchSimOptions>();
   CLI::App* simc = bench->add_subcommand(
       "sim", "Env steps/s with random actions, against independent threads and a bare Box2D step");
+  simc->footer("Example: skyisle bench sim --threads 2 --repeat 5; skyisle bench sim --sweep");
   simc->add_option("--scenario", opts->scenario,
                    "Scenario JSON (default scenarios/10v10_rectangle.json, else a built-in 10v10)");
   simc->add_option("--steps", opts->steps, "Steps per env per repeat")->capture_default_str();

@@ -256,6 +256,7 @@ void add_bench_render_command(CLI::App& bench, CommandResult& result) {
   (void)result;
   auto o = std::make_shared<BenchRenderOptions>();
   CLI::App* c = bench.add_subcommand("render", "Off-screen arena frames/s (OSMesa, build + draw + readback)");
+  c->footer("Example: skyisle bench render --size 1280x720; skyisle bench render --replay battle.skyrep --baseline");
   c->add_option("--size", o->size, "Frame size WxH")->capture_default_str();
   c->add_option("--frames", o->frames, "Frames per repeat")->capture_default_str();
   c->add_option("--repeat", o->repeat, "Repeats; the median is reported (default 5; 3 with --replay)");

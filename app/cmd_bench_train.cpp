@@ -211,6 +211,7 @@ void run_bench_train(const BenchTrainArgs& a) {
 void add_bench_train_command(CLI::App& bench, CommandResult&) {
   auto a = std::make_shared<BenchTrainArgs>();
   CLI::App* c = bench.add_subcommand("train", "MADDPG update throughput and GFLOP/s beside an SGEMM peak, rollout speed, memory (README: Performance)");
+  c->footer("Example: skyisle bench train --agents 7 --batch 256 --peer");
   c->add_option("--agents", a->agents, "Team size N of the N v N rectangle scenario (default 7)");
   c->add_option("--batch", a->batch, "Batch size (default 256)");
   c->add_option("--scenario", a->scenario, "Scenario file instead of --agents");

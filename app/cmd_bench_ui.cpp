@@ -25,6 +25,7 @@ void add_bench_ui_command(CLI::App& bench, CommandResult& result) {
   };
   auto o = std::make_shared<Opts>();
   CLI::App* cmd = bench.add_subcommand("ui", "Editor UI frames/s off-screen (target >= 30 at 1600x900)");
+  cmd->footer("Example: skyisle bench ui --size 1600x900 --frames 120");
   cmd->add_option("--size", o->size, "Display size WxH")->capture_default_str();
   cmd->add_option("--frames", o->frames, "Frames per repeat")->capture_default_str();
   cmd->add_option("--repeat", o->repeat, "Repeats (median reported)")->capture_default_str();

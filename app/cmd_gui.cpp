@@ -18,6 +18,7 @@ void add_gui_command(CLI::App& app, CommandResult& result) {
   };
   auto o = std::make_shared<Opts>();
   CLI::App* cmd = app.add_subcommand("gui", "Open the editor / replay viewer / dashboard in a window (needs DISPLAY)");
+  cmd->footer("Example: skyisle gui scenarios/default.json   (skyisle gui battle.skyrep, skyisle gui runs/r1)");
   cmd->add_option("file", o->w.open, "Scenario .json, replay .skyrep or training run folder");
   cmd->add_option("--size", o->size, "Window size WxH")->capture_default_str();
   cmd->add_option("--frames", o->w.frames, "Close after N frames (0 = run until closed)")->check(CLI::NonNegativeNumber);

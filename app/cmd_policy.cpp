@@ -168,6 +168,7 @@ void add_policy_command(CLI::App& app, CommandResult&) {
   auto a = std::make_shared<PolicyActArgs>();
   CLI::App* p = app.add_subcommand("policy", "Inspect trained policies");
   p->require_subcommand(1);
+  p->footer("Example: skyisle policy export runs/r1 --out my_policy.safetensors; skyisle policy act my_policy.safetensors --agent red/0 --obs obs.csv");
   CLI::App* c = p->add_subcommand("act", "Print an actor's outputs per head for observation vectors");
   c->add_option("checkpoint", a->checkpoint, "Checkpoint (.safetensors) or run folder")->required();
   c->add_option("--agent", a->agent, "red/K or blue/K")->required();

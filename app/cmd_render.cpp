@@ -116,6 +116,8 @@ void add_render_command(CLI::App& app, CommandResult& result) {
   auto o = std::make_shared<RenderCliOptions>();
   CLI::App* c = app.add_subcommand(
       "render", "Render a replay to PNG frames / video, or a scenario's initial state to a PNG (off-screen, OSMesa)");
+  c->footer("Example: skyisle render battle.skyrep --out frames --video battle.mp4 --every 2\n"
+            "         skyisle render scenarios/default.json --out default.png");
   c->add_option("input", o->input, "REPLAY.skyrep or SCENARIO.json")->required();
   c->add_option("--out", o->out, "Frames folder (replay: DIR/frame_000123.png) or FILE.png (scenario)");
   c->add_option("--every", o->every, "Draw every K-th frame")->capture_default_str();

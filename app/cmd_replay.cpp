@@ -132,19 +132,25 @@ void run_export(const ReplayOptions& o) {
 void add_replay_command(CLI::App& app, CommandResult& result) {
   auto opts = std::make_shared<ReplayOptions>();
   CLI::App* cmd = app.add_subcommand("replay", "inspect, verify and export .skyrep replays");
+  cmd->footer("Example: skyisle replay info battle.skyrep --json\n"
+              "         skyisle replay verify battle.skyrep\n"
+              "         skyisle replay export battle.skyrep --format csv --out battle.csv");
   cmd->require_subcommand(1);
 
   CLI::App* info = cmd->add_subcommand("info", "print the header, outcome and metrics per team");
   info->add_option("file", opts->file, ".skyrep file")->required();
+  info->footer("Example: skyisle replay info battle.skyrep --json");
   info->add_flag("--json", opts->json, "print JSON instead of text");
   info->callback([opts] { run_info(*opts); });
 
   CLI::App* verify = cmd->add_subcommand(
       "verify", "re-simulate from the embedded scenario, seed and recorded actions; compare every frame");
+  verify->footer("Example: skyisle replay verify tests/data/replays/mid_battle_7v7.skyrep");
   verify->add_option("file", opts->file, ".skyrep file")->required();
   verify->callback([opts, &result] { run_verify(*opts, result); });
 
   CLI::App* exp = cmd->add_subcommand("export", "export the replay as JSON or CSV (one row per uav per frame)");
+  exp->footer("Example: skyisle replay export battle.skyrep --format csv --out battle.csv");
   exp->add_option("file", opts->file, ".skyrep file")->required();
   exp->add_option("--format", opts->format, "json or csv")
       ->check(CLI::IsMember({"json", "csv"}))

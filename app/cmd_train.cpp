@@ -130,6 +130,8 @@ void run_train(const TrainArgs& a) {
 void add_train_command(CLI::App& app, CommandResult&) {
   auto a = std::make_shared<TrainArgs>();
   CLI::App* c = app.add_subcommand("train", "Train red with Rainbow-MADDPG (or an ablation variant), headless");
+  c->footer("Example: skyisle train scenarios/5v5_rectangle.json --variant rainbow --blue rule --episodes 150 "
+            "--max-steps 1000 --seed 1 --out runs/r1   (docs/training.md)");
   c->add_option("scenario", a->scenario, "Scenario JSON file")->required();
   a->o_variant = c->add_option("--variant", a->variant, "maddpg | maddpg+per | maddpg+per+nstep | rainbow");
   a->o_blue = c->add_option("--blue", a->blue, "Blue side: idle | random | rule | maddpg (learning alongside) | self (snapshots of red, docs/training.md) | CHECKPOINT");

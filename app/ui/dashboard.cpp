@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -28,10 +29,24 @@ std::string read_text(const fs::path& p) {
   return ss.str();
 }
 
+// Floats to 6 significant digits for reading: run files store doubles at full
+// precision (0.9999999999999999), which says nothing more to a reader than 1.0.
+void round_floats_for_display(nlohmann::json& j) {
+  if (j.is_number_float()) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.6g", j.get<double>());
+    j = std::strtod(buf, nullptr);
+  } else if (j.is_structured()) {
+    for (auto& v : j) round_floats_for_display(v);
+  }
+}
+
 std::string pretty_json(const fs::path& p) {
   if (!fs::exists(p)) return "(no " + p.filename().string() + ")";
   try {
-    return nlohmann::json::parse(read_text(p)).dump(2);
+    nlohmann::json j = nlohmann::json::parse(read_text(p));
+    round_floats_for_display(j);
+    return j.dump(2);
   } catch (const std::exception& e) {
     return p.string() + ": invalid JSON: " + e.what();
   }

@@ -3,6 +3,7 @@
 add_executable(ui_tests
   ${CMAKE_CURRENT_LIST_DIR}/test_editor_state.cpp
   ${CMAKE_CURRENT_LIST_DIR}/test_editor_rows.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/test_dashboard.cpp
   ${CMAKE_CURRENT_LIST_DIR}/test_ui_script.cpp
   ${CMAKE_CURRENT_LIST_DIR}/test_ui_snapshots.cpp
 )

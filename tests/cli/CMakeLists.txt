@@ -1,5 +1,5 @@
 # tests/cli — end-to-end tests of `skyisle simulate`, `eval` and `policy` on the
-# committed runs in tests/data/runs (one ctest per case of eval_cli_test.sh).
+# runs they train themselves (one ctest per case of eval_cli_test.sh).
 if(TARGET skyisle)
   foreach(case same_battle eval_json record_numbering blue_maddpg blue_checkpoint scenario_from_checkpoint
                policy_export policy_act_errors bad_checkpoints)
@@ -15,4 +15,6 @@ if(TARGET skyisle)
                      ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/scenario_${case} ${case})
     set_tests_properties(cli_scenario_${case} PROPERTIES TIMEOUT 300)
   endforeach()
+  # Every command's --help shows an example and cites only the repository's own documents.
+  add_test(NAME cli_help_examples COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/help_cli_test.sh $<TARGET_FILE:skyisle>)
 endif()
