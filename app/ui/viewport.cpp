@@ -1,25 +1,30 @@
 // app/ui/viewport.cpp — see viewport.h.
 #include "app/ui/viewport.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
 #include "app/ui/widget_registry.h"
+#include "render/palette.h"
 #include "sim/geometry.h"
 
 namespace skyisle::app::ui {
 namespace {
 
-constexpr ImU32 kWater = IM_COL32(22, 58, 92, 255);
-constexpr ImU32 kGrid = IM_COL32(40, 82, 120, 255);
-constexpr ImU32 kLand = IM_COL32(196, 178, 120, 255);
-constexpr ImU32 kObjective = IM_COL32(122, 186, 96, 255);
-constexpr ImU32 kSolid = IM_COL32(120, 104, 86, 255);
-constexpr ImU32 kOutline = IM_COL32(40, 30, 20, 255);
+// The arena itself (water, grid, islands, teams, border) takes its colours from
+// render/'s palette (assets/palette.json), so the editor and the rendered
+// frames show one map. The colours below mark editor state only.
+constexpr ImU32 kSolid = IM_COL32(120, 104, 86, 255);     // solid terrain (crash on contact)
 constexpr ImU32 kSelected = IM_COL32(255, 255, 255, 255);
 constexpr ImU32 kInvalid = IM_COL32(255, 60, 60, 255);
-constexpr ImU32 kRed = IM_COL32(230, 70, 60, 255);
-constexpr ImU32 kBlue = IM_COL32(70, 140, 240, 255);
+
+ImU32 im_colour(render::Rgba c) { return IM_COL32(c.r, c.g, c.b, c.a); }
+
+const render::Palette& palette() {
+  static const render::Palette p = render::default_palette();  // immutable once parsed
+  return p;
+}
 
 // Round to 0.1 u: mouse positions become short, stable JSON numbers.
 double snap(double v) { return std::round(v * 10.0) / 10.0; }
@@ -58,19 +63,24 @@ sim::Vec2 rotate_handle_position(const sim::Island& is) {
 }
 
 void draw_arena(ImDrawList* dl, const MapView& view, const sim::Scenario& s, int selected) {
+  const render::Palette& P = palette();
   const ImVec2 a = view.to_screen({0, s.map_size.y}), b = view.to_screen({s.map_size.x, 0});
-  dl->AddRectFilled(a, b, kWater);
-  for (double x = 100; x < s.map_size.x; x += 100)
-    dl->AddLine(view.to_screen({x, 0}), view.to_screen({x, s.map_size.y}), kGrid);
-  for (double y = 100; y < s.map_size.y; y += 100)
-    dl->AddLine(view.to_screen({0, y}), view.to_screen({s.map_size.x, y}), kGrid);
+  dl->AddRectFilled(a, b, im_colour(P.water));
+  // Grid as in rendered frames, but never denser than one line per 4 pixels.
+  double spacing = std::max<double>(P.grid_spacing_u, 1.0);
+  while (spacing * view.scale < 4.0) spacing *= 10.0;
+  for (double x = spacing; x < s.map_size.x; x += spacing)
+    dl->AddLine(view.to_screen({x, 0}), view.to_screen({x, s.map_size.y}), im_colour(P.grid));
+  for (double y = spacing; y < s.map_size.y; y += spacing)
+    dl->AddLine(view.to_screen({0, y}), view.to_screen({s.map_size.x, y}), im_colour(P.grid));
   for (size_t i = 0; i < s.islands.size(); ++i) {
     const sim::Island& is = s.islands[i];
     const sim::Polygon outline = sim::island_outline(is);
     const bool bad = !sim::polygon_problem(outline).empty();
-    const ImU32 fill = is.objective ? kObjective : is.solid ? kSolid : kLand;
+    const ImU32 fill = is.objective ? im_colour(P.objective_fill) : is.solid ? kSolid : im_colour(P.island_fill);
+    const ImU32 line = im_colour(is.objective ? P.objective_outline : P.island_outline);
     const bool sel = int(i) == selected;
-    draw_polygon(dl, view, outline, fill, bad ? kInvalid : sel ? kSelected : kOutline, sel ? 3.0f : 1.5f);
+    draw_polygon(dl, view, outline, fill, bad ? kInvalid : sel ? kSelected : line, sel ? 3.0f : 1.5f);
     // A polygon has no centre field: its label goes at the outline's centroid.
     const ImVec2 c = view.to_screen(is.shape == sim::IslandShape::Polygon && !outline.empty() ? sim::centroid(outline)
                                                                                                 : is.center);
@@ -78,15 +88,16 @@ void draw_arena(ImDrawList* dl, const MapView& view, const sim::Scenario& s, int
     const ImVec2 ts = ImGui::CalcTextSize(label.c_str());
     dl->AddText(ImVec2(c.x - ts.x * 0.5f, c.y - ts.y * 0.5f), IM_COL32(20, 20, 20, 255), label.c_str());
     if (is.objective)
-      dl->AddCircle(c, 10.0f * view.scale, IM_COL32(255, 215, 0, 255), 24, 2.0f);
+      dl->AddCircle(c, 10.0f * view.scale, im_colour(P.contested), 24, 2.0f);
   }
   for (int t = 0; t < 2; ++t) {
     const sim::Vec2 sc = s.spawn_center(t);
-    dl->AddCircle(view.to_screen(sc), float(s.team(t).spawn_radius) * view.scale, t == 0 ? kRed : kBlue, 32, 2.0f);
+    const ImU32 team = im_colour(P.team(t));
+    dl->AddCircle(view.to_screen(sc), float(s.team(t).spawn_radius) * view.scale, team, 32, 2.0f);
     const std::string n = (t == 0 ? "red " : "blue ") + std::to_string(s.team(t).size);
-    dl->AddText(view.to_screen({sc.x - 12, sc.y + 6}), t == 0 ? kRed : kBlue, n.c_str());
+    dl->AddText(view.to_screen({sc.x - 12, sc.y + 6}), team, n.c_str());
   }
-  dl->AddRect(a, b, IM_COL32(200, 200, 200, 255), 0.0f, 0, 2.0f);
+  dl->AddRect(a, b, im_colour(P.map_border), 0.0f, 0, 2.0f);
 }
 
 void draw_editor_viewport(EditorState& ed, ViewportDrag& drag, const Layout& layout) {
