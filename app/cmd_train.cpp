@@ -60,7 +60,7 @@ void run_train(const TrainArgs& a) {
   try {
     if (!a.config_file.empty()) cfg = rl::load_config_file(a.config_file);
     if (out.empty()) {
-      std::string variant = a.o_variant->count() ? a.variant : cfg.variant;
+      std::string variant = a.o_variant->count() ? a.variant : std::string(rl::variant_name(cfg.variant));
       for (char& c : variant)
         if (c == '+') c = '-';
       out = "runs/" + scenario.name + "_" + variant;
@@ -68,7 +68,7 @@ void run_train(const TrainArgs& a) {
     // A resumed run starts from the run folder's own config; flags override it.
     if (a.resume && a.config_file.empty() && fs::exists(fs::path(out) / "config.json"))
       cfg = rl::load_config_file((fs::path(out) / "config.json").string());
-    if (a.o_variant->count()) cfg.variant = a.variant;
+    if (a.o_variant->count()) rl::set_value(cfg, "variant", a.variant);
     if (a.o_blue->count()) cfg.blue = a.blue;
     if (a.o_episodes->count()) cfg.episodes = a.episodes;
     if (a.o_max_steps->count()) cfg.max_steps = a.max_steps;
@@ -81,7 +81,7 @@ void run_train(const TrainArgs& a) {
   }
   const bool tty = ::isatty(fileno(stderr));
   std::fprintf(stderr, "train: %s, variant %s, blue %s, %d episodes x <= %d steps, seed %llu -> %s\n",
-               scenario.name.c_str(), cfg.variant.c_str(), cfg.blue.c_str(), cfg.episodes, cfg.max_steps,
+               scenario.name.c_str(), rl::variant_name(cfg.variant), cfg.blue.c_str(), cfg.episodes, cfg.max_steps,
                (unsigned long long)cfg.seed, out.c_str());
   try {
     rl::Trainer trainer(scenario, cfg, out);

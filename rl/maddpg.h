@@ -43,8 +43,6 @@
 
 namespace skyisle::rl {
 
-enum class PriorityMode : uint8_t { Mean, Max };
-
 struct MaddpgConfig {
   int hidden = 64;
   float actor_lr = 1e-4f;      // paper Table 2

@@ -42,6 +42,9 @@
 
 namespace skyisle::rl {
 
+// How the agents' TD errors of one joint transition become its one priority.
+enum class PriorityMode : uint8_t { Mean, Max };
+
 struct AgentSpec {
   int obs_dim = 0;
   int continuous = 2;                 // continuous action floats (tanh heads)

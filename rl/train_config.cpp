@@ -8,13 +8,19 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <type_traits>
 #include <variant>
 
 namespace skyisle::rl {
 namespace {
 
 using Member = std::variant<int TrainConfig::*, int64_t TrainConfig::*, uint64_t TrainConfig::*,
-                            double TrainConfig::*, std::string TrainConfig::*>;
+                            double TrainConfig::*, std::string TrainConfig::*, Variant TrainConfig::*,
+                            PriorityMode TrainConfig::*, AllocationChoice TrainConfig::*,
+                            SilFilter TrainConfig::*, CheckpointBuffer TrainConfig::*>;
+
+template <typename T>
+constexpr bool is_config_enum = std::is_enum_v<T>;
 
 struct Field {
   const char* key;
@@ -143,29 +149,43 @@ void require(bool ok, const std::string& key, const std::string& what) {
 
 }  // namespace
 
-const char* variant_name(Variant v) {
-  switch (v) {
-    case Variant::Maddpg: return "maddpg";
-    case Variant::MaddpgPer: return "maddpg+per";
-    case Variant::MaddpgPerNstep: return "maddpg+per+nstep";
-    case Variant::Rainbow: return "rainbow";
-  }
-  return "?";
+template <>
+std::span<const EnumName<Variant>> enum_names<Variant>() {
+  static constexpr EnumName<Variant> n[] = {{Variant::Maddpg, "maddpg"},
+                                            {Variant::MaddpgPer, "maddpg+per"},
+                                            {Variant::MaddpgPerNstep, "maddpg+per+nstep"},
+                                            {Variant::Rainbow, "rainbow"}};
+  return n;
+}
+template <>
+std::span<const EnumName<PriorityMode>> enum_names<PriorityMode>() {
+  static constexpr EnumName<PriorityMode> n[] = {{PriorityMode::Mean, "mean"}, {PriorityMode::Max, "max"}};
+  return n;
+}
+template <>
+std::span<const EnumName<AllocationChoice>> enum_names<AllocationChoice>() {
+  static constexpr EnumName<AllocationChoice> n[] = {{AllocationChoice::Auto, "auto"},
+                                                     {AllocationChoice::Scenario, "scenario"},
+                                                     {AllocationChoice::Individual, "individual"},
+                                                     {AllocationChoice::Team, "team"},
+                                                     {AllocationChoice::Dynamic, "dynamic"}};
+  return n;
+}
+template <>
+std::span<const EnumName<SilFilter>> enum_names<SilFilter>() {
+  static constexpr EnumName<SilFilter> n[] = {{SilFilter::Win, "win"}, {SilFilter::Capture, "capture"}};
+  return n;
+}
+template <>
+std::span<const EnumName<CheckpointBuffer>> enum_names<CheckpointBuffer>() {
+  static constexpr EnumName<CheckpointBuffer> n[] = {
+      {CheckpointBuffer::Auto, "auto"}, {CheckpointBuffer::Always, "always"}, {CheckpointBuffer::Never, "never"}};
+  return n;
 }
 
-Variant parse_variant(const std::string& s) {
-  for (Variant v : {Variant::Maddpg, Variant::MaddpgPer, Variant::MaddpgPerNstep, Variant::Rainbow})
-    if (s == variant_name(v)) return v;
-  throw ConfigError("unknown variant '" + s +
-                    "' (expected maddpg, maddpg+per, maddpg+per+nstep or rainbow)");
-}
-
-bool TrainConfig::uses_per() const { return variant_enum() != Variant::Maddpg; }
-bool TrainConfig::uses_nstep() const {
-  Variant v = variant_enum();
-  return v == Variant::MaddpgPerNstep || v == Variant::Rainbow;
-}
-bool TrainConfig::uses_bc() const { return variant_enum() == Variant::Rainbow; }
+bool TrainConfig::uses_per() const { return variant != Variant::Maddpg; }
+bool TrainConfig::uses_nstep() const { return variant == Variant::MaddpgPerNstep || variant == Variant::Rainbow; }
+bool TrainConfig::uses_bc() const { return variant == Variant::Rainbow; }
 
 const std::vector<std::string>& config_keys() {
   static const std::vector<std::string> keys = [] {
@@ -198,6 +218,8 @@ void set_value(TrainConfig& c, const std::string& key, const std::string& value)
         using T = std::remove_reference_t<decltype(c.*m)>;
         if constexpr (std::is_same_v<T, std::string>) {
           c.*m = value;
+        } else if constexpr (is_config_enum<T>) {
+          c.*m = parse_enum<T>(key, value);
         } else if constexpr (std::is_same_v<T, double>) {
           c.*m = parse_double(key, value);
         } else {
@@ -253,7 +275,6 @@ const std::string& curriculum_blue(const std::vector<CurriculumStage>& stages, c
 }
 
 void validate_config(const TrainConfig& c) {
-  parse_variant(c.variant);
   parse_curriculum(c.blue_curriculum);
   require(c.blue_curriculum.empty() || c.blue == "idle" || c.blue == "random" || c.blue == "rule",
           "blue_curriculum", "needs a scripted blue (idle, random or rule) after its stages, not '" + c.blue + "'");
@@ -278,8 +299,6 @@ void validate_config(const TrainConfig& c) {
   require(c.per_alpha >= 0, "per_alpha", "must be >= 0");
   require(c.per_beta0 >= 0 && c.per_beta0 <= 1, "per_beta0", "must be in [0, 1]");
   require(c.per_eps > 0, "per_eps", "must be > 0");
-  require(c.priority_mode == "mean" || c.priority_mode == "max", "priority_mode",
-          "must be mean or max, got '" + c.priority_mode + "'");
   require(c.nstep >= 1 && c.nstep <= 64, "nstep", "must be in 1..64");
   require(c.warmup_steps >= 0, "warmup_steps", "must be >= 0");
   require(c.train_every >= 1, "train_every", "must be >= 1");
@@ -293,8 +312,6 @@ void validate_config(const TrainConfig& c) {
   require(c.bc_reg_steps >= 1 && c.bc_reg_steps <= 64, "bc_reg_steps", "must be in 1..64");
   require(c.sil_share >= 0 && c.sil_share <= 1, "sil_share", "must be in [0, 1]");
   require(c.sil_share == 0 || c.bc_reg_lr > 0, "sil_share", "needs bc_reg_lr > 0 (self-imitation is part of the BC term)");
-  require(c.sil_filter == "win" || c.sil_filter == "capture", "sil_filter",
-          "must be win or capture, got '" + c.sil_filter + "'");
   require(c.sil_capacity >= 1, "sil_capacity", "must be >= 1");
   require(!c.bc_source.empty(), "bc_source", "must be rule or a checkpoint path");
   require(c.bc_episodes >= 0, "bc_episodes", "must be >= 0");
@@ -308,14 +325,8 @@ void validate_config(const TrainConfig& c) {
   require(c.bc_dagger_episodes >= 0, "bc_dagger_episodes", "must be >= 0");
   require(c.bc_dagger_expert_share >= 0 && c.bc_dagger_expert_share <= 1, "bc_dagger_expert_share",
           "must be in [0, 1]");
-  const auto& ra = c.reward_allocation;
-  require(ra == "auto" || ra == "scenario" || ra == "individual" || ra == "team" || ra == "dynamic",
-          "reward_allocation", "must be auto, scenario, individual, team or dynamic, got '" + ra + "'");
   require(c.checkpoint_every >= 1, "checkpoint_every", "must be >= 1");
   require(c.keep_checkpoints >= 1, "keep_checkpoints", "must be >= 1");
-  const auto& cb = c.checkpoint_buffer;
-  require(cb == "auto" || cb == "always" || cb == "never", "checkpoint_buffer",
-          "must be auto, always or never, got '" + cb + "'");
   require(c.checkpoint_buffer_max_mb >= 0, "checkpoint_buffer_max_mb", "must be >= 0");
 }
 
@@ -324,7 +335,15 @@ std::string config_to_json(const TrainConfig& c) {
   j["format"] = "skyisle.train_config";
   j["version"] = 1;
   for (const auto& f : fields())
-    std::visit([&](auto m) { j[f.key] = c.*m; }, f.member);
+    std::visit(
+        [&](auto m) {
+          using T = std::remove_reference_t<decltype(c.*m)>;
+          if constexpr (is_config_enum<T>)
+            j[f.key] = enum_name(c.*m);
+          else
+            j[f.key] = c.*m;
+        },
+        f.member);
   return j.dump(2) + "\n";
 }
 
@@ -349,6 +368,13 @@ TrainConfig config_from_json(const std::string& text, const std::string& source)
           if constexpr (std::is_same_v<T, std::string>) {
             if (!v.is_string()) throw ConfigError(source + ": " + key + ": expected a string");
             c.*m = v.get<std::string>();
+          } else if constexpr (is_config_enum<T>) {
+            if (!v.is_string()) throw ConfigError(source + ": " + key + ": expected one of " + enum_choices<T>());
+            try {
+              c.*m = parse_enum<T>(key, v.get<std::string>());
+            } catch (const ConfigError& e) {
+              throw ConfigError(source + ": " + e.what());
+            }
           } else if constexpr (std::is_same_v<T, double>) {
             if (!v.is_number()) throw ConfigError(source + ": " + key + ": expected a number");
             c.*m = v.get<double>();

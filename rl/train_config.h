@@ -5,9 +5,12 @@
 // logit regulariser 1e-3) or are ours and say so.
 #pragma once
 #include <cstdint>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "rl/prioritized_replay.h"
 
 namespace skyisle::rl {
 
@@ -18,13 +21,57 @@ class ConfigError : public std::runtime_error {
 
 // The paper's ablation (section 4, Figure 6): one switch picks the components.
 enum class Variant : uint8_t { Maddpg, MaddpgPer, MaddpgPerNstep, Rainbow };
-const char* variant_name(Variant v);
+// Reward allocation of the learning side: auto = dynamic for rainbow (paper
+// 2.1.3), the scenario's own otherwise; scenario = always the scenario's.
+enum class AllocationChoice : uint8_t { Auto, Scenario, Individual, Team, Dynamic };
+// Which episodes self-imitation keeps (docs/training.md).
+enum class SilFilter : uint8_t { Win, Capture };
+// Whether checkpoints include the replay buffer (bit-exact resume needs it).
+enum class CheckpointBuffer : uint8_t { Auto, Always, Never };
+
+// The config's one table of names per enum (config.json and --set spell them so).
+template <typename E>
+struct EnumName {
+  E value;
+  const char* name;
+};
+template <typename E>
+std::span<const EnumName<E>> enum_names();
+template <> std::span<const EnumName<Variant>> enum_names<Variant>();
+template <> std::span<const EnumName<PriorityMode>> enum_names<PriorityMode>();
+template <> std::span<const EnumName<AllocationChoice>> enum_names<AllocationChoice>();
+template <> std::span<const EnumName<SilFilter>> enum_names<SilFilter>();
+template <> std::span<const EnumName<CheckpointBuffer>> enum_names<CheckpointBuffer>();
+
+template <typename E>
+const char* enum_name(E v) {
+  for (const EnumName<E>& n : enum_names<E>())
+    if (n.value == v) return n.name;
+  return "?";
+}
+// "a, b or c": the valid names, for error messages.
+template <typename E>
+std::string enum_choices() {
+  std::string out;
+  const auto names = enum_names<E>();
+  for (size_t i = 0; i < names.size(); ++i)
+    out += std::string(i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i].name;
+  return out;
+}
+// Throws ConfigError "config key 'KEY': must be a, b or c, got 'x'".
+template <typename E>
+E parse_enum(const std::string& key, const std::string& text) {
+  for (const EnumName<E>& n : enum_names<E>())
+    if (text == n.name) return n.value;
+  throw ConfigError("config key '" + key + "': must be " + enum_choices<E>() + ", got '" + text + "'");
+}
+inline const char* variant_name(Variant v) { return enum_name(v); }
 // Throws ConfigError listing the valid names.
-Variant parse_variant(const std::string& s);
+inline Variant parse_variant(const std::string& s) { return parse_enum<Variant>("variant", s); }
 
 struct TrainConfig {
   // --- run shape (paper Table 2) ---
-  std::string variant = "rainbow";  // maddpg | maddpg+per | maddpg+per+nstep | rainbow
+  Variant variant = Variant::Rainbow;  // maddpg | maddpg+per | maddpg+per+nstep | rainbow
   std::string blue = "rule";        // idle | random | rule | maddpg | self | PATH.safetensors (frozen)
   // blue = self (ours; docs/training.md): blue flies frozen snapshots of red's own
   // actors (the side-symmetric frame), one drawn per episode round from a pool of
@@ -56,7 +103,7 @@ struct TrainConfig {
   double per_alpha = 0.6;           // paper 4.1 (Schaul et al.)
   double per_beta0 = 0.4;           // IS exponent, annealed linearly to 1 over the run
   double per_eps = 1e-6;            // paper eq. priority (|delta| + eps)
-  std::string priority_mode = "mean";  // global priority over agents' TD errors: mean | max
+  PriorityMode priority_mode = PriorityMode::Mean;  // global priority over agents' TD errors: mean | max
   int nstep = 3;                    // paper 4.1 (Hessel et al.); used by the *nstep variants
   // --- cadence (public MADDPG code trains every 100 steps after a warm-up) ---
   int warmup_steps = 1024;          // ours: transitions stored before the first update
@@ -100,17 +147,16 @@ struct TrainConfig {
   // batch from them (needs bc_reg_lr > 0). sil_filter: which episodes count,
   // win | capture; sil_capacity: unit-steps kept per agent (a ring).
   double sil_share = 0.0;
-  std::string sil_filter = "win";
+  SilFilter sil_filter = SilFilter::Win;
   int sil_capacity = 50000;
   // --- reward allocation: auto = dynamic for rainbow (paper 2.1.3), the scenario's otherwise ---
-  std::string reward_allocation = "auto";  // auto | scenario | individual | team | dynamic
+  AllocationChoice reward_allocation = AllocationChoice::Auto;  // auto | scenario | individual | team | dynamic
   // --- checkpoints ---
   int checkpoint_every = 10;        // episodes between checkpoints (and always at the end)
   int keep_checkpoints = 3;         // older ckpt_*.safetensors are removed (latest kept)
-  std::string checkpoint_buffer = "auto";  // auto | always | never: include the replay buffer
+  CheckpointBuffer checkpoint_buffer = CheckpointBuffer::Auto;  // auto | always | never: include the replay buffer
   int checkpoint_buffer_max_mb = 1024;     // auto: include it while it is at most this big
 
-  Variant variant_enum() const { return parse_variant(variant); }
   bool uses_per() const;
   bool uses_nstep() const;
   bool uses_bc() const;

@@ -101,11 +101,15 @@ double available_memory_bytes() {
 }
 
 sim::RewardAllocation allocation_for(const TrainConfig& c, sim::RewardAllocation scenario_alloc) {
-  const auto& a = c.reward_allocation;
-  if (a == "individual") return sim::RewardAllocation::Individual;
-  if (a == "team") return sim::RewardAllocation::Team;
-  if (a == "dynamic") return sim::RewardAllocation::Dynamic;
-  if (a == "auto" && c.uses_bc()) return sim::RewardAllocation::Dynamic;  // rainbow: paper 2.1.3
+  switch (c.reward_allocation) {
+    case AllocationChoice::Individual: return sim::RewardAllocation::Individual;
+    case AllocationChoice::Team: return sim::RewardAllocation::Team;
+    case AllocationChoice::Dynamic: return sim::RewardAllocation::Dynamic;
+    case AllocationChoice::Auto:
+      if (c.uses_bc()) return sim::RewardAllocation::Dynamic;  // rainbow: paper 2.1.3
+      return scenario_alloc;
+    case AllocationChoice::Scenario: return scenario_alloc;
+  }
   return scenario_alloc;
 }
 
@@ -212,7 +216,7 @@ struct Trainer::Impl {
     const std::string& b = cfg.blue;
     if (b == "maddpg") {
       blue_net = true;
-      setup_learner(blue, 1, "maddpg", 202);  // the paper's opponent: standard MADDPG
+      setup_learner(blue, 1, Variant::Maddpg, 202);  // the paper's opponent: standard MADDPG
     } else if (b == "self") {
       // Red's own actors fly blue through the side-symmetric frame: the teams must match.
       blue_net = true;
@@ -250,7 +254,7 @@ struct Trainer::Impl {
     MemoryEstimate m = estimate_side(make_team_spec(arenas[0], 0).agents, cfg, cfg.uses_per());
     if (cfg.blue == "maddpg") {
       TrainConfig bc = cfg;
-      bc.variant = "maddpg";
+      bc.variant = Variant::Maddpg;
       MemoryEstimate b = estimate_side(make_team_spec(arenas[0], 1).agents, bc, false);
       m.buffer += b.buffer;
       m.nets += b.nets;
@@ -274,7 +278,7 @@ struct Trainer::Impl {
     throw ConfigError(buf);
   }
 
-  void setup_learner(NetSide& s, int team, const std::string& variant, uint64_t salt) {
+  void setup_learner(NetSide& s, int team, Variant variant, uint64_t salt) {
     TrainConfig vc = cfg;
     vc.variant = variant;
     s.team = team;
@@ -289,7 +293,7 @@ struct Trainer::Impl {
     mc.logit_reg = float(cfg.logit_reg);
     mc.temperature = float(cfg.gumbel_temperature);
     mc.max_batch = std::max(cfg.batch_size, cfg.envs);
-    mc.priority = cfg.priority_mode == "max" ? PriorityMode::Max : PriorityMode::Mean;
+    mc.priority = cfg.priority_mode;
     mc.seed = sim::mix_seed(cfg.seed, salt);
     s.m = std::make_unique<Maddpg>(s.spec.agents, mc, pool.get());
     s.nets = s.m.get();
@@ -517,7 +521,7 @@ struct Trainer::Impl {
   // A finished episode of env k that passes sil_filter goes into the BC term's own ring.
   void keep_own_episode(int k) {
     const sim::EpisodeMetrics& em = ep_metrics[size_t(k)];
-    if (em.outcome != sim::Outcome::Win || (cfg.sil_filter == "capture" && !em.captured)) return;
+    if (em.outcome != sim::Outcome::Win || (cfg.sil_filter == SilFilter::Capture && !em.captured)) return;
     const size_t K = size_t(k), N = red.spec.agents.size();
     for (int t = 0; t < sil_len[K]; ++t) {
       const float* o = sil_obs[K].data() + size_t(t) * red.total_obs;
@@ -539,11 +543,11 @@ struct Trainer::Impl {
     w.set_metadata("scenario", sim::scenario_to_json(scenario));
     w.set_metadata("episode", std::to_string(episodes_done));
     w.set_metadata("env_steps", std::to_string(env_steps));
-    w.set_metadata("variant", cfg.variant);
+    w.set_metadata("variant", variant_name(cfg.variant));
     w.set_metadata("red.spec", team_spec_to_json(red.spec));
     if (blue.learning) w.set_metadata("blue.spec", team_spec_to_json(blue.spec));
-    bool with_buffer = cfg.checkpoint_buffer == "always";
-    if (cfg.checkpoint_buffer == "auto") {
+    bool with_buffer = cfg.checkpoint_buffer == CheckpointBuffer::Always;
+    if (cfg.checkpoint_buffer == CheckpointBuffer::Auto) {
       size_t bytes = ReplayStateIO::state_bytes(*red.replay) +
                      (blue.learning ? ReplayStateIO::state_bytes(*blue.replay) : 0);
       with_buffer = bytes <= size_t(cfg.checkpoint_buffer_max_mb) * 1024u * 1024u;
@@ -922,7 +926,7 @@ TrainSummary Trainer::run(bool resume, const EpisodeCallback& on_episode, const 
   }
   nlohmann::ordered_json j;
   j["format"] = "skyisle.train_summary";
-  j["variant"] = m.cfg.variant;
+  j["variant"] = variant_name(m.cfg.variant);
   j["blue"] = m.cfg.blue;
   j["scenario"] = m.scenario.name;
   j["episodes"] = sum.episodes;

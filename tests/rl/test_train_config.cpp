@@ -28,22 +28,29 @@ TEST(TrainConfig, DefaultsArePaperTable2) {
 
 TEST(TrainConfig, VariantSwitchPicksComponents) {
   TrainConfig c;
-  c.variant = "maddpg";
+  c.variant = Variant::Maddpg;
   EXPECT_FALSE(c.uses_per());
   EXPECT_FALSE(c.uses_nstep());
   EXPECT_FALSE(c.uses_bc());
   EXPECT_EQ(c.effective_nstep(), 1);
-  c.variant = "maddpg+per";
+  c.variant = Variant::MaddpgPer;
   EXPECT_TRUE(c.uses_per());
   EXPECT_EQ(c.effective_nstep(), 1);
-  c.variant = "maddpg+per+nstep";
+  c.variant = Variant::MaddpgPerNstep;
   EXPECT_TRUE(c.uses_nstep());
   EXPECT_FALSE(c.uses_bc());
   EXPECT_EQ(c.effective_nstep(), 3);
-  c.variant = "rainbow";
+  c.variant = Variant::Rainbow;
   EXPECT_TRUE(c.uses_per() && c.uses_nstep() && c.uses_bc());
-  c.variant = "rainbo";
-  EXPECT_THROW(validate_config(c), ConfigError);
+  try {
+    set_value(c, "variant", "rainbo");
+    FAIL() << "a misspelt variant was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("must be maddpg, maddpg+per, maddpg+per+nstep or rainbow, got 'rainbo'"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(c.variant, Variant::Rainbow);
 }
 
 TEST(TrainConfig, SetParsesEachType) {
@@ -55,7 +62,7 @@ TEST(TrainConfig, SetParsesEachType) {
   apply_setting(c, "buffer_size=1000");
   EXPECT_EQ(c.batch_size, 64);
   EXPECT_DOUBLE_EQ(c.gamma, 0.9);
-  EXPECT_EQ(c.priority_mode, "max");
+  EXPECT_EQ(c.priority_mode, PriorityMode::Max);
   EXPECT_EQ(c.seed, 18446744073709551615ull);
   EXPECT_EQ(c.buffer_size, 1000);
 }
@@ -91,8 +98,10 @@ TEST(TrainConfig, ValidationNamesTheKey) {
     EXPECT_NE(std::string(e.what()).find("gamma"), std::string::npos);
   }
   c = TrainConfig{};
-  c.priority_mode = "median";
-  EXPECT_THROW(validate_config(c), ConfigError);
+  EXPECT_THROW(set_value(c, "priority_mode", "median"), ConfigError);
+  EXPECT_THROW(set_value(c, "sil_filter", "wins"), ConfigError);
+  EXPECT_THROW(set_value(c, "reward_allocation", "teams"), ConfigError);
+  EXPECT_THROW(set_value(c, "checkpoint_buffer", "sometimes"), ConfigError);
   c = TrainConfig{};
   c.batch_size = 1000;
   c.buffer_size = 100;
@@ -103,13 +112,14 @@ TEST(TrainConfig, JsonRoundTripAndErrors) {
   TrainConfig c;
   c.episodes = 7;
   c.actor_lr = 3e-4;
-  c.variant = "maddpg+per";
+  c.variant = Variant::MaddpgPer;
   c.seed = 99;
   std::string j = config_to_json(c);
   TrainConfig d = config_from_json(j, "cfg.json");
   EXPECT_EQ(d.episodes, 7);
   EXPECT_DOUBLE_EQ(d.actor_lr, 3e-4);
-  EXPECT_EQ(d.variant, "maddpg+per");
+  EXPECT_EQ(d.variant, Variant::MaddpgPer);
+  EXPECT_NE(j.find("\"variant\": \"maddpg+per\""), std::string::npos) << j;
   EXPECT_EQ(d.seed, 99u);
   EXPECT_EQ(config_to_json(d), j);
   try {
@@ -123,6 +133,18 @@ TEST(TrainConfig, JsonRoundTripAndErrors) {
   EXPECT_THROW(config_from_json(R"({"epsiodes": 3})", "cfg.json"), ConfigError);
   EXPECT_THROW(config_from_json("{", "cfg.json"), ConfigError);
   EXPECT_THROW(config_from_json(R"({"gamma": 2})", "cfg.json"), ConfigError);
+  // Enumerations are names: a wrong name or a number names the file, the key and the choices.
+  for (const char* bad : {R"({"priority_mode": "median"})", R"({"priority_mode": 1})"}) {
+    try {
+      config_from_json(bad, "cfg.json");
+      FAIL() << bad;
+    } catch (const ConfigError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("cfg.json: "), std::string::npos) << m;
+      EXPECT_NE(m.find("priority_mode"), std::string::npos) << m;
+      EXPECT_NE(m.find("mean or max"), std::string::npos) << m;
+    }
+  }
 }
 
 }  // namespace

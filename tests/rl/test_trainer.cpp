@@ -31,7 +31,7 @@ sim::Scenario load(const std::string& name) {
 
 TrainConfig tiny(const std::string& variant = "rainbow") {
   TrainConfig c;
-  c.variant = variant;
+  c.variant = parse_variant(variant);
   c.episodes = 6;
   c.max_steps = 120;
   c.envs = 2;
@@ -157,7 +157,7 @@ TEST(Trainer, CheckpointRoundTripAndBadCheckpoints) {
   const std::string ckpt = resolve_checkpoint_path(d.string());
   LoadedPolicy lp = load_policy(ckpt);
   EXPECT_EQ(lp.episode, 2);
-  EXPECT_EQ(lp.config.variant, "maddpg+per");
+  EXPECT_EQ(lp.config.variant, Variant::MaddpgPer);
   sim::Arena arena(s);
   TeamSpec env = make_team_spec(arena, 0);
   EXPECT_NO_THROW(check_team_compatible(lp.spec, env, ckpt, "5v5"));
@@ -466,7 +466,7 @@ TEST(TrainerRunFolder, SelfImitationKeepsWonEpisodes) {
     c.bc_epochs = 20;
     c.bc_reg_lr = 1e-3;
     c.sil_share = 0.5;
-    c.sil_filter = filter;
+    set_value(c, "sil_filter", filter);
     std::vector<std::string> msgs;
     fs::path dir = fresh_dir(name);
     Trainer(s, c, dir).run(false, {}, [&](const std::string& m) { msgs.push_back(m); });

@@ -31,7 +31,7 @@ sim::Scenario scenario() {
 // A short PER run without behaviour cloning, checkpoint with the replay buffer.
 TrainConfig small() {
   TrainConfig c;
-  c.variant = "maddpg+per";
+  c.variant = Variant::MaddpgPer;
   c.episodes = 2;
   c.max_steps = 60;
   c.envs = 1;
@@ -42,7 +42,7 @@ TrainConfig small() {
   c.train_every = 16;
   c.bc_episodes = 0;
   c.checkpoint_every = 2;
-  c.checkpoint_buffer = "always";
+  c.checkpoint_buffer = CheckpointBuffer::Always;
   return c;
 }
 

@@ -192,11 +192,14 @@ TEST(ScenarioFields, ReferencePageIsInSyncWithTheTable) {
       << "docs/scenario-reference.md is stale: run `skyisle validate --reference > docs/scenario-reference.md`";
   // Every field is documented.
   const std::string doc = scenario_reference_markdown();
+  // The quoted key is built with append, not `"`" + std::string(...)`: GCC 12 at -O3
+  // reports a false -Wrestrict on that operator+ chain.
+  auto quoted = [](const char* key) { return std::string("`").append(key).append("`"); };
   for_each_section([&](const auto& sec) {
     for (const auto& f : *sec.fields)
-      EXPECT_NE(doc.find("`" + std::string(f.key) + "`"), std::string::npos) << sec.path << "." << f.key;
+      EXPECT_NE(doc.find(quoted(f.key)), std::string::npos) << sec.path << "." << f.key;
   });
-  for (const auto& f : island_fields()) EXPECT_NE(doc.find("`" + std::string(f.key) + "`"), std::string::npos);
+  for (const auto& f : island_fields()) EXPECT_NE(doc.find(quoted(f.key)), std::string::npos);
 }
 
 // A team's spawn area must keep spawn_clearance from solid islands (the field
