@@ -15,7 +15,7 @@ const char* battle_end_name(sim::EndReason r) {
   return r == sim::EndReason::None ? "running" : sim::end_reason_name(r);
 }
 
-const char* winner_name(int winner) { return winner == 0 ? "red" : winner == 1 ? "blue" : "draw"; }
+const char* winner_name(int winner) { return winner == 0 || winner == 1 ? sim::team_name(winner) : "draw"; }
 
 namespace {
 bool is_file_arg(const std::string& arg) {

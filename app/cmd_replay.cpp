@@ -93,7 +93,7 @@ void run_info(const ReplayOptions& o) {
     std::printf(
         "  %-4s %-4s avg_reward %.3f preservation %.3f kills %d losses %d shots %d hits %d "
         "failed_attacks %d detections %d captured %s\n",
-        t == 0 ? "red" : "blue", outcome_name(m.outcome), m.average_reward, m.preservation,
+        sim::team_name(t), outcome_name(m.outcome), m.average_reward, m.preservation,
         m.kills, m.losses, m.shots, m.hits, m.failed_attacks, m.detections,
         m.captured ? "yes" : "no");
   }

@@ -25,7 +25,7 @@ SidePolicy make_side_policy(const std::string& arg, int team, const sim::Arena& 
     sp.label = arg;
     return sp;
   }
-  const char* team_name = team == 0 ? "red" : "blue";
+  const char* team_name = sim::team_name(team);
   std::string side = "red";
   std::string path = arg;
   if (arg == "maddpg") {

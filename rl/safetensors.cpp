@@ -5,9 +5,6 @@
 // rejects holes and overlaps, so we write and demand the same).
 #include "rl/safetensors.h"
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <bit>
 #include <cerrno>

@@ -557,7 +557,7 @@ struct Trainer::Impl {
     w.add_i64("trainer.counters", {3}, counters);
     for (NetSide* s : {&red, &blue}) {
       if (!s->learning) continue;
-      const std::string side = s->team == 0 ? "red" : "blue";
+      const std::string side = sim::team_name(s->team);
       add_team_tensors(w, side, *s->m, true);
       std::vector<uint64_t> rng;
       for (const auto& r : s->explore) {
@@ -619,7 +619,7 @@ struct Trainer::Impl {
       steps_since_train = counters[2];
       for (NetSide* s : {&red, &blue}) {
         if (!s->learning) continue;
-        const std::string side = s->team == 0 ? "red" : "blue";
+        const std::string side = sim::team_name(s->team);
         read_team_tensors(f, side, *s->m, true);
         std::vector<uint64_t> rng((s->explore.size() + 1) * 2);
         f.read_u64(side + ".rollout_rng", {int64_t(rng.size() / 2), 2}, rng.data());

@@ -46,23 +46,6 @@ constexpr size_t kCaptureBytes = 1 + 4 + 1 + 1;                // 7
 constexpr uint32_t kFlushEveryFrames = 64;
 constexpr int kMaxTeamSize = 4096;  // far beyond the 50 v 50 target; bounds allocations
 
-const char* team_name(int t) { return t == 0 ? "red" : "blue"; }
-
-const char* event_name(EventType t) {
-  switch (t) {
-    case EventType::Detect: return "detect";
-    case EventType::Shot: return "shot";
-    case EventType::Hit: return "hit";
-    case EventType::Miss: return "miss";
-    case EventType::InvalidAttack: return "invalid_attack";
-    case EventType::Kill: return "kill";
-    case EventType::Destroyed: return "destroyed";
-    case EventType::Crash: return "crash";
-    case EventType::Jam: return "jam";
-    case EventType::Captured: return "captured";
-  }
-  return "unknown";
-}
 constexpr uint8_t kMaxEventType = uint8_t(EventType::Captured);
 
 

@@ -35,5 +35,7 @@ enum class TeamId : uint8_t { Red = 0, Blue = 1 };
 enum class UavType : uint8_t { Fighter = 0, Recon = 1 };
 
 inline int other_team(int team) { return 1 - team; }
+// The name replays, JSON output, the CLI and the Python module use for a side.
+inline const char* team_name(int team) { return team == 0 ? "red" : "blue"; }
 
 }  // namespace skyisle::sim

@@ -47,6 +47,23 @@ enum class EventType : uint8_t {
   Jam,             // `unit` jams enemy `target`'s radar this step (value = range factor)
   Captured,        // team `team` captured the objective
 };
+// The names replays, `replay export`, the replay viewer and the Python module use.
+inline const char* event_name(EventType t) {
+  switch (t) {
+    case EventType::Detect: return "detect";
+    case EventType::Shot: return "shot";
+    case EventType::Hit: return "hit";
+    case EventType::Miss: return "miss";
+    case EventType::InvalidAttack: return "invalid_attack";
+    case EventType::Kill: return "kill";
+    case EventType::Destroyed: return "destroyed";
+    case EventType::Crash: return "crash";
+    case EventType::Jam: return "jam";
+    case EventType::Captured: return "captured";
+  }
+  return "unknown";
+}
+
 
 struct Event {
   EventType type;

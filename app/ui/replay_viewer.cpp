@@ -22,22 +22,6 @@ const ImVec4 kErrorColour(1.0f, 0.42f, 0.38f, 1.0f);
 constexpr ImU32 kKillMarker = IM_COL32(235, 80, 70, 255);
 constexpr ImU32 kCaptureMarker = IM_COL32(255, 210, 60, 255);
 
-const char* event_name(sim::EventType t) {
-  switch (t) {
-    case sim::EventType::Detect: return "detect";
-    case sim::EventType::Shot: return "shot";
-    case sim::EventType::Hit: return "hit";
-    case sim::EventType::Miss: return "miss";
-    case sim::EventType::InvalidAttack: return "invalid attack";
-    case sim::EventType::Kill: return "kill";
-    case sim::EventType::Destroyed: return "destroyed";
-    case sim::EventType::Crash: return "crash";
-    case sim::EventType::Jam: return "jam";
-    case sim::EventType::Captured: return "captured";
-  }
-  return "?";
-}
-
 }  // namespace
 
 ReplayViewer::ReplayViewer() = default;
@@ -231,7 +215,7 @@ void ReplayViewer::draw_units() {
       ImGui::TableNextRow();
       ImGui::TableNextColumn();
       char label[32];
-      std::snprintf(label, sizeof label, "%s %d", team == 0 ? "red" : "blue", slot);
+      std::snprintf(label, sizeof label, "%s %d", sim::team_name(team), slot);
       if (ImGui::Selectable(label, selected_unit_ == int(u), ImGuiSelectableFlags_SpanAllColumns)) selected_unit_ = int(u);
       track_item(label, WidgetKind::Selectable);
       ImGui::TableNextColumn();
@@ -269,8 +253,8 @@ void ReplayViewer::draw_events() {
   for (int fr = frame_; fr >= 0 && shown < 200; --fr)
     for (const sim::Event& e : replay_->frames[size_t(fr)].events) {
       if (e.type == sim::EventType::Detect || e.type == sim::EventType::Jam) continue;
-      ImGui::Text("step %5d  %-5s %2d  %-14s %s", replay_->frames[size_t(fr)].step, e.team == 0 ? "red" : "blue",
-                  int(e.unit), event_name(e.type),
+      ImGui::Text("step %5d  %-5s %2d  %-14s %s", replay_->frames[size_t(fr)].step, sim::team_name(e.team),
+                  int(e.unit), sim::event_name(e.type),
                   e.target >= 0 ? ("-> " + std::to_string(e.target)).c_str() : "");
       ++shown;
     }

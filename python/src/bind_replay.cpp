@@ -91,7 +91,7 @@ pyb::dict replay_arrays(const sim::Replay& r) {
     SKYISLE_TRACK_COL(float, "passive_bearing", passive_bearing);
     SKYISLE_TRACK_COL(int16_t, "passive_unit", passive_unit);
 #undef SKYISLE_TRACK_COL
-    tracks[team_name(t)] = k;
+    tracks[sim::team_name(t)] = k;
   }
   d["tracks"] = tracks;
   // Actions that lead from frame f to f+1 (the last frame has none: zeros, has_actions false).
@@ -121,7 +121,7 @@ pyb::dict replay_arrays(const sim::Replay& r) {
   for (size_t f = 0; f < F; ++f)
     for (const sim::Event& e : r.frames[f].events) {
       ef.push_back(int32_t(f));
-      et.push_back(event_name(e.type));
+      et.push_back(sim::event_name(e.type));
       eteam.push_back(e.team);
       eu.push_back(e.unit);
       etg.push_back(e.target);

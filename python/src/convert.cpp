@@ -21,24 +21,6 @@ sim::Scenario scenario_or_raise(const std::string& json_text, const std::string&
   throw pyb::value_error(msg);
 }
 
-const char* event_name(sim::EventType t) {
-  switch (t) {
-    case sim::EventType::Detect: return "detect";
-    case sim::EventType::Shot: return "shot";
-    case sim::EventType::Hit: return "hit";
-    case sim::EventType::Miss: return "miss";
-    case sim::EventType::InvalidAttack: return "invalid_attack";
-    case sim::EventType::Kill: return "kill";
-    case sim::EventType::Destroyed: return "destroyed";
-    case sim::EventType::Crash: return "crash";
-    case sim::EventType::Jam: return "jam";
-    case sim::EventType::Captured: return "captured";
-  }
-  return "unknown";
-}
-
-const char* team_name(int team) { return team == 0 ? "red" : "blue"; }
-
 pyb::dict metrics_dict(const sim::EpisodeMetrics& m) {
   pyb::dict d;
   d["average_reward"] = m.average_reward;

@@ -20,9 +20,6 @@ namespace pyb = pybind11;
 // every problem as "SOURCE: PATH: MESSAGE".
 sim::Scenario scenario_or_raise(const std::string& json_text, const std::string& source);
 
-const char* event_name(sim::EventType t);
-const char* team_name(int team);
-
 // The same keys and values as the replay trailer / `replay export` metrics.
 pyb::dict metrics_dict(const sim::EpisodeMetrics& m);
 
