@@ -8,6 +8,7 @@
 
 #include "rl/adam.h"
 #include "rl/gumbel_softmax.h"
+#include "sim/episode.h"
 
 namespace skyisle::rl {
 
@@ -31,13 +32,78 @@ void append_demonstrations(Demonstrations& into, const Demonstrations& more) {
   into.steps += more.steps;
 }
 
+namespace {
+
+// Red's side of a demonstration episode, flown through sim::run_episode: it
+// records each step's observations, the expert's actions as labels and which
+// units are alive, and (DAgger) lets a share of the units fly the driver
+// instead of the expert.
+class DemoRecorder final : public sim::Policy {
+ public:
+  DemoRecorder(const TeamSpec& spec, sim::Policy& expert, sim::Policy* driver, double expert_share,
+               sim::Rng& mix_rng, int tot_obs, int tot_act, int total_uavs)
+      : spec_(spec), expert_(expert), driver_(driver), expert_share_(expert_share), mix_rng_(mix_rng),
+        tot_obs_(tot_obs), tot_act_(tot_act), driven_(size_t(total_uavs)) {}
+  const char* name() const override { return "demonstration"; }
+  void begin_episode(uint64_t arena_seed) {
+    arena_seed_ = arena_seed;
+    obs.clear();
+    act_labels.clear();
+    alive.clear();
+    rewards.clear();
+  }
+  void reset(const sim::Arena& arena, int team, uint64_t seed) override {
+    expert_.reset(arena, team, seed);
+    if (driver_) driver_->reset(arena, team, sim::mix_seed(arena_seed_, 3));
+  }
+  void act(const sim::Arena& arena, int team, std::span<sim::UavAction> out) override {
+    const int N = int(spec_.agents.size());
+    const size_t o0 = obs.size(), a0 = act_labels.size();
+    obs.resize(o0 + size_t(tot_obs_));
+    act_labels.resize(a0 + size_t(tot_act_));
+    float* o = obs.data() + o0;
+    float* a = act_labels.data() + a0;
+    for (int u = 0; u < N; ++u) {
+      arena.observe(team, u, o);
+      o += spec_.agents[size_t(u)].obs_dim;
+    }
+    expert_.act(arena, team, out);
+    for (int u = 0; u < N; ++u) {
+      from_uav_action(spec_.heads[size_t(u)], out[size_t(u)], a);
+      a += spec_.agents[size_t(u)].action_dim();
+      alive.push_back(arena.state().uav(team, u).alive ? 1 : 0);
+    }
+    if (driver_) {
+      // DAgger: the labels above are the expert's; some units fly the driver.
+      std::span<sim::UavAction> mine(driven_);
+      driver_->act(arena, team, mine.subspan(0, size_t(N)));
+      for (int u = 0; u < N; ++u)
+        if (!(mix_rng_.uniform() < expert_share_)) out[size_t(u)] = driven_[size_t(u)];
+    }
+  }
+  // One episode, buffered so it can be dropped when its success is too low.
+  std::vector<float> obs, act_labels, rewards;
+  std::vector<uint8_t> alive;
+
+ private:
+  const TeamSpec& spec_;
+  sim::Policy& expert_;
+  sim::Policy* driver_;
+  double expert_share_;
+  sim::Rng& mix_rng_;
+  int tot_obs_, tot_act_;
+  uint64_t arena_seed_ = 0;
+  std::vector<sim::UavAction> driven_;
+};
+
+}  // namespace
+
 Demonstrations collect_demonstrations(const sim::Scenario& s, sim::Policy& expert, sim::Policy& blue,
                                       const DemoOptions& opt, PrioritizedReplay* replay) {
   sim::Arena arena(s);
   Demonstrations d;
   d.spec = make_team_spec(arena, 0);
   const int N = int(d.spec.agents.size());
-  const int total = arena.num_uavs();
   d.obs.resize(size_t(N));
   d.target.resize(size_t(N));
   d.labels.resize(size_t(N));
@@ -46,52 +112,29 @@ Demonstrations collect_demonstrations(const sim::Scenario& s, sim::Policy& exper
     tot_obs += a.obs_dim;
     tot_act += a.action_dim();
   }
-  std::vector<sim::UavAction> actions(static_cast<size_t>(total));
-  std::vector<sim::UavAction> driven(static_cast<size_t>(total));
   sim::Rng mix_rng(sim::mix_seed(opt.seed, 0xda66e7));
-  // One episode is buffered so it can be dropped when its success is too low.
-  std::vector<float> ep_obs, ep_act, ep_rew, final_obs(static_cast<size_t>(tot_obs));
-  std::vector<uint8_t> ep_alive;
+  DemoRecorder rec(d.spec, expert, opt.driver, opt.expert_share, mix_rng, tot_obs, tot_act, arena.num_uavs());
+  std::vector<float> final_obs(static_cast<size_t>(tot_obs));
+  // Rewards of red's units after every step.
+  const sim::EpisodeObserver observer = [&](const sim::Arena& a, int step, std::span<const sim::UavAction>) {
+    if (step == 0) return;
+    for (int u = 0; u < N; ++u) rec.rewards.push_back(a.state().reward[size_t(a.state().slot(0, u))]);
+  };
   for (int e = 0; e < opt.episodes; ++e) {
-    const uint64_t seed = sim::mix_seed(opt.seed, uint64_t(e));
-    arena.reset(seed);
-    expert.reset(arena, 0, sim::mix_seed(seed, 1));
-    blue.reset(arena, 1, sim::mix_seed(seed, 2));
-    if (opt.driver) opt.driver->reset(arena, 0, sim::mix_seed(seed, 3));
-    ep_obs.clear();
-    ep_act.clear();
-    ep_rew.clear();
-    ep_alive.clear();
-    int steps = 0;
-    while (!arena.state().done()) {
-      size_t o0 = ep_obs.size(), a0 = ep_act.size();
-      ep_obs.resize(o0 + size_t(tot_obs));
-      ep_act.resize(a0 + size_t(tot_act));
-      float* o = ep_obs.data() + o0;
-      float* a = ep_act.data() + a0;
-      for (int u = 0; u < N; ++u) {
-        arena.observe(0, u, o);
-        o += d.spec.agents[size_t(u)].obs_dim;
-      }
-      std::span<sim::UavAction> all(actions);
-      expert.act(arena, 0, all.subspan(0, size_t(arena.team_size(0))));
-      blue.act(arena, 1, all.subspan(size_t(arena.team_size(0))));
-      for (int u = 0; u < N; ++u) {
-        from_uav_action(d.spec.heads[size_t(u)], actions[size_t(u)], a);
-        a += d.spec.agents[size_t(u)].action_dim();
-        ep_alive.push_back(arena.state().uav(0, u).alive ? 1 : 0);
-      }
-      if (opt.driver) {
-        // DAgger: the labels above are the expert's; some units fly the driver.
-        std::span<sim::UavAction> mine(driven);
-        opt.driver->act(arena, 0, mine.subspan(0, size_t(N)));
-        for (int u = 0; u < N; ++u)
-          if (!(mix_rng.uniform() < opt.expert_share)) actions[size_t(u)] = driven[size_t(u)];
-      }
-      arena.step(actions);
-      for (int u = 0; u < N; ++u) ep_rew.push_back(arena.state().reward[size_t(arena.state().slot(0, u))]);
-      ++steps;
-    }
+    // Demonstration seeds (their own derivation, kept so that runs reproduce):
+    // arena mix_seed(S, e), expert mix_seed(arena, 1), blue mix_seed(arena, 2),
+    // DAgger driver mix_seed(arena, 3).
+    sim::EpisodeSeeds seeds;
+    seeds.arena = sim::mix_seed(opt.seed, uint64_t(e));
+    seeds.red = sim::mix_seed(seeds.arena, 1);
+    seeds.blue = sim::mix_seed(seeds.arena, 2);
+    rec.begin_episode(seeds.arena);
+    sim::run_episode(arena, rec, blue, seeds, observer);
+    const int steps = int(rec.alive.size()) / std::max(N, 1);
+    const std::vector<float>& ep_obs = rec.obs;
+    const std::vector<float>& ep_act = rec.act_labels;
+    const std::vector<float>& ep_rew = rec.rewards;
+    const std::vector<uint8_t>& ep_alive = rec.alive;
     d.episodes_run++;
     sim::EpisodeMetrics m = arena.metrics(0);
     double success = m.outcome == sim::Outcome::Loss ? 0.0 : m.preservation;

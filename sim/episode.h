@@ -8,7 +8,9 @@
 //                               red  policy  = mix_seed(arena seed, 101)
 //                               blue policy  = mix_seed(arena seed, 202)
 // (mix_seed is the splitmix64 combination of sim/random.h.) Episode e can be
-// re-run alone from the arena seed printed beside it.
+// re-run alone from the arena seed printed beside it. Behaviour cloning's
+// demonstrations pass seeds of their own (rl/behaviour_cloning.cpp), so that
+// a warm start never replays the evaluation battles.
 #pragma once
 #include <cstdint>
 #include <functional>
