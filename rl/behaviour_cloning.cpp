@@ -41,9 +41,21 @@ namespace {
 class DemoRecorder final : public sim::Policy {
  public:
   DemoRecorder(const TeamSpec& spec, sim::Policy& expert, sim::Policy* driver, double expert_share,
-               sim::Rng& mix_rng, int tot_obs, int tot_act, int total_uavs)
+               sim::Rng& mix_rng, int tot_obs, int tot_act, int total_uavs, bool opponent_obs)
       : spec_(spec), expert_(expert), driver_(driver), expert_share_(expert_share), mix_rng_(mix_rng),
-        tot_obs_(tot_obs), tot_act_(tot_act), driven_(size_t(total_uavs)) {}
+        tot_obs_(tot_obs), tot_act_(tot_act), opponent_obs_(opponent_obs), driven_(size_t(total_uavs)) {}
+  // One row: every red unit's observation, then (opponent_obs) every blue unit's.
+  void write_obs(const sim::Arena& arena, float* o) const {
+    for (int u = 0; u < int(spec_.agents.size()); ++u) {
+      arena.observe(0, u, o);
+      o += spec_.agents[size_t(u)].obs_dim;
+    }
+    if (!opponent_obs_) return;
+    for (int u = 0; u < arena.team_size(1); ++u) {
+      arena.observe(1, u, o);
+      o += arena.obs_size(1, u);
+    }
+  }
   const char* name() const override { return "demonstration"; }
   void begin_episode(uint64_t arena_seed) {
     arena_seed_ = arena_seed;
@@ -61,12 +73,8 @@ class DemoRecorder final : public sim::Policy {
     const size_t o0 = obs.size(), a0 = act_labels.size();
     obs.resize(o0 + size_t(tot_obs_));
     act_labels.resize(a0 + size_t(tot_act_));
-    float* o = obs.data() + o0;
     float* a = act_labels.data() + a0;
-    for (int u = 0; u < N; ++u) {
-      arena.observe(team, u, o);
-      o += spec_.agents[size_t(u)].obs_dim;
-    }
+    write_obs(arena, obs.data() + o0);
     expert_.act(arena, team, out);
     for (int u = 0; u < N; ++u) {
       from_uav_action(spec_.heads[size_t(u)], out[size_t(u)], a);
@@ -92,6 +100,7 @@ class DemoRecorder final : public sim::Policy {
   double expert_share_;
   sim::Rng& mix_rng_;
   int tot_obs_, tot_act_;
+  bool opponent_obs_;
   uint64_t arena_seed_ = 0;
   std::vector<sim::UavAction> driven_;
 };
@@ -112,8 +121,11 @@ Demonstrations collect_demonstrations(const sim::Scenario& s, sim::Policy& exper
     tot_obs += a.obs_dim;
     tot_act += a.action_dim();
   }
+  if (opt.opponent_obs)
+    for (int u = 0; u < arena.team_size(1); ++u) tot_obs += arena.obs_size(1, u);
   sim::Rng mix_rng(sim::mix_seed(opt.seed, 0xda66e7));
-  DemoRecorder rec(d.spec, expert, opt.driver, opt.expert_share, mix_rng, tot_obs, tot_act, arena.num_uavs());
+  DemoRecorder rec(d.spec, expert, opt.driver, opt.expert_share, mix_rng, tot_obs, tot_act, arena.num_uavs(),
+                   opt.opponent_obs);
   std::vector<float> final_obs(static_cast<size_t>(tot_obs));
   // Rewards of red's units after every step.
   const sim::EpisodeObserver observer = [&](const sim::Arena& a, int step, std::span<const sim::UavAction>) {
@@ -141,13 +153,7 @@ Demonstrations collect_demonstrations(const sim::Scenario& s, sim::Policy& exper
     if (success + 1e-12 < opt.min_success) continue;
     d.episodes_kept++;
     d.steps += steps;
-    {
-      float* o = final_obs.data();
-      for (int u = 0; u < N; ++u) {
-        arena.observe(0, u, o);
-        o += d.spec.agents[size_t(u)].obs_dim;
-      }
-    }
+    rec.write_obs(arena, final_obs.data());
     for (int t = 0; t < steps; ++t) {
       const float* o = ep_obs.data() + size_t(t) * tot_obs;
       const float* a = ep_act.data() + size_t(t) * tot_act;

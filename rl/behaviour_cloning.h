@@ -46,6 +46,9 @@ struct DemoOptions {
   // always the expert's). Draws come from a stream seeded by `seed`.
   sim::Policy* driver = nullptr;
   double expert_share = 1.0;
+  // Rows written to the replay also carry the opponents' observations after
+  // red's own (critics that see the opponents, TrainConfig::critic_opponent_obs).
+  bool opponent_obs = false;
 };
 
 // Discrete heads by kind, for per-head imitation accuracy.

@@ -52,7 +52,7 @@ void read_adam(const SafetensorsFile& f, const std::string& prefix, Adam& a) {
 // or disagree with the tensors actually stored (the file was read whole, so the
 // tensors present bound what the networks may allocate).
 void check_sizes_against_tensors(const SafetensorsFile& f, const std::string& side, const TeamSpec& spec,
-                                 int hidden, int max_batch, bool with_critics) {
+                                 int hidden, int max_batch, bool with_critics, int critic_obs) {
   const std::string& src = f.source();
   const std::string key = side + ".spec";
   if (int(spec.agents.size()) > kMaxUnitsPerTeam)
@@ -70,7 +70,7 @@ void check_sizes_against_tensors(const SafetensorsFile& f, const std::string& si
     total_obs += a.obs_dim;
     total_act += a.action_dim();
   }
-  const int64_t H = hidden, D = total_obs + total_act;
+  const int64_t H = hidden, D = total_obs + critic_obs + total_act;
   auto expect = [&](const std::string& name, std::vector<int64_t> shape) {
     if (!f.contains(name))
       throw CheckpointError(src + ": tensor '" + name + "' missing (metadata key '" + key + "' or 'config' hidden " +
@@ -313,8 +313,22 @@ LoadedPolicy load_policy(const std::string& path_in, const std::string& side, in
   }
   if (f.metadata().count("scenario")) lp.scenario_json = f.metadata().at("scenario");
   const bool actors_only = f.metadata().count("contents") && f.metadata().at("contents") == "actors";
-  check_sizes_against_tensors(f, side, lp.spec, lp.config.hidden, max_batch, !actors_only);
+  // Critics that saw the opponents (critic_opponent_obs) read a block the team
+  // spec does not describe; its width is what the stored critic says.
+  int critic_obs = 0;
+  const std::string critic0 = side + ".agent0.critic.layer0.weight";
+  if (!actors_only && lp.config.critic_opponent_obs && f.contains(critic0) && f.info(critic0).shape.size() == 2) {
+    int64_t own = 0;
+    for (const AgentSpec& a : lp.spec.agents) own += a.obs_dim + a.action_dim();
+    const int64_t x = f.info(critic0).shape[1] - own;
+    if (x < 0 || x > int64_t(kMaxUnitsPerTeam) * kMaxObsDim)
+      throw CheckpointError(lp.path + ": tensor '" + critic0 + "' is " + std::to_string(f.info(critic0).shape[1]) +
+                            " wide, less than the team's own observations and actions (" + std::to_string(own) + ")");
+    critic_obs = int(x);
+  }
+  check_sizes_against_tensors(f, side, lp.spec, lp.config.hidden, max_batch, !actors_only, critic_obs);
   MaddpgConfig mc;
+  mc.critic_obs = critic_obs;
   mc.hidden = lp.config.hidden;
   mc.max_batch = max_batch;
   lp.nets = std::make_unique<Maddpg>(lp.spec.agents, mc, nullptr);

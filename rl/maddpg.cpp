@@ -49,6 +49,8 @@ Maddpg::Maddpg(std::vector<AgentSpec> agents, const MaddpgConfig& cfg, WorkerPoo
     total_obs_ += a.obs_dim;
     total_act_ += a.action_dim();
   }
+  if (cfg_.critic_obs < 0) throw std::invalid_argument("Maddpg: critic_obs must be >= 0");
+  total_obs_ += cfg_.critic_obs;
   const int D = critic_input();
   const size_t B = size_t(cfg_.max_batch);
   const std::vector<int> hidden = {cfg_.hidden, cfg_.hidden};
@@ -139,6 +141,15 @@ void Maddpg::target_pass(int j, const MaddpgBatch& b) {
     std::memcpy(crit_in_.data() + size_t(r) * D + oo, o, sizeof(float) * size_t(O));
     std::memcpy(crit_in_.data() + size_t(r) * D + total_obs_ + ao, ac, sizeof(float) * size_t(A));
     std::memcpy(crit_next_in_.data() + size_t(r) * D + oo, on, sizeof(float) * size_t(O));
+  }
+  if (j == 0 && cfg_.critic_obs > 0) {
+    // The critic-only block (after every agent's observation); task 0 copies it.
+    const int xo = total_obs_ - cfg_.critic_obs, X = cfg_.critic_obs;
+    for (int r = 0; r < B; ++r) {
+      std::memcpy(crit_in_.data() + size_t(r) * D + xo, b.obs + size_t(r) * total_obs_ + xo, sizeof(float) * size_t(X));
+      std::memcpy(crit_next_in_.data() + size_t(r) * D + xo, b.next_obs + size_t(r) * total_obs_ + xo,
+                  sizeof(float) * size_t(X));
+    }
   }
   // a'_j = mu'_j(o'_j), deterministic: tanh | one-hot argmax.
   const float* raw = nets_[size_t(j)]->target_actor.forward(w.next_obs.data(), B);

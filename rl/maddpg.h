@@ -4,7 +4,8 @@
 //
 // Networks (paper 4.2: two hidden layers of 64, ReLU, Adam):
 //   actor_i  : o_i [obs_i] -> 64 -> 64 -> raw [act_i]  (pre-tanh | logits, env_adapter.h)
-//   critic_i : [o_1..o_N | a_1..a_N] [D] -> 64 -> 64 -> Q_i      (CTDE: all agents' obs+actions)
+//   critic_i : [o_1..o_N | x | a_1..a_N] [D] -> 64 -> 64 -> Q_i  (CTDE: all agents' obs+actions;
+//              x = critic_obs floats of the row that only critics see, empty by default)
 //   targets  : copies of both, soft-updated  theta' <- tau theta + (1 - tau) theta'.
 // Update of one batch (B rows, row-major, joint rows in agent order):
 //   a'_j   = mu'_j(o'_j) deterministic (tanh, one-hot argmax)           for every j
@@ -54,6 +55,10 @@ struct MaddpgConfig {
   ClipMode clip_mode = ClipMode::GlobalNorm;  // see the header comment
   int max_batch = 256;         // largest batch update()/actor_forward() accept
   PriorityMode priority = PriorityMode::Mean;
+  // Floats appended to every observation row that only the critics read (the
+  // opponents' observations, docs/training.md "Critics that see the opponents");
+  // actors read their own slices and never these.
+  int critic_obs = 0;
   uint64_t seed = 1;
 };
 
@@ -93,6 +98,7 @@ class Maddpg {
   const std::vector<AgentSpec>& agents() const { return agents_; }
   const MaddpgConfig& config() const { return cfg_; }
   MaddpgConfig& mutable_config() { return cfg_; }
+  // Floats per observation row: every agent's observation, then critic_obs.
   int total_obs() const { return total_obs_; }
   int total_act() const { return total_act_; }
   int obs_offset(int i) const { return obs_off_[size_t(i)]; }

@@ -64,6 +64,8 @@ PrioritizedReplay::PrioritizedReplay(const ReplayConfig& cfg) : cfg_(cfg) {
     total_heads_ += s.discrete_heads.size();
   }
   if (total_act_ == 0) fail("agents have no action outputs");
+  if (cfg.critic_obs < 0 || cfg.critic_obs > (1 << 20)) fail("critic_obs must be in 0..1048576");
+  total_obs_ += size_t(cfg.critic_obs);
   const size_t C = cfg.capacity;
   const size_t half_w = cfg.store_soft_actions ? total_act_ : total_cont_;
   const size_t idx_w = cfg.store_soft_actions ? 0 : total_heads_;

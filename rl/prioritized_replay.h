@@ -54,6 +54,9 @@ struct AgentSpec {
 
 struct ReplayConfig {
   size_t capacity = 500000;           // slots (paper Table 2: 5e5)
+  // Floats stored after the agents' observations in every row (a critic-only
+  // block, rl/maddpg.h critic_obs); part of total_obs().
+  int critic_obs = 0;
   std::vector<AgentSpec> agents;      // learning agents, in joint order
   int num_streams = 1;                // env streams (vectorised rollouts)
   int n_step = 3;                     // 1 = plain one-step TD

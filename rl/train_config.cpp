@@ -79,6 +79,7 @@ const std::vector<Field>& fields() {
       {"sil_share", &TrainConfig::sil_share},
       {"sil_filter", &TrainConfig::sil_filter},
       {"sil_capacity", &TrainConfig::sil_capacity},
+      {"critic_opponent_obs", &TrainConfig::critic_opponent_obs},
       {"reward_allocation", &TrainConfig::reward_allocation},
       {"checkpoint_every", &TrainConfig::checkpoint_every},
       {"keep_checkpoints", &TrainConfig::keep_checkpoints},
@@ -325,6 +326,7 @@ void validate_config(const TrainConfig& c) {
   require(c.bc_dagger_episodes >= 0, "bc_dagger_episodes", "must be >= 0");
   require(c.bc_dagger_expert_share >= 0 && c.bc_dagger_expert_share <= 1, "bc_dagger_expert_share",
           "must be in [0, 1]");
+  require(c.critic_opponent_obs == 0 || c.critic_opponent_obs == 1, "critic_opponent_obs", "must be 0 or 1");
   require(c.checkpoint_every >= 1, "checkpoint_every", "must be >= 1");
   require(c.keep_checkpoints >= 1, "keep_checkpoints", "must be >= 1");
   require(c.checkpoint_buffer_max_mb >= 0, "checkpoint_buffer_max_mb", "must be >= 0");

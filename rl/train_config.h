@@ -149,6 +149,11 @@ struct TrainConfig {
   double sil_share = 0.0;
   SilFilter sil_filter = SilFilter::Win;
   int sil_capacity = 50000;
+  // Critics that see the opponents (docs/training.md; Lowe et al. 2017 give
+  // competitive critics every agent's observation): 1 appends the other side's
+  // observations to every replay row, read by the critics only. Actors, and so
+  // the exported policies, are unchanged.
+  int critic_opponent_obs = 0;
   // --- reward allocation: auto = dynamic for rainbow (paper 2.1.3), the scenario's otherwise ---
   AllocationChoice reward_allocation = AllocationChoice::Auto;  // auto | scenario | individual | team | dynamic
   // --- checkpoints ---

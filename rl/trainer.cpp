@@ -115,7 +115,7 @@ sim::RewardAllocation allocation_for(const TrainConfig& c, sim::RewardAllocation
 
 // Keys that must agree between a checkpoint and the config of the resumed run.
 const char* kResumeKeys[] = {"variant", "blue", "blue_curriculum", "seed", "envs", "hidden", "buffer_size", "batch_size",
-                             "nstep", "max_steps", "reward_allocation", "train_every",
+                             "nstep", "max_steps", "reward_allocation", "train_every", "critic_opponent_obs",
                              "updates_per_round", "warmup_steps"};
 
 // One side driven by networks: the learner (red, or blue `maddpg`) or a frozen checkpoint.
@@ -140,6 +140,9 @@ struct NetSide {
   int64_t n_upd = 0;
   int total_obs = 0, total_act = 0;
   std::vector<int> obs_off, act_off;
+  // Critic-only block after the agents' observations: the opponents' own
+  // observations (critic_opponent_obs), opponent_obs floats, 0 when off.
+  int opponent_obs = 0;
 
   void init_buffers(int E) {
     total_obs = total_act = 0;
@@ -151,6 +154,7 @@ struct NetSide {
       total_obs += a.obs_dim;
       total_act += a.action_dim();
     }
+    total_obs += opponent_obs;
     obs.assign(size_t(E) * total_obs, 0.0f);
     act.assign(size_t(E) * total_act, 0.0f);
     rew.assign(size_t(E) * spec.agents.size(), 0.0f);
@@ -260,6 +264,19 @@ struct Trainer::Impl {
       m.nets += b.nets;
       m.batch += b.batch;
     }
+    if (cfg.critic_opponent_obs) {
+      // Each learning side stores the other side's observations (float16) in every
+      // row, twice (s and s'), and its critics read them.
+      for (int t : {0, 1}) {
+        if (t == 1 && cfg.blue != "maddpg") continue;
+        double x = 0;
+        for (int u = 0; u < arenas[0].team_size(1 - t); ++u) x += arenas[0].obs_size(1 - t, u);
+        const double n = double(arenas[0].team_size(t));
+        m.buffer += double(cfg.buffer_size) * 2.0 * x;
+        m.nets += n * x * double(cfg.hidden) * 4.0 * 6.0;
+        m.batch += double(std::max(cfg.batch_size, cfg.envs)) * 4.0 * 2.0 * x * 3.0;
+      }
+    }
     if (cfg.sil_share > 0) {
       // Self-imitation: the ring of own unit-steps and one episode in flight per env.
       double per_step = 0;
@@ -284,7 +301,11 @@ struct Trainer::Impl {
     s.team = team;
     s.learning = true;
     s.spec = make_team_spec(arenas[0], team);
+    s.opponent_obs = 0;
+    if (cfg.critic_opponent_obs)
+      for (int u = 0; u < arenas[0].team_size(1 - team); ++u) s.opponent_obs += arenas[0].obs_size(1 - team, u);
     MaddpgConfig mc;
+    mc.critic_obs = s.opponent_obs;
     mc.hidden = cfg.hidden;
     mc.actor_lr = float(cfg.actor_lr);
     mc.critic_lr = float(cfg.critic_lr);
@@ -300,6 +321,7 @@ struct Trainer::Impl {
     ReplayConfig rc;
     rc.capacity = size_t(cfg.buffer_size);
     rc.agents = s.spec.agents;
+    rc.critic_obs = s.opponent_obs;
     rc.num_streams = cfg.envs;
     rc.n_step = vc.effective_nstep();
     rc.gamma = float(cfg.gamma);
@@ -339,7 +361,15 @@ struct Trainer::Impl {
 
   // Observations of one net side for env k (team picture of each unit).
   void observe(NetSide& s, int k, float* dst) {
-    for (size_t u = 0; u < s.spec.agents.size(); ++u) arenas[size_t(k)].observe(s.team, int(u), dst + s.obs_off[u]);
+    const sim::Arena& a = arenas[size_t(k)];
+    for (size_t u = 0; u < s.spec.agents.size(); ++u) a.observe(s.team, int(u), dst + s.obs_off[u]);
+    if (s.opponent_obs == 0) return;
+    // The critic-only block: every opponent unit's own observation (its frame).
+    float* o = dst + (s.total_obs - s.opponent_obs);
+    for (int u = 0; u < a.team_size(1 - s.team); ++u) {
+      a.observe(1 - s.team, u, o);
+      o += a.obs_size(1 - s.team, u);
+    }
   }
 
   // Batched actor inference over the active envs, one task per agent.
@@ -644,6 +674,7 @@ struct Trainer::Impl {
     DemoOptions opt;
     opt.episodes = cfg.bc_episodes;
     opt.seed = sim::mix_seed(cfg.seed, 0xbc0);
+    opt.opponent_obs = red.opponent_obs > 0;
     if (cfg.bc_source == "rule") {
       expert = sim::make_policy("rule");
     } else {

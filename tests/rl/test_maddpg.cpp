@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <memory>
 #include <vector>
 
 #include "rl/env_adapter.h"
@@ -47,6 +48,49 @@ void fill_random(BatchData& d, const Maddpg& m, sim::Rng& rng) {
         off += k;
       }
     }
+}
+
+// A critic-only block (critic_obs, the opponents' observations) is part of every
+// row and of every critic's input, and no actor reads it: two learners fed the
+// same batch except for that block end with the same actor forward pass on the
+// agents' slices before the update, different critics after it, and equal
+// critics when the block is equal too.
+TEST(Maddpg, CriticOnlyBlockIsReadByTheCriticsAlone) {
+  MaddpgConfig cfg;
+  cfg.max_batch = 32;
+  cfg.seed = 9;
+  cfg.critic_obs = 4;
+  auto make = [&] { return std::make_unique<Maddpg>(std::vector<AgentSpec>{spec(6, {3}), spec(5, {3, 4})}, cfg, nullptr); };
+  auto a = make(), b = make(), c = make();
+  EXPECT_EQ(a->total_obs(), 6 + 5 + 4);
+  EXPECT_EQ(a->critic_input(), 6 + 5 + 4 + a->total_act());
+  EXPECT_EQ(a->nets(0).critic.num_params(), size_t(a->critic_input() * cfg.hidden + cfg.hidden) +
+                                                 size_t(cfg.hidden * cfg.hidden + cfg.hidden) + size_t(cfg.hidden + 1));
+  sim::Rng rng(3);
+  BatchData d(32, a->total_obs(), a->total_act(), 2);
+  fill_random(d, *a, rng);
+  for (auto& x : d.ret) x = rng.uniform(-1, 1);
+  for (auto& x : d.disc) x = 0.9f;
+  BatchData e = d;
+  for (int r = 0; r < 32; ++r)
+    for (int x = 0; x < 4; ++x) {
+      e.obs[size_t(r) * a->total_obs() + 11 + x] += 0.5f;
+      e.next_obs[size_t(r) * a->total_obs() + 11 + x] -= 0.5f;
+    }
+  a->update(d.view(), nullptr);
+  b->update(e.view(), nullptr);
+  c->update(d.view(), nullptr);
+  for (int i = 0; i < 2; ++i) {
+    const Mlp& ca = a->nets(i).critic;
+    const Mlp& cb = b->nets(i).critic;
+    const Mlp& cc = c->nets(i).critic;
+    EXPECT_NE(0, std::memcmp(ca.params(), cb.params(), ca.num_params() * sizeof(float))) << "critic " << i << " ignored the block";
+    EXPECT_EQ(0, std::memcmp(ca.params(), cc.params(), ca.num_params() * sizeof(float))) << "critic " << i;
+  }
+  // Actors take only their own observations: the input width is the agent's.
+  EXPECT_EQ(a->nets(0).actor.num_params(), b->nets(0).actor.num_params());
+  cfg.critic_obs = -1;
+  EXPECT_THROW(make(), std::invalid_argument);
 }
 
 TEST(Maddpg, CriticLearnsAFixedTarget) {

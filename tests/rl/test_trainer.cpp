@@ -100,6 +100,44 @@ TEST(Trainer, SameSeedGivesIdenticalMetrics) {
   EXPECT_FALSE(has_tmp_files(a));
 }
 
+// critic_opponent_obs = 1: the critics read the other side's observations
+// (each replay row carries them after red's own), the actors do not, and the
+// run stays deterministic and resumes bit for bit.
+TEST(Trainer, CriticsThatSeeTheOpponentsResumeIdentically) {
+  const sim::Scenario s = load("5v5_rectangle.json");
+  TrainConfig c = tiny();
+  c.critic_opponent_obs = 1;
+  fs::path full = fresh_dir("opp_full"), cut = fresh_dir("opp_cut"), plain = fresh_dir("opp_plain");
+  Trainer(s, c, full).run(false);
+  {
+    Trainer t(s, c, cut);
+    t.stop_after(4);
+    t.run(false);
+  }
+  TrainSummary sum = Trainer(s, c, cut).run(true);
+  EXPECT_TRUE(sum.bit_exact_resume);
+  EXPECT_EQ(metrics_without_wall(full), metrics_without_wall(cut));
+  Trainer(s, tiny(), plain).run(false);
+  EXPECT_NE(metrics_without_wall(full), metrics_without_wall(plain)) << "the block changed nothing";
+  // The stored critics are wider by blue's observations; actors are unchanged in shape.
+  sim::Arena arena(s);
+  int blue_obs = 0;
+  for (int u = 0; u < arena.team_size(1); ++u) blue_obs += arena.obs_size(1, u);
+  LoadedPolicy lf = load_policy(full.string()), lp = load_policy(plain.string());
+  EXPECT_EQ(lf.nets->critic_input(), lp.nets->critic_input() + blue_obs);
+  EXPECT_EQ(lf.nets->nets(0).actor.num_params(), lp.nets->nets(0).actor.num_params());
+  // Resuming with the flag flipped is refused, naming the key.
+  TrainConfig off = c;
+  off.critic_opponent_obs = 0;
+  off.episodes = 8;
+  try {
+    Trainer(s, off, full).run(true);
+    FAIL() << "resume with a different critic_opponent_obs was accepted";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("critic_opponent_obs"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Trainer, ResumeAfterKillEndsIdentical) {
   const sim::Scenario s = load("5v5_rectangle.json");
   fs::path full = fresh_dir("resume_full"), cut = fresh_dir("resume_cut");
