@@ -18,4 +18,23 @@ struct EpisodeMetrics {
   EndReason end_reason = EndReason::None;
 };
 
+// Every metric as (key, value) in the one order and spelling that replays, JSON
+// output and the Python module use: doubles, bools and ints as they are,
+// outcome and end_reason as their names (sim/world.h).
+template <typename F>
+void for_each_metric(const EpisodeMetrics& m, F&& f) {
+  f("average_reward", m.average_reward);
+  f("preservation", m.preservation);
+  f("outcome", outcome_name(m.outcome));
+  f("captured", m.captured);
+  f("kills", m.kills);
+  f("losses", m.losses);
+  f("shots", m.shots);
+  f("hits", m.hits);
+  f("failed_attacks", m.failed_attacks);
+  f("detections", m.detections);
+  f("length", m.length);
+  f("end_reason", end_reason_name(m.end_reason));
+}
+
 }  // namespace skyisle::sim

@@ -105,18 +105,7 @@ void write_event(ByteWriter& w, const Event& e) {
 
 nlohmann::ordered_json metrics_to_json(const EpisodeMetrics& m) {
   nlohmann::ordered_json j;
-  j["average_reward"] = m.average_reward;
-  j["preservation"] = m.preservation;
-  j["outcome"] = outcome_name(m.outcome);
-  j["captured"] = m.captured;
-  j["kills"] = m.kills;
-  j["losses"] = m.losses;
-  j["shots"] = m.shots;
-  j["hits"] = m.hits;
-  j["failed_attacks"] = m.failed_attacks;
-  j["detections"] = m.detections;
-  j["length"] = m.length;
-  j["end_reason"] = end_reason_name(m.end_reason);
+  for_each_metric(m, [&](const char* key, const auto& v) { j[key] = v; });
   return j;
 }
 

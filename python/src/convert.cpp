@@ -23,18 +23,7 @@ sim::Scenario scenario_or_raise(const std::string& json_text, const std::string&
 
 pyb::dict metrics_dict(const sim::EpisodeMetrics& m) {
   pyb::dict d;
-  d["average_reward"] = m.average_reward;
-  d["preservation"] = m.preservation;
-  d["outcome"] = outcome_name(m.outcome);
-  d["captured"] = m.captured;
-  d["kills"] = m.kills;
-  d["losses"] = m.losses;
-  d["shots"] = m.shots;
-  d["hits"] = m.hits;
-  d["failed_attacks"] = m.failed_attacks;
-  d["detections"] = m.detections;
-  d["length"] = m.length;
-  d["end_reason"] = end_reason_name(m.end_reason);
+  sim::for_each_metric(m, [&](const char* key, const auto& v) { d[key] = v; });
   return d;
 }
 
