@@ -54,13 +54,17 @@ Maddpg::Maddpg(std::vector<AgentSpec> agents, const MaddpgConfig& cfg, WorkerPoo
   const int D = critic_input();
   const size_t B = size_t(cfg_.max_batch);
   const std::vector<int> hidden = {cfg_.hidden, cfg_.hidden};
+  // Critics read crit_in_ in place and need input gradients only for one
+  // agent's actions (dQ/da_i): lean networks, whose workspace does not grow with D.
+  int widest_action = 0;
+  for (const auto& a : agents_) widest_action = std::max(widest_action, a.action_dim());
   for (int i = 0; i < num_agents(); ++i) {
     const AgentSpec& a = agents_[size_t(i)];
     auto n = std::make_unique<AgentNets>();
     n->actor = Mlp({a.obs_dim, hidden, a.action_dim()}, cfg_.max_batch);
-    n->critic = Mlp({D, hidden, 1}, cfg_.max_batch);
+    n->critic = Mlp({D, hidden, 1}, cfg_.max_batch, widest_action);
     n->target_actor = Mlp({a.obs_dim, hidden, a.action_dim()}, cfg_.max_batch);
-    n->target_critic = Mlp({D, hidden, 1}, cfg_.max_batch);
+    n->target_critic = Mlp({D, hidden, 1}, cfg_.max_batch, 0);
     // Independent streams per agent and network, all derived from one seed.
     sim::Rng init_rng(sim::mix_seed(cfg_.seed, uint64_t(3 * i)));
     n->actor.init(init_rng);

@@ -20,7 +20,7 @@ using CMatMap = Eigen::Map<const Eigen::MatrixXf>;
 using VecMap = Eigen::Map<Eigen::VectorXf>;
 using CVecMap = Eigen::Map<const Eigen::VectorXf>;
 
-Mlp::Mlp(const MlpShape& shape, int max_batch) : shape_(shape), max_batch_(max_batch) {
+Mlp::Mlp(const MlpShape& shape, int max_batch, int input_grad_cols) : shape_(shape), max_batch_(max_batch) {
   if (shape.in <= 0 || shape.out <= 0 || max_batch <= 0)
     throw std::invalid_argument("Mlp: in, out and max_batch must be positive");
   dims_.push_back(shape.in);
@@ -40,13 +40,22 @@ Mlp::Mlp(const MlpShape& shape, int max_batch) : shape_(shape), max_batch_(max_b
     tensors_.push_back({"layer" + std::to_string(l) + ".bias", off, {out}, size_t(out)});
     off += size_t(out);
   }
-  for (int d : dims_) widest = std::max(widest, d);
+  input_grad_cols_ = input_grad_cols < 0 ? -1 : std::min(input_grad_cols, shape.in);
+  for (size_t l = 1; l < dims_.size(); ++l) widest = std::max(widest, dims_[l]);
+  widest = std::max(widest, input_grad_cols_ < 0 ? dims_[0] : input_grad_cols_);
   params_.assign(off, 0.0f);
   grads_.assign(off, 0.0f);
   acts_.resize(dims_.size());
-  for (size_t l = 0; l < dims_.size(); ++l) acts_[l].assign(size_t(dims_[l]) * max_batch, 0.0f);
+  for (size_t l = input_grad_cols_ < 0 ? 0 : 1; l < dims_.size(); ++l)
+    acts_[l].assign(size_t(dims_[l]) * max_batch, 0.0f);
   delta_a_.assign(size_t(widest) * max_batch, 0.0f);
   delta_b_.assign(size_t(widest) * max_batch, 0.0f);
+}
+
+size_t Mlp::workspace_floats() const {
+  size_t n = delta_a_.size() + delta_b_.size();
+  for (const AlignedFloats& a : acts_) n += a.size();
+  return n;
 }
 
 void Mlp::init(sim::Rng& rng) {
@@ -66,6 +75,8 @@ const float* Mlp::forward(const float* x, int batch) {
   if (batch <= 0 || batch > max_batch_)
     throw std::invalid_argument("Mlp::forward: batch " + std::to_string(batch) +
                                 " outside [1, " + std::to_string(max_batch_) + "]");
+  if (input_grad_cols_ >= 0)
+    throw std::logic_error("Mlp::forward: a lean network keeps no input copy; use forward_in_place");
   std::memcpy(acts_[0].data(), x, sizeof(float) * size_t(dims_[0]) * batch);
   input_ = acts_[0].data();
   return run_forward(batch);
@@ -115,6 +126,9 @@ const float* Mlp::backward_impl(const float* dout, int batch, bool accumulate_pa
     throw std::invalid_argument("Mlp::backward: batch " + std::to_string(batch) +
                                 " differs from the last forward (" + std::to_string(last_batch_) + ")");
   const int L = num_layers();
+  if (need_input_grad && input_grad_cols_ >= 0 && count > input_grad_cols_)
+    throw std::logic_error("Mlp::backward: " + std::to_string(count) + " input-gradient columns, this lean network "
+                           "holds " + std::to_string(input_grad_cols_));
   float* bufs[2] = {delta_a_.data(), delta_b_.data()};
   // Work on an aligned copy of dout: Eigen's vectorised reductions (the bias row
   // sums) peel by alignment, so the caller's buffer address must not change bits.

@@ -57,13 +57,20 @@ struct MlpTensor {
 class Mlp {
  public:
   Mlp() = default;
-  Mlp(const MlpShape& shape, int max_batch);
+  // input_grad_cols >= 0 makes a lean network for wide inputs (a centralised
+  // critic reads every agent's observation and action): it keeps no copy of its
+  // input (forward_in_place only; forward throws std::logic_error) and its
+  // backward buffers hold at most input_grad_cols input-gradient columns, so its
+  // workspace does not grow with the input width. -1: full workspace.
+  Mlp(const MlpShape& shape, int max_batch, int input_grad_cols = -1);
 
   const MlpShape& shape() const { return shape_; }
   int in() const { return shape_.in; }
   int out() const { return shape_.out; }
   int num_layers() const { return int(dims_.size()) - 1; }
   int max_batch() const { return max_batch_; }
+  // Floats of the forward/backward workspace (activations and backward buffers).
+  size_t workspace_floats() const;
   size_t num_params() const { return params_.size(); }
   const std::vector<MlpTensor>& tensors() const { return tensors_; }
 
@@ -118,6 +125,7 @@ class Mlp {
   AlignedFloats delta_a_, delta_b_;  // ping-pong backward buffers, max width
   int last_batch_ = -1;
   const float* input_ = nullptr;     // input of the last forward: acts_[0] or the caller's x
+  int input_grad_cols_ = -1;         // lean network: most input-gradient columns; -1 = all
   const float* run_forward(int batch);
   const float* backward_impl(const float* dout, int batch, bool accumulate, bool input_grad,
                              int begin, int count);

@@ -64,26 +64,42 @@ struct MemoryEstimate {
   double total() const { return buffer + nets + batch; }
 };
 
-MemoryEstimate estimate_side(const std::vector<AgentSpec>& agents, const TrainConfig& c, bool per) {
-  double tot_obs = 0, tot_act = 0, heads = 0, cont = 0;
+// critic_obs: the critic-only block of every row (critic_opponent_obs), 0 when off.
+MemoryEstimate estimate_side(const std::vector<AgentSpec>& agents, const TrainConfig& c, bool per,
+                             double critic_obs = 0) {
+  double tot_obs = critic_obs, tot_act = 0, heads = 0, cont = 0, widest_act = 0;
   for (const auto& a : agents) {
     tot_obs += a.obs_dim;
     tot_act += a.action_dim();
     cont += a.continuous;
     heads += double(a.discrete_heads.size());
+    widest_act = std::max(widest_act, double(a.action_dim()));
   }
-  const double N = double(agents.size()), H = c.hidden;
+  const double N = double(agents.size()), H = c.hidden, D = tot_obs + tot_act;
   MemoryEstimate m;
   const double slot = 2 * tot_obs + 2 * cont + heads + 4 * N + 4 + 1 + 2 + 8 + (per ? 16 : 0);
   m.buffer = double(c.buffer_size) * slot;
   double params = 0;
   for (const auto& a : agents) {
     params += a.obs_dim * H + H + H * H + H + H * a.action_dim() + a.action_dim();  // actor
-    params += (tot_obs + tot_act) * H + H + H * H + H + H + 1;                       // critic
+    params += D * H + H + H * H + H + H + 1;                                         // critic
   }
   m.nets = params * 4.0 * 6.0;  // params, targets, grads, Adam m and v, scratch
-  const double B = std::max(c.batch_size, c.envs);
-  m.batch = B * 4.0 * (2 * tot_obs + 2 * tot_act + 4 * N) * 3.0 + B * 4.0 * H * 8.0 * N;
+  // Workspaces of rl/maddpg.cpp at its max_batch, as allocated: per agent the
+  // actor and its target (full Mlp: input copy, activations, two backward
+  // buffers), the lean critic and target critic, the actor-loss critic input
+  // [B][D] and the gathered rows; shared, the critic inputs of s and s'; plus
+  // the sampled batch.
+  const double B = std::max(c.batch_size, c.envs), Bs = c.batch_size;
+  double work = 2.0 * B * D;
+  for (const auto& a : agents) {
+    const double O = a.obs_dim, A = a.action_dim();
+    work += 2.0 * (B * (O + 2 * H + A) + 2.0 * B * std::max({O, H, A}));  // actor, target actor
+    work += 2.0 * B * (2 * H + 1) + 2.0 * B * std::max(H, widest_act) + 2.0 * B * H;  // critics
+    work += B * D + 2.0 * B * O + 3.0 * B * A + 2.0 * B;                  // AgentWork
+  }
+  work += Bs * (2 * tot_obs + tot_act + N + 4);
+  m.batch = 4.0 * work;
   return m;
 }
 
@@ -254,28 +270,23 @@ struct Trainer::Impl {
 
   // Refuses a run whose buffer and networks would not fit in the machine's
   // available memory, before anything big is allocated.
+  std::string memory_line;  // the estimate of check_memory(), printed when the run starts
   void check_memory() {
-    MemoryEstimate m = estimate_side(make_team_spec(arenas[0], 0).agents, cfg, cfg.uses_per());
+    // The other side's observations, when the critics see them (critic_opponent_obs).
+    auto opponent_obs = [&](int team) {
+      double x = 0;
+      if (cfg.critic_opponent_obs)
+        for (int u = 0; u < arenas[0].team_size(1 - team); ++u) x += arenas[0].obs_size(1 - team, u);
+      return x;
+    };
+    MemoryEstimate m = estimate_side(make_team_spec(arenas[0], 0).agents, cfg, cfg.uses_per(), opponent_obs(0));
     if (cfg.blue == "maddpg") {
       TrainConfig bc = cfg;
       bc.variant = Variant::Maddpg;
-      MemoryEstimate b = estimate_side(make_team_spec(arenas[0], 1).agents, bc, false);
+      MemoryEstimate b = estimate_side(make_team_spec(arenas[0], 1).agents, bc, false, opponent_obs(1));
       m.buffer += b.buffer;
       m.nets += b.nets;
       m.batch += b.batch;
-    }
-    if (cfg.critic_opponent_obs) {
-      // Each learning side stores the other side's observations (float16) in every
-      // row, twice (s and s'), and its critics read them.
-      for (int t : {0, 1}) {
-        if (t == 1 && cfg.blue != "maddpg") continue;
-        double x = 0;
-        for (int u = 0; u < arenas[0].team_size(1 - t); ++u) x += arenas[0].obs_size(1 - t, u);
-        const double n = double(arenas[0].team_size(t));
-        m.buffer += double(cfg.buffer_size) * 2.0 * x;
-        m.nets += n * x * double(cfg.hidden) * 4.0 * 6.0;
-        m.batch += double(std::max(cfg.batch_size, cfg.envs)) * 4.0 * 2.0 * x * 3.0;
-      }
     }
     if (cfg.sil_share > 0) {
       // Self-imitation: the ring of own unit-steps and one episode in flight per env.
@@ -283,12 +294,27 @@ struct Trainer::Impl {
       for (const auto& a : make_team_spec(arenas[0], 0).agents) per_step += double(a.obs_dim + 2 * a.action_dim());
       m.buffer += 4.0 * per_step * (double(cfg.sil_capacity) + double(cfg.envs) * double(cfg.max_steps));
     }
+    if (cfg.uses_bc()) {
+      // Behaviour cloning keeps every demonstration unit-step (observation, action
+      // target, labels) of the BC and DAgger missions, plus one mission in flight.
+      double per_step = 0;
+      for (const auto& a : make_team_spec(arenas[0], 0).agents) per_step += double(a.obs_dim + 2 * a.action_dim());
+      const double steps = double(cfg.bc_max_steps > 0 ? cfg.bc_max_steps : cfg.max_steps);
+      const double missions = double(cfg.bc_episodes) + double(cfg.bc_dagger_iters) * double(cfg.bc_dagger_episodes);
+      m.buffer += 4.0 * per_step * steps * (missions + 1.0);
+    }
     const double avail = available_memory_bytes();
+    char line[320];
+    std::snprintf(line, sizeof line,
+                  "memory: about %.2f GB (replay buffer and demonstrations %.2f, networks and optimiser %.2f, "
+                  "update workspaces %.2f) of %.2f GB available",
+                  m.total() / 1e9, m.buffer / 1e9, m.nets / 1e9, m.batch / 1e9, avail / 1e9);
+    memory_line = line;
     if (avail <= 0 || m.total() <= 0.8 * avail) return;
     char buf[512];
     std::snprintf(buf, sizeof buf,
-                  "this run needs about %.2f GB (replay buffer %.2f GB at buffer_size=%lld, networks and "
-                  "optimiser %.2f GB at hidden=%d, batches %.2f GB at batch_size=%d) but only %.2f GB of memory "
+                  "this run needs about %.2f GB (replay buffer and demonstrations %.2f GB at buffer_size=%lld, networks and "
+                  "optimiser %.2f GB at hidden=%d, update workspaces %.2f GB at batch_size=%d) but only %.2f GB of memory "
                   "is available; lower buffer_size (or hidden / batch_size)",
                   m.total() / 1e9, m.buffer / 1e9, (long long)cfg.buffer_size, m.nets / 1e9, cfg.hidden,
                   m.batch / 1e9, cfg.batch_size, avail / 1e9);
@@ -814,6 +840,7 @@ void Trainer::stop_when(const std::atomic<bool>* flag) { impl_->stop_flag = flag
 
 TrainSummary Trainer::run(bool resume, const EpisodeCallback& on_episode, const MessageCallback& on_message) {
   Impl& m = *impl_;
+  if (on_message && !m.memory_line.empty()) on_message(m.memory_line);
   std::error_code ec;
   fs::create_directories(m.run_dir, ec);
   if (ec) throw TrainError(m.run_dir.string() + ": cannot create the run folder");

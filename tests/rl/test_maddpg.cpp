@@ -135,7 +135,7 @@ TEST(Maddpg, PriorityIsMeanOrMaxOfAbsTd) {
     }
     // Q of both critics before the update, via a twin network with the same seed.
     Maddpg twin({spec(4, {3}), spec(4, {3})}, cfg, nullptr);
-    std::vector<float> in(size_t(m.critic_input()) * 16);
+    AlignedFloats in(size_t(m.critic_input()) * 16);
     for (int r = 0; r < 16; ++r) {
       std::memcpy(in.data() + size_t(r) * m.critic_input(), d.obs.data() + size_t(r) * m.total_obs(),
                   sizeof(float) * size_t(m.total_obs()));
@@ -143,8 +143,8 @@ TEST(Maddpg, PriorityIsMeanOrMaxOfAbsTd) {
                   d.act.data() + size_t(r) * m.total_act(), sizeof(float) * size_t(m.total_act()));
     }
     std::vector<float> q0(16), q1(16), qn0(16), qn1(16);
-    std::memcpy(q0.data(), twin.nets(0).critic.forward(in.data(), 16), 64);
-    std::memcpy(q1.data(), twin.nets(1).critic.forward(in.data(), 16), 64);
+    std::memcpy(q0.data(), twin.nets(0).critic.forward_in_place(in.data(), 16), 64);
+    std::memcpy(q1.data(), twin.nets(1).critic.forward_in_place(in.data(), 16), 64);
     std::vector<float> prio(16);
     for (auto& x : d.disc) x = 0.0f;  // y = R exactly
     m.update(d.view(), prio.data());

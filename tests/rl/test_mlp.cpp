@@ -164,6 +164,41 @@ TEST(Mlp, BackwardAccumulatesAndSkipsInputGradOnRequest) {
   for (size_t i = 0; i < once.size(); ++i) EXPECT_NEAR(f.net.grads()[i], 2.0f * once[i], 1e-6f);
 }
 
+// A lean network (input_grad_cols >= 0: a centralised critic) computes exactly
+// what the full one does in place, holds no copy of its wide input, and refuses
+// what its smaller workspace cannot hold; its allocation is far smaller.
+TEST(Mlp, LeanNetworkMatchesTheFullOneAndRefusesWhatItCannotHold) {
+  const int B = 64, in = 3000;
+  Mlp full(MlpShape{in, {64, 64}, 1}, B), lean(MlpShape{in, {64, 64}, 1}, B, 36);
+  sim::Rng rng(8);
+  full.init(rng);
+  lean.copy_params_from(full);
+  AlignedFloats x(size_t(B) * in);
+  for (auto& v : x) v = rng.uniform(-1, 1);
+  std::vector<float> d(B);
+  for (auto& v : d) v = rng.uniform(-1, 1);
+  const float* yf = full.forward_in_place(x.data(), B);
+  std::vector<float> qf(yf, yf + B);
+  const float* yl = lean.forward_in_place(x.data(), B);
+  for (int b = 0; b < B; ++b) ASSERT_EQ(qf[size_t(b)], yl[b]) << b;
+  full.zero_grad();
+  lean.zero_grad();
+  full.backward(d.data(), B, true, false);
+  lean.backward(d.data(), B, true, false);
+  for (size_t i = 0; i < full.num_params(); ++i) ASSERT_EQ(full.grads()[i], lean.grads()[i]) << i;
+  const float* gf = full.input_grad_range(d.data(), B, 2900, 36);
+  std::vector<float> cols(gf, gf + size_t(B) * 36);
+  const float* gl = lean.input_grad_range(d.data(), B, 2900, 36);
+  for (size_t i = 0; i < cols.size(); ++i) ASSERT_EQ(cols[i], gl[i]) << i;
+  EXPECT_THROW(lean.forward(x.data(), B), std::logic_error);
+  EXPECT_THROW(lean.input_grad_range(d.data(), B, 2900, 37), std::logic_error);
+  EXPECT_THROW(lean.backward(d.data(), B, false, true), std::logic_error);
+  // Workspace: the full network holds 3 x B x in floats for the input (a copy and
+  // two backward buffers); the lean one none of them.
+  EXPECT_GE(full.workspace_floats(), size_t(3) * B * in);
+  EXPECT_EQ(lean.workspace_floats(), size_t(B) * (64 + 64 + 1) + 2 * size_t(B) * 64);
+}
+
 TEST(Mlp, ForwardBackwardDoNotAllocateAtCriticScale) {
   // 10v10 critic shape at batch 256 (the hot path), plus an actor.
   const int B = 256, in = 1960;
