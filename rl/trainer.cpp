@@ -862,6 +862,8 @@ TrainSummary Trainer::run(bool resume, const EpisodeCallback& on_episode, const 
     m.load_checkpoint(resolve_checkpoint_path(m.run_dir.string()));
     m.resumed = true;
     m.rewrite_metrics_for_resume();
+    // The resumed run's own settings (e.g. more episodes) replace the old ones.
+    write_run_file(m.run_dir / "config.json", config_to_json(m.cfg));
     if (on_message) {
       on_message("resumed at episode " + std::to_string(m.episodes_done) + (m.bit_exact ? "" :
                  " (replay buffer not in the checkpoint: the continuation is not bit-identical)"));
@@ -874,7 +876,6 @@ TrainSummary Trainer::run(bool resume, const EpisodeCallback& on_episode, const 
     m.warm_start(on_message);
     if (m.cfg.bc_checkpoint == 1 && m.cfg.uses_bc()) m.save_checkpoint();  // episode 0: BC only
   }
-  write_run_file(m.run_dir / "config.json", config_to_json(m.cfg));
   std::FILE* csv = std::fopen((m.run_dir / "metrics.csv").c_str(), "a");
   if (!csv) throw TrainError((m.run_dir / "metrics.csv").string() + ": cannot open for appending");
   const auto t0 = std::chrono::steady_clock::now();
