@@ -8,6 +8,19 @@
 
 namespace skyisle::rl {
 
+int team_obs_size(const sim::Arena& arena, int team) {
+  int n = 0;
+  for (int u = 0; u < arena.team_size(team); ++u) n += arena.obs_size(team, u);
+  return n;
+}
+
+void observe_team(const sim::Arena& arena, int team, float* dst) {
+  for (int u = 0; u < arena.team_size(team); ++u) {
+    arena.observe(team, u, dst);
+    dst += arena.obs_size(team, u);
+  }
+}
+
 TeamSpec make_team_spec(const sim::Arena& arena, int team) {
   TeamSpec s;
   s.team = team;

@@ -23,6 +23,11 @@ struct TeamSpec {
   std::vector<AgentSpec> agents;       // per unit (obs_dim, continuous, discrete sizes)
 };
 TeamSpec make_team_spec(const sim::Arena& arena, int team);
+// Floats of every unit's observation of `team`, end to end (the critic-only
+// block of the other side, TrainConfig::critic_opponent_obs).
+int team_obs_size(const sim::Arena& arena, int team);
+// Writes team_obs_size(arena, team) floats: each unit's observation in slot order.
+void observe_team(const sim::Arena& arena, int team, float* dst);
 
 class ActorPolicy : public sim::Policy {
  public:

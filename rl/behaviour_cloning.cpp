@@ -46,15 +46,8 @@ class DemoRecorder final : public sim::Policy {
         tot_obs_(tot_obs), tot_act_(tot_act), opponent_obs_(opponent_obs), driven_(size_t(total_uavs)) {}
   // One row: every red unit's observation, then (opponent_obs) every blue unit's.
   void write_obs(const sim::Arena& arena, float* o) const {
-    for (int u = 0; u < int(spec_.agents.size()); ++u) {
-      arena.observe(0, u, o);
-      o += spec_.agents[size_t(u)].obs_dim;
-    }
-    if (!opponent_obs_) return;
-    for (int u = 0; u < arena.team_size(1); ++u) {
-      arena.observe(1, u, o);
-      o += arena.obs_size(1, u);
-    }
+    observe_team(arena, 0, o);
+    if (opponent_obs_) observe_team(arena, 1, o + team_obs_size(arena, 0));
   }
   const char* name() const override { return "demonstration"; }
   void begin_episode(uint64_t arena_seed) {
@@ -121,8 +114,7 @@ Demonstrations collect_demonstrations(const sim::Scenario& s, sim::Policy& exper
     tot_obs += a.obs_dim;
     tot_act += a.action_dim();
   }
-  if (opt.opponent_obs)
-    for (int u = 0; u < arena.team_size(1); ++u) tot_obs += arena.obs_size(1, u);
+  if (opt.opponent_obs) tot_obs += team_obs_size(arena, 1);
   sim::Rng mix_rng(sim::mix_seed(opt.seed, 0xda66e7));
   DemoRecorder rec(d.spec, expert, opt.driver, opt.expert_share, mix_rng, tot_obs, tot_act, arena.num_uavs(),
                    opt.opponent_obs);

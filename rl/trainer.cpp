@@ -274,10 +274,7 @@ struct Trainer::Impl {
   void check_memory() {
     // The other side's observations, when the critics see them (critic_opponent_obs).
     auto opponent_obs = [&](int team) {
-      double x = 0;
-      if (cfg.critic_opponent_obs)
-        for (int u = 0; u < arenas[0].team_size(1 - team); ++u) x += arenas[0].obs_size(1 - team, u);
-      return x;
+      return cfg.critic_opponent_obs ? double(team_obs_size(arenas[0], 1 - team)) : 0.0;
     };
     MemoryEstimate m = estimate_side(make_team_spec(arenas[0], 0).agents, cfg, cfg.uses_per(), opponent_obs(0));
     if (cfg.blue == "maddpg") {
@@ -288,20 +285,20 @@ struct Trainer::Impl {
       m.nets += b.nets;
       m.batch += b.batch;
     }
+    // Floats of one stored red unit-step (observation, action, label/target) of the
+    // self-imitation ring and the demonstrations.
+    double unit_step = 0;
+    for (const auto& a : make_team_spec(arenas[0], 0).agents) unit_step += double(a.obs_dim + 2 * a.action_dim());
     if (cfg.sil_share > 0) {
       // Self-imitation: the ring of own unit-steps and one episode in flight per env.
-      double per_step = 0;
-      for (const auto& a : make_team_spec(arenas[0], 0).agents) per_step += double(a.obs_dim + 2 * a.action_dim());
-      m.buffer += 4.0 * per_step * (double(cfg.sil_capacity) + double(cfg.envs) * double(cfg.max_steps));
+      m.buffer += 4.0 * unit_step * (double(cfg.sil_capacity) + double(cfg.envs) * double(cfg.max_steps));
     }
     if (cfg.uses_bc()) {
       // Behaviour cloning keeps every demonstration unit-step (observation, action
       // target, labels) of the BC and DAgger missions, plus one mission in flight.
-      double per_step = 0;
-      for (const auto& a : make_team_spec(arenas[0], 0).agents) per_step += double(a.obs_dim + 2 * a.action_dim());
       const double steps = double(cfg.bc_max_steps > 0 ? cfg.bc_max_steps : cfg.max_steps);
       const double missions = double(cfg.bc_episodes) + double(cfg.bc_dagger_iters) * double(cfg.bc_dagger_episodes);
-      m.buffer += 4.0 * per_step * steps * (missions + 1.0);
+      m.buffer += 4.0 * unit_step * steps * (missions + 1.0);
     }
     const double avail = available_memory_bytes();
     char line[320];
@@ -327,9 +324,7 @@ struct Trainer::Impl {
     s.team = team;
     s.learning = true;
     s.spec = make_team_spec(arenas[0], team);
-    s.opponent_obs = 0;
-    if (cfg.critic_opponent_obs)
-      for (int u = 0; u < arenas[0].team_size(1 - team); ++u) s.opponent_obs += arenas[0].obs_size(1 - team, u);
+    s.opponent_obs = cfg.critic_opponent_obs ? team_obs_size(arenas[0], 1 - team) : 0;
     MaddpgConfig mc;
     mc.critic_obs = s.opponent_obs;
     mc.hidden = cfg.hidden;
@@ -389,13 +384,8 @@ struct Trainer::Impl {
   void observe(NetSide& s, int k, float* dst) {
     const sim::Arena& a = arenas[size_t(k)];
     for (size_t u = 0; u < s.spec.agents.size(); ++u) a.observe(s.team, int(u), dst + s.obs_off[u]);
-    if (s.opponent_obs == 0) return;
     // The critic-only block: every opponent unit's own observation (its frame).
-    float* o = dst + (s.total_obs - s.opponent_obs);
-    for (int u = 0; u < a.team_size(1 - s.team); ++u) {
-      a.observe(1 - s.team, u, o);
-      o += a.obs_size(1 - s.team, u);
-    }
+    if (s.opponent_obs > 0) observe_team(a, 1 - s.team, dst + (s.total_obs - s.opponent_obs));
   }
 
   // Batched actor inference over the active envs, one task per agent.
