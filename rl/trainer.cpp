@@ -27,6 +27,7 @@
 #include "sim/atomic_file.h"
 #include "sim/policy.h"
 #include "sim/side_frame.h"
+#include "sim/vec_env.h"
 
 namespace skyisle::rl {
 namespace fs = std::filesystem;
@@ -187,7 +188,9 @@ struct Trainer::Impl {
   TrainConfig cfg;
   fs::path run_dir;
   std::unique_ptr<WorkerPool> pool;
-  std::vector<sim::Arena> arenas;
+  // The rollout envs: a round starts episode episodes_done + k in env k with
+  // its own seed and runs until all of them ended.
+  std::unique_ptr<sim::VecEnv> envs;
   std::vector<std::unique_ptr<sim::Policy>> blue_scripted;  // per env, when blue is scripted
   NetSide red, blue;
   bool blue_net = false;
@@ -225,9 +228,12 @@ struct Trainer::Impl {
     // discount (Ng, Harada & Russell 1999): the run's gamma replaces the file's.
     scenario.rewards.shaping_gamma = cfg.gamma;
     pool = std::make_unique<WorkerPool>(cfg.threads);
-    for (int k = 0; k < cfg.envs; ++k) arenas.emplace_back(scenario);
+    // Below 8 envs a pool hand-off per step costs more than it saves: the envs
+    // step on the caller's thread and the pool serves the updates.
+    envs = std::make_unique<sim::VecEnv>(scenario, cfg.envs, cfg.seed, *pool,
+                                         sim::VecEnvOptions{sim::Episodes::ByCaller, cfg.envs >= 8 ? 0 : 1});
     const int E = cfg.envs;
-    actions.assign(size_t(E) * arenas[0].num_uavs(), sim::UavAction{});
+    actions.assign(size_t(E) * envs->arena(0).num_uavs(), sim::UavAction{});
     active.assign(size_t(E), 0);
     active_list.reserve(size_t(E));
     ep_metrics.resize(size_t(E));
@@ -242,7 +248,7 @@ struct Trainer::Impl {
       blue_net = true;
       self_play = true;
       blue.team = 1;
-      blue.spec = make_team_spec(arenas[0], 1);
+      blue.spec = make_team_spec(envs->arena(0), 1);
       check_team_compatible(red.spec, blue.spec, "blue = self", "the blue side of this scenario");
       MaddpgConfig mc;
       mc.hidden = cfg.hidden;
@@ -257,7 +263,7 @@ struct Trainer::Impl {
     } else if (fs::exists(b) || b.find(".safetensors") != std::string::npos) {
       blue_net = true;
       blue.team = 1;
-      blue.spec = make_team_spec(arenas[0], 1);
+      blue.spec = make_team_spec(envs->arena(0), 1);
       blue.frozen = std::make_unique<LoadedPolicy>(load_policy(b, "red", std::max(E, 1)));
       check_team_compatible(blue.frozen->spec, blue.spec, b, "the blue side of this scenario");
       blue.nets = blue.frozen->nets.get();
@@ -274,13 +280,13 @@ struct Trainer::Impl {
   void check_memory() {
     // The other side's observations, when the critics see them (critic_opponent_obs).
     auto opponent_obs = [&](int team) {
-      return cfg.critic_opponent_obs ? double(team_obs_size(arenas[0], 1 - team)) : 0.0;
+      return cfg.critic_opponent_obs ? double(team_obs_size(envs->arena(0), 1 - team)) : 0.0;
     };
-    MemoryEstimate m = estimate_side(make_team_spec(arenas[0], 0).agents, cfg, cfg.uses_per(), opponent_obs(0));
+    MemoryEstimate m = estimate_side(make_team_spec(envs->arena(0), 0).agents, cfg, cfg.uses_per(), opponent_obs(0));
     if (cfg.blue == "maddpg") {
       TrainConfig bc = cfg;
       bc.variant = Variant::Maddpg;
-      MemoryEstimate b = estimate_side(make_team_spec(arenas[0], 1).agents, bc, false, opponent_obs(1));
+      MemoryEstimate b = estimate_side(make_team_spec(envs->arena(0), 1).agents, bc, false, opponent_obs(1));
       m.buffer += b.buffer;
       m.nets += b.nets;
       m.batch += b.batch;
@@ -288,7 +294,7 @@ struct Trainer::Impl {
     // Floats of one stored red unit-step (observation, action, label/target) of the
     // self-imitation ring and the demonstrations.
     double unit_step = 0;
-    for (const auto& a : make_team_spec(arenas[0], 0).agents) unit_step += double(a.obs_dim + 2 * a.action_dim());
+    for (const auto& a : make_team_spec(envs->arena(0), 0).agents) unit_step += double(a.obs_dim + 2 * a.action_dim());
     if (cfg.sil_share > 0) {
       // Self-imitation: the ring of own unit-steps and one episode in flight per env.
       m.buffer += 4.0 * unit_step * (double(cfg.sil_capacity) + double(cfg.envs) * double(cfg.max_steps));
@@ -323,8 +329,8 @@ struct Trainer::Impl {
     vc.variant = variant;
     s.team = team;
     s.learning = true;
-    s.spec = make_team_spec(arenas[0], team);
-    s.opponent_obs = cfg.critic_opponent_obs ? team_obs_size(arenas[0], 1 - team) : 0;
+    s.spec = make_team_spec(envs->arena(0), team);
+    s.opponent_obs = cfg.critic_opponent_obs ? team_obs_size(envs->arena(0), 1 - team) : 0;
     MaddpgConfig mc;
     mc.critic_obs = s.opponent_obs;
     mc.hidden = cfg.hidden;
@@ -382,7 +388,7 @@ struct Trainer::Impl {
 
   // Observations of one net side for env k (team picture of each unit).
   void observe(NetSide& s, int k, float* dst) {
-    const sim::Arena& a = arenas[size_t(k)];
+    const sim::Arena& a = envs->arena(k);
     for (size_t u = 0; u < s.spec.agents.size(); ++u) a.observe(s.team, int(u), dst + s.obs_off[u]);
     // The critic-only block: every opponent unit's own observation (its frame).
     if (s.opponent_obs > 0) observe_team(a, 1 - s.team, dst + (s.total_obs - s.opponent_obs));
@@ -391,8 +397,8 @@ struct Trainer::Impl {
   // Batched actor inference over the active envs, one task per agent.
   void act(NetSide& s, bool explore) {
     const int n = int(active_list.size());
-    const int team_base = s.team == 0 ? 0 : arenas[0].team_size(0);
-    const int U = arenas[0].num_uavs();
+    const int team_base = s.team == 0 ? 0 : envs->arena(0).team_size(0);
+    const int U = envs->arena(0).num_uavs();
     const float sigma = noise();
     for_tasks(int(s.spec.agents.size()), [&](int i) {
       const int O = s.spec.agents[size_t(i)].obs_dim, A = s.spec.agents[size_t(i)].action_dim();
@@ -475,18 +481,18 @@ struct Trainer::Impl {
   // One round: episodes [episodes_done, episodes_done + R).
   void run_round(int R) {
     if (self_play) pick_self_opponent();
-    const int U = arenas[0].num_uavs();
-    const int NR = arenas[0].team_size(0);
+    const int U = envs->arena(0).num_uavs();
+    const int NR = envs->arena(0).team_size(0);
     for (NetSide* s : {&red, &blue}) s->aloss = s->closs = s->q = 0, s->n_upd = 0;
     for (int k = 0; k < R; ++k) {
       const uint64_t seed = sim::mix_seed(cfg.seed ^ 0x5eedULL, uint64_t(episodes_done + k));
-      arenas[size_t(k)].reset(seed);
+      envs->start(k, seed);
       if (!curriculum.empty()) {
         // Opponent curriculum: a new scripted blue when this episode's stage changes it.
         const std::string& b = curriculum_blue(curriculum, cfg.blue, episodes_done + k);
         if (b != blue_scripted[size_t(k)]->name()) blue_scripted[size_t(k)] = sim::make_policy(b);
       }
-      if (!blue_scripted.empty()) blue_scripted[size_t(k)]->reset(arenas[size_t(k)], 1, sim::mix_seed(seed, 7));
+      if (!blue_scripted.empty()) blue_scripted[size_t(k)]->reset(envs->arena(k), 1, sim::mix_seed(seed, 7));
       active[size_t(k)] = 1;
       if (!sil_len.empty()) sil_len[size_t(k)] = 0;
     }
@@ -505,18 +511,20 @@ struct Trainer::Impl {
       if (blue_net) act(blue, blue.learning);
       for_tasks(n, [&](int j) {
         const int k = active_list[size_t(j)];
-        sim::Arena& a = arenas[size_t(k)];
         std::span<sim::UavAction> all(actions.data() + size_t(k) * U, size_t(U));
-        if (!blue_scripted.empty()) blue_scripted[size_t(k)]->act(a, 1, all.subspan(size_t(NR)));
+        if (!blue_scripted.empty()) blue_scripted[size_t(k)]->act(envs->arena(k), 1, all.subspan(size_t(NR)));
         if (!sil_len.empty()) record_own_step(k);
-        a.step(all);
-        if (a.state().done()) {
+      });
+      envs->step(actions);
+      for_tasks(n, [&](int j) {
+        const int k = active_list[size_t(j)];
+        if (envs->arena(k).state().done()) {
           observe(red, k, red.final_obs.data() + size_t(k) * red.total_obs);
           if (blue_net) observe(blue, k, blue.final_obs.data() + size_t(k) * blue.total_obs);
         }
       });
       for (int k : active_list) {
-        const sim::Arena& a = arenas[size_t(k)];
+        const sim::Arena& a = envs->arena(k);
         const sim::WorldState& ws = a.state();
         const bool term = ws.terminated, trunc = ws.truncated && !ws.terminated;
         for (NetSide* s : {&red, &blue}) {
@@ -560,7 +568,7 @@ struct Trainer::Impl {
     std::copy_n(red.obs.data() + K * red.total_obs, red.total_obs, sil_obs[K].data() + t * red.total_obs);
     std::copy_n(red.act.data() + K * red.total_act, red.total_act, sil_act[K].data() + t * red.total_act);
     const size_t N = red.spec.agents.size();
-    for (size_t u = 0; u < N; ++u) sil_alive[K][t * N + u] = arenas[K].state().uav(0, int(u)).alive ? 1 : 0;
+    for (size_t u = 0; u < N; ++u) sil_alive[K][t * N + u] = envs->arena(k).state().uav(0, int(u)).alive ? 1 : 0;
     ++sil_len[K];
   }
 

@@ -1,7 +1,9 @@
 // sim/vec_env.h — many independent arenas stepped in one call over contiguous
 // buffers owned by the caller (PufferLib style). Arena k is seeded from
-// mix_seed(seed, k) and re-seeded per episode, so results depend only on
-// (scenario, seed, num_envs), never on the thread count or the batching.
+// mix_seed(seed, k) and re-seeded per episode (or, with Episodes::ByCaller,
+// from the seed the caller gives each episode), so results depend only on
+// (scenario, seeds, num_envs), never on the thread count or the batching.
+// The trainer's rollouts and `skyisle bench sim` both run on it.
 //
 // Threads: the envs are split statically into contiguous ranges, one per
 // worker of a sim::WorkerPool (owned, or shared with the trainer); worker w
@@ -25,6 +27,21 @@
 
 namespace skyisle::sim {
 
+// How episodes start. AutoReset: every env runs episodes back to back, episode
+// e of env k seeded mix_seed(mix_seed(seed, k), e). ByCaller: an env is idle
+// until start(k, seed) and idle again when that episode ends; step() and
+// run_steps() skip idle envs — for a caller that runs a fixed number of
+// episodes with seeds of its own (the trainer's rounds).
+enum class Episodes { AutoReset, ByCaller };
+
+struct VecEnvOptions {
+  Episodes episodes = Episodes::AutoReset;
+  // Workers of the pool that step envs (0: all). 1 steps every env on the
+  // caller's thread with no hand-off — what a few envs want when a pool
+  // hand-off costs more than a step (the trainer below 8 envs).
+  int workers = 0;
+};
+
 struct VecEnvBuffers {
   // Per env, per uav slot: obs at obs + env*obs_stride + obs_offset(slot).
   float* obs = nullptr;          // [E][obs_stride]
@@ -39,7 +56,7 @@ class VecEnv {
   VecEnv(const Scenario& s, int num_envs, uint64_t seed, int threads = 1);
   // Runs on a pool shared with other users (it must outlive the VecEnv and
   // must not be running another job while this VecEnv steps).
-  VecEnv(const Scenario& s, int num_envs, uint64_t seed, WorkerPool& pool);
+  VecEnv(const Scenario& s, int num_envs, uint64_t seed, WorkerPool& pool, const VecEnvOptions& options = {});
   ~VecEnv();
   VecEnv(const VecEnv&) = delete;
   VecEnv& operator=(const VecEnv&) = delete;
@@ -58,10 +75,18 @@ class VecEnv {
   // Caller-owned buffers, borrowed for the lifetime of the VecEnv. Any pointer
   // may be null (that output is then not written).
   void bind(const VecEnvBuffers& b);
-  // Resets every env and writes initial observations.
+  // AutoReset: resets every env (episode 0) and writes initial observations.
+  // ByCaller: makes every env idle.
   void reset();
-  // actions: [E][num_uavs]. Steps every env; an env that ends writes its final
-  // rewards/flags, then auto-resets and writes the new episode's observation.
+  // ByCaller: starts a new episode in env k seeded `seed` (writes its first
+  // observation); an episode still running there is abandoned.
+  void start(int k, uint64_t seed);
+  // Whether env k is in an episode (always true under AutoReset).
+  bool running(int k) const;
+  // actions: [E][num_uavs]. Steps every running env; an env that ends writes
+  // its final rewards/flags, then (AutoReset) resets and writes the new
+  // episode's observation, or (ByCaller) stays as it ended, idle, its arena
+  // holding the final state. Idle envs' actions are ignored.
   void step(std::span<const UavAction> actions);
 
   // Steps every env `steps` times with one hand-off to the workers. Before

@@ -191,6 +191,58 @@ TEST(VecEnv, RunsOnASharedPoolWithAStaticSplit) {
   for (int h : hits) EXPECT_EQ(h, 1);
 }
 
+// Episodes::ByCaller (the trainer's rounds): an env runs only the episodes the
+// caller starts, with the caller's seeds, and stays as it ended — the same
+// battle a lone Arena fights with that seed and those actions.
+TEST(VecEnv, ByCallerRunsTheStartedEpisodesOnlyAndKeepsTheFinalState) {
+  Scenario s = testing::duel_scenario(2, 1);
+  s.max_steps = 40;
+  WorkerPool pool(2);
+  for (int workers : {1, 0}) {
+    VecEnv v(s, 3, 1, pool, {Episodes::ByCaller, workers});
+    EXPECT_EQ(v.threads(), workers == 1 ? 1 : 2);
+    std::vector<float> rew(size_t(3 * v.num_uavs()));
+    std::vector<uint8_t> term(3), trunc(3);
+    v.bind({nullptr, rew.data(), term.data(), trunc.data()});
+    v.reset();
+    for (int k = 0; k < 3; ++k) EXPECT_FALSE(v.running(k));
+    v.start(0, 1234);
+    v.start(2, 99);
+    Arena ref(s);
+    ref.reset(1234);
+    std::vector<UavAction> acts(size_t(3 * v.num_uavs()));
+    int steps = 0;
+    while (v.running(0)) {
+      Rng r{uint64_t(steps)};
+      for (auto& a : acts) {
+        a.roll_rate = r.uniform(-1.0f, 1.0f);
+        a.thrust = r.uniform(-1.0f, 1.0f);
+        a.radar = int16_t(r.below(11));
+      }
+      v.step(acts);
+      ref.step(std::span<const UavAction>(acts.data(), size_t(v.num_uavs())));
+      ++steps;
+      ASSERT_LE(steps, 40);
+    }
+    EXPECT_EQ(term[0] | trunc[0], 1);
+    // Ended, not reset: the arena holds the final state, equal to the lone arena's.
+    EXPECT_TRUE(v.arena(0).state().done());
+    EXPECT_EQ(testing::state_hash(v.arena(0).state()), testing::state_hash(ref.state()));
+    EXPECT_EQ(v.last_metrics(0, 0).length, steps);
+    // Env 1 was never started: not stepped. Env 2 ran in step with env 0.
+    EXPECT_EQ(v.arena(1).state().step, 0);
+    EXPECT_FALSE(v.running(2));
+    EXPECT_EQ(v.arena(2).episode_seed(), 99u);
+    // A further step changes nothing.
+    const uint64_t before = testing::state_hash(v.arena(0).state());
+    v.step(acts);
+    EXPECT_EQ(testing::state_hash(v.arena(0).state()), before);
+  }
+  VecEnv autos(s, 1, 1, pool);
+  EXPECT_TRUE(autos.running(0));
+  EXPECT_THROW(autos.start(0, 5), std::logic_error);
+}
+
 TEST(WorkerPool, ForEachWorkerRunsOncePerWorkerAndRethrows) {
   WorkerPool pool(2);
   std::vector<int> ran(2, 0);
