@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "app/size_arg.h"
 #include "app/scenario_arg.h"
 #include "app/statistics.h"
 #include "render/frame_renderer.h"
@@ -192,12 +193,7 @@ sim::Scenario builtin_7v7() {
 }
 
 void run_bench_render(BenchRenderOptions o) {
-  int w = 0, h = 0;
-  try {
-    render::parse_size(o.size, "--size", &w, &h);
-  } catch (const std::invalid_argument& e) {
-    throw CliError(e.what());
-  }
+  const auto [w, h] = size_arg_or_throw(o.size);
   if (o.frames < 1) throw CliError("--frames: must be >= 1");
   if (o.repeat == 0) o.repeat = o.replay.empty() ? 5 : 3;
   if (o.repeat < 1) throw CliError("--repeat: must be >= 1");

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "app/size_arg.h"
 #include "app/statistics.h"
 #include "app/ui/ui_app.h"
 #include "render/camera.h"
@@ -31,12 +32,7 @@ void add_bench_ui_command(CLI::App& bench, CommandResult& result) {
   cmd->add_option("--repeat", o->repeat, "Repeats (median reported)")->capture_default_str();
   cmd->add_option("--scenario", o->scenario, "Scenario to edit (default: three islands of each primitive)");
   cmd->callback([o, &result] {
-    int w = 0, h = 0;
-    try {
-      render::parse_size(o->size, "--size", &w, &h);
-    } catch (const std::exception& e) {
-      throw CliError(e.what(), 2);
-    }
+    const auto [w, h] = size_arg_or_throw(o->size);
     if (o->frames < 1 || o->repeat < 1) throw CliError("bench ui: --frames and --repeat must be >= 1", 2);
     ui::HeadlessUi hui(w, h);
     ui::EditorState& ed = hui.app().editor;

@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "app/commands.h"
+#include "app/size_arg.h"
 #include "app/ui/ui_app.h"
 #include "app/ui/ui_script.h"
 #include "render/camera.h"
@@ -41,12 +42,7 @@ void add_edit_command(CLI::App& app, CommandResult& result) {
   cmd->add_option("--replay", o->replay, "Open a .skyrep in the replay viewer");
   cmd->add_option("--run", o->run, "Open a training run folder in the dashboard");
   cmd->callback([o, &result] {
-    int w = 0, h = 0;
-    try {
-      render::parse_size(o->size, "--size", &w, &h);
-    } catch (const std::exception& e) {
-      throw CliError(e.what(), 2);
-    }
+    const auto [w, h] = size_arg_or_throw(o->size);
     if (o->script.empty() && o->frames.empty() && o->save.empty() && o->video.empty())
       throw CliError(
           "edit: nothing to do: give --script SCRIPT.json (and --frames DIR / --video OUT.mp4 / --save OUT.json), "

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "app/commands.h"
+#include "app/size_arg.h"
 #include "app/ui/window_host.h"
 #include "render/camera.h"
 
@@ -24,11 +25,9 @@ void add_gui_command(CLI::App& app, CommandResult& result) {
   cmd->add_option("--frames", o->w.frames, "Close after N frames (0 = run until closed)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--screenshot", o->w.screenshot, "With --frames: save the window contents as PNG");
   cmd->callback([o, &result] {
-    try {
-      render::parse_size(o->size, "--size", &o->w.width, &o->w.height);
-    } catch (const std::exception& e) {
-      throw CliError(e.what(), 2);
-    }
+    const PixelSize size = size_arg_or_throw(o->size);
+    o->w.width = size.width;
+    o->w.height = size.height;
     if (!o->w.screenshot.empty() && o->w.frames <= 0) throw CliError("gui: --screenshot needs --frames N", 2);
     try {
       ui::run_window(o->w);

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "app/commands.h"
+#include "app/size_arg.h"
 #include "app/scenario_arg.h"
 #include "render/camera.h"
 #include "render/png_writer.h"
@@ -55,10 +56,9 @@ render::RenderProgress progress_printer() {
 }
 
 void run_render(const RenderCliOptions& o) {
-  int w = 0, h = 0;
+  const auto [w, h] = size_arg_or_throw(o.size);
   std::optional<render::Region> zoom;
   try {
-    render::parse_size(o.size, "--size", &w, &h);
     if (!o.zoom.empty()) zoom = render::parse_region(o.zoom, "--zoom");
   } catch (const std::invalid_argument& e) {
     throw CliError(e.what());

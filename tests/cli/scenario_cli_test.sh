@@ -45,6 +45,17 @@ case $case in
     grep -q "not saved" err.txt || fail "bad file saved: $(cat err.txt)"
     [ ! -e out.json ] || fail "out.json written for a scenario with problems"
     run 1 "$bin" edit no_such_file.json --script problems.json
+    # Every command that draws reads --size the same way: a usage error (exit 2)
+    # naming the option, before any window, file or frame.
+    for cmd in "edit $src/scenarios/default.json --script shot.json" "render $src/scenarios/default.json --out f" \
+               "gui" "bench render" "bench ui"; do
+      for size in 1280 12x9 axb 9000x10; do
+        # shellcheck disable=SC2086
+        run 2 "$bin" $cmd --size $size
+        grep -q -- "--size: .*'$size'" err.txt || fail "$cmd --size $size: $(cat err.txt)"
+      done
+    done
+    [ ! -e f ] || fail "render wrote frames for a bad --size"
     ;;
   edit_video)
     command -v ffmpeg > /dev/null || { echo "ffmpeg not installed: skipped"; exit 0; }
