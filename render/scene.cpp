@@ -20,19 +20,29 @@ namespace skyisle::render {
 
 using sim::Vec2;
 
-FrameView view_of(const sim::WorldState& w) {
+namespace {
+// The fields a live world and a recorded frame share (sim::ReplayFrame records
+// exactly these of sim::WorldState).
+template <typename Source>
+FrameView common_view(const Source& src, const int team_size[2]) {
   FrameView v;
-  v.step = w.step;
-  v.team_size[0] = w.team_size[0];
-  v.team_size[1] = w.team_size[1];
-  v.uavs = w.uavs;
-  v.tracks[0] = w.tracks[0];
-  v.tracks[1] = w.tracks[1];
-  v.events = w.events;
-  v.capture_holder = w.capture_holder;
-  v.capture_progress = w.capture_progress;
-  v.contested = w.contested;
-  v.captured_by = w.captured_by;
+  v.step = src.step;
+  v.team_size[0] = team_size[0];
+  v.team_size[1] = team_size[1];
+  v.uavs = src.uavs;
+  v.tracks[0] = src.tracks[0];
+  v.tracks[1] = src.tracks[1];
+  v.events = src.events;
+  v.capture_holder = src.capture_holder;
+  v.capture_progress = src.capture_progress;
+  v.contested = src.contested;
+  v.captured_by = src.captured_by;
+  return v;
+}
+}  // namespace
+
+FrameView view_of(const sim::WorldState& w) {
+  FrameView v = common_view(w, w.team_size);
   for (size_t i = 0; i < w.uavs.size() && i < w.episode_reward.size(); ++i)
     v.score[w.uavs[i].team & 1] += w.episode_reward[i];
   v.done = w.done();
@@ -42,18 +52,7 @@ FrameView view_of(const sim::WorldState& w) {
 }
 
 FrameView view_of(const sim::ReplayFrame& f, const int team_size[2], const double score[2]) {
-  FrameView v;
-  v.step = f.step;
-  v.team_size[0] = team_size[0];
-  v.team_size[1] = team_size[1];
-  v.uavs = f.uavs;
-  v.tracks[0] = f.tracks[0];
-  v.tracks[1] = f.tracks[1];
-  v.events = f.events;
-  v.capture_holder = f.capture_holder;
-  v.capture_progress = f.capture_progress;
-  v.contested = f.contested;
-  v.captured_by = f.captured_by;
+  FrameView v = common_view(f, team_size);
   v.score[0] = score[0];
   v.score[1] = score[1];
   return v;
