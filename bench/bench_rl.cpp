@@ -31,34 +31,41 @@ std::vector<float> random_vec(size_t n, uint64_t seed) {
   return v;
 }
 
-// Critic: (all obs + actions) -> 64 -> 64 -> 1; forward + backward (param grads).
-void BM_CriticForwardBackward(benchmark::State& st) {
-  const Scale s = scale_of(int(st.range(0)));
-  const int B = 256, in = s.agents * (s.obs + s.act);
-  rl::Mlp net(rl::MlpShape{in, {64, 64}, 1}, B);
-  sim::Rng rng(1);
-  net.init(rng);
-  const auto x = random_vec(size_t(B) * in, 2), d = random_vec(B, 3);
-  for (auto _ : st) {
-    benchmark::DoNotOptimize(net.forward(x.data(), B));
-    benchmark::DoNotOptimize(net.backward(d.data(), B, true, false));
+// A centralized critic at batch 256: (all obs + actions) -> 64 -> 64 -> 1,
+// initialised, with a random input batch x and output gradient d.
+struct CriticAtBatch {
+  static constexpr int B = 256;
+  explicit CriticAtBatch(const Scale& s)
+      : in(s.agents * (s.obs + s.act)), net(rl::MlpShape{in, {64, 64}, 1}, B),
+        x(random_vec(size_t(B) * in, 2)), d(random_vec(B, 3)) {
+    sim::Rng rng(1);
+    net.init(rng);
   }
-  st.counters["critic_in"] = in;
+  int in;
+  rl::Mlp net;
+  std::vector<float> x, d;
+};
+
+// Critic forward + backward (param grads).
+void BM_CriticForwardBackward(benchmark::State& st) {
+  CriticAtBatch c(scale_of(int(st.range(0))));
+  const int B = c.B;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(c.net.forward(c.x.data(), B));
+    benchmark::DoNotOptimize(c.net.backward(c.d.data(), B, true, false));
+  }
+  st.counters["critic_in"] = c.in;
   st.counters["samples/s"] = benchmark::Counter(double(B) * st.iterations(), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_CriticForwardBackward)->Arg(7)->Arg(10)->Unit(benchmark::kMicrosecond);
 
 // Critic as used by the actor update: forward + dQ/d(input) only.
 void BM_CriticInputGradient(benchmark::State& st) {
-  const Scale s = scale_of(int(st.range(0)));
-  const int B = 256, in = s.agents * (s.obs + s.act);
-  rl::Mlp net(rl::MlpShape{in, {64, 64}, 1}, B);
-  sim::Rng rng(1);
-  net.init(rng);
-  const auto x = random_vec(size_t(B) * in, 2), d = random_vec(B, 3);
+  CriticAtBatch c(scale_of(int(st.range(0))));
+  const int B = c.B;
   for (auto _ : st) {
-    benchmark::DoNotOptimize(net.forward(x.data(), B));
-    benchmark::DoNotOptimize(net.backward(d.data(), B, false, true));
+    benchmark::DoNotOptimize(c.net.forward(c.x.data(), B));
+    benchmark::DoNotOptimize(c.net.backward(c.d.data(), B, false, true));
   }
 }
 BENCHMARK(BM_CriticInputGradient)->Arg(7)->Arg(10)->Unit(benchmark::kMicrosecond);
@@ -66,14 +73,11 @@ BENCHMARK(BM_CriticInputGradient)->Arg(7)->Arg(10)->Unit(benchmark::kMicrosecond
 // The actor update's critic pass: forward + dQ/d(a_i) for one agent's block.
 void BM_CriticActionGradient(benchmark::State& st) {
   const Scale s = scale_of(int(st.range(0)));
-  const int B = 256, in = s.agents * (s.obs + s.act);
-  rl::Mlp net(rl::MlpShape{in, {64, 64}, 1}, B);
-  sim::Rng rng(1);
-  net.init(rng);
-  const auto x = random_vec(size_t(B) * in, 2), d = random_vec(B, 3);
+  CriticAtBatch c(s);
+  const int B = c.B;
   for (auto _ : st) {
-    benchmark::DoNotOptimize(net.forward(x.data(), B));
-    benchmark::DoNotOptimize(net.input_grad_range(d.data(), B, in - s.act, s.act));
+    benchmark::DoNotOptimize(c.net.forward(c.x.data(), B));
+    benchmark::DoNotOptimize(c.net.input_grad_range(c.d.data(), B, c.in - s.act, s.act));
   }
 }
 BENCHMARK(BM_CriticActionGradient)->Arg(7)->Arg(10)->Unit(benchmark::kMicrosecond);
