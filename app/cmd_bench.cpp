@@ -19,6 +19,7 @@
 #include "app/scenario_arg.h"
 #include "app/statistics.h"
 #include "sim/box2d_baseline.h"
+#include "sim/scenario.h"
 #include "sim/vec_env.h"
 
 namespace skyisle::app {
@@ -35,18 +36,7 @@ struct BenchSimOptions {
   bool sweep = false;
 };
 
-sim::Scenario builtin_10v10() {
-  sim::Scenario s;
-  s.name = "builtin-10v10";
-  s.red.size = s.blue.size = 10;
-  sim::Island isl;
-  isl.shape = sim::IslandShape::Rectangle;
-  isl.center = {400, 250};
-  isl.size = {160, 100};
-  isl.objective = true;
-  s.islands.push_back(isl);
-  return s;
-}
+sim::Scenario builtin_10v10() { return sim::one_island_scenario("builtin-10v10", 10); }
 
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) {

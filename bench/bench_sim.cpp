@@ -12,24 +12,14 @@
 
 #include "sim/arena.h"
 #include "sim/box2d_baseline.h"
+#include "sim/scenario.h"
 #include "sim/vec_env.h"
 
 namespace {
 
 using namespace skyisle::sim;
 
-Scenario bench_scenario(int per_side) {
-  Scenario s;
-  s.name = "bench";
-  s.red.size = s.blue.size = per_side;
-  Island isl;
-  isl.shape = IslandShape::Rectangle;
-  isl.center = {400, 250};
-  isl.size = {160, 100};
-  isl.objective = true;
-  s.islands.push_back(isl);
-  return s;
-}
+Scenario bench_scenario(int per_side) { return one_island_scenario("bench", per_side); }
 
 // 256 frames of random actions, generated once so the timed loop measures the env.
 std::vector<UavAction> random_frames(int uavs, int attack_choices, uint64_t seed) {

@@ -33,6 +33,19 @@ int Scenario::objective_index() const {
   return -1;
 }
 
+Scenario one_island_scenario(const std::string& name, int per_side, IslandShape shape) {
+  Scenario s;
+  s.name = name;
+  s.red.size = s.blue.size = per_side;
+  Island isl;
+  isl.shape = shape;
+  isl.center = {400, 250};
+  isl.size = {160, 100};
+  isl.objective = true;
+  s.islands.push_back(isl);
+  return s;
+}
+
 std::string format_problem(const std::string& source, const Problem& p) {
   if (p.path.empty()) return source + ": " + p.message;
   return source + ": " + p.path + ": " + p.message;

@@ -178,6 +178,11 @@ std::string scenario_to_json(const Scenario& s);
 // Atomic save (temp file + rename). Returns false and sets *error on failure.
 bool save_scenario_file(const Scenario& s, const std::string& path, std::string* error);
 
+// n v n on the default 800 x 500 map with one 160 x 100 objective island of
+// `shape` at the centre, every other field at its default — the smallest
+// battle of the paper's kind, for benchmarks, built-in fallbacks and tests.
+Scenario one_island_scenario(const std::string& name, int per_side, IslandShape shape = IslandShape::Rectangle);
+
 // Formats a problem as "FILE: PATH: MESSAGE".
 std::string format_problem(const std::string& source, const Problem& p);
 

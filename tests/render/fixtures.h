@@ -10,16 +10,7 @@
 namespace skyisle::render::testing {
 
 inline sim::Scenario one_island_scenario(int n = 7) {
-  sim::Scenario s;
-  s.name = "render_test";
-  sim::Island isl;
-  isl.shape = sim::IslandShape::Ellipse;
-  isl.center = {400, 250};
-  isl.size = {160, 100};
-  isl.objective = true;
-  s.islands.push_back(isl);
-  s.red.size = s.blue.size = n;
-  return s;
+  return sim::one_island_scenario("render_test", n, sim::IslandShape::Ellipse);
 }
 
 // An L-shaped concave polygon island (area 100*100 - 50*50 = 7500 u^2).

@@ -11,16 +11,8 @@ namespace skyisle::sim::testing {
 // n v n on the default 800 x 500 map with a 160 x 100 rectangular objective at
 // the centre. Slots: fighters first, recon last (spawn.h). EW on by default.
 inline Scenario duel_scenario(int per_side = 2, int recon = 1) {
-  Scenario s;
-  s.name = "test";
-  s.red.size = s.blue.size = per_side;
+  Scenario s = one_island_scenario("test", per_side);
   s.red.recon = s.blue.recon = recon;
-  Island isl;
-  isl.shape = IslandShape::Rectangle;
-  isl.center = {400, 250};
-  isl.size = {160, 100};
-  isl.objective = true;
-  s.islands.push_back(isl);
   // The world tests check the event rewards of paper Table 1 (plus the capture
   // bonus); the `mission` profile's outcome and shaping terms have their own
   // tests in test_rewards.cpp.
