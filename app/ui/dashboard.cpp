@@ -213,10 +213,7 @@ void Dashboard::draw(const Layout& layout) {
   if (++frames_ % 30 == 0) reload_changed();   // live while `skyisle train` writes
   place_window({layout.left_top.pos, ImVec2(layout.left_top.size.x, layout.left_top.size.y + layout.left_bottom.size.y)});
   ImGui::Begin("Runs", nullptr, kPanelFlags);
-  ImGui::TextUnformatted("Run folder");
-  ImGui::SetNextItemWidth(-1);
-  ui_input_text("##run folder", &path_input);
-  track_item("Run folder", WidgetKind::Input, path_input);
+  ui_path_field("Run folder", "##run folder", "Run folder", &path_input);
   if (ui_button("Add run")) add_run(path_input);
   ImGui::SameLine();
   if (ui_button("Remove run") && selected_ >= 0 && selected_ < int(runs_.size())) {

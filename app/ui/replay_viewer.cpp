@@ -266,10 +266,7 @@ void ReplayViewer::draw(const Layout& layout) {
   // Left: file and export. Centre: the arena. Bottom: timeline. Right: units, events.
   place_window({layout.left_top.pos, ImVec2(layout.left_top.size.x, layout.left_top.size.y + layout.left_bottom.size.y)});
   ImGui::Begin("Replay file", nullptr, kPanelFlags);
-  ImGui::TextUnformatted("Replay path (.skyrep)");
-  ImGui::SetNextItemWidth(-1);
-  ui_input_text("##replay path", &path_input);
-  track_item("Replay path", WidgetKind::Input, path_input);
+  ui_path_field("Replay path (.skyrep)", "##replay path", "Replay path", &path_input);
   if (ui_button("Open replay")) open(path_input);
   if (!status_.empty()) {
     ImGui::PushTextWrapPos(0);

@@ -111,6 +111,14 @@ bool ui_input_text(const char* label, std::string* s) {
   return changed;
 }
 
+bool ui_path_field(const char* caption, const char* id, const char* item, std::string* path) {
+  ImGui::TextUnformatted(caption);
+  ImGui::SetNextItemWidth(-1);
+  const bool changed = ui_input_text(id, path);
+  track_item(item, WidgetKind::Input, *path);
+  return changed;
+}
+
 bool ui_combo(const char* label, int* current, const char* const items[], int n, const char* name) {
   if (!name) name = label;
   bool changed = false;

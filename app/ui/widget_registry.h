@@ -51,6 +51,9 @@ bool ui_input_double(const char* label, double* v, const char* fmt = "%.3f");
 bool ui_input_int(const char* label, int* v);
 bool ui_input_u64(const char* label, unsigned long long* v);
 bool ui_input_text(const char* label, std::string* s);
+// A caption line, then a full-width text input (ImGui id `id`) tracked as
+// `item` — the file or folder field at the top of the viewer and dashboard.
+bool ui_path_field(const char* caption, const char* id, const char* item, std::string* path);
 // A combo over `n` items, tracked as `name` (default: the label); each item is
 // tracked as "NAME/ITEM" while the combo is open.
 bool ui_combo(const char* label, int* current, const char* const items[], int n, const char* name = nullptr);
