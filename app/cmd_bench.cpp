@@ -49,15 +49,12 @@ constexpr size_t kFrames = 256;
 std::vector<sim::UavAction> random_actions(const sim::Scenario& s, int uavs, uint64_t seed) {
   sim::Rng rng(sim::mix_seed(seed, 0xbe4c));
   std::vector<sim::UavAction> actions(size_t(uavs) * kFrames);
-  const int attack_choices = std::max(s.red.size, s.blue.size) + 1;
+  sim::ActionLayout layout;
+  layout.attack_choices = std::max(s.red.size, s.blue.size) + 1;
   const int K = std::max(1, s.ew.frequencies);
-  for (auto& a : actions) {
-    a.roll_rate = rng.uniform(-1.0f, 1.0f);
-    a.thrust = rng.uniform(-1.0f, 1.0f);
-    a.radar = int16_t(rng.below(uint32_t(K + 1)));
-    a.jammer = int16_t(rng.below(uint32_t(K + 2)));
-    a.attack = int16_t(rng.below(uint32_t(attack_choices)));
-  }
+  layout.radar_choices = K + 1;
+  layout.jammer_choices = K + 2;
+  for (auto& a : actions) a = sim::random_uav_action(rng, layout);
   return actions;
 }
 

@@ -25,13 +25,9 @@ Scenario bench_scenario(int per_side) { return one_island_scenario("bench", per_
 std::vector<UavAction> random_frames(int uavs, int attack_choices, uint64_t seed) {
   Rng r(seed);
   std::vector<UavAction> v(size_t(uavs) * 256);
-  for (auto& a : v) {
-    a.roll_rate = r.uniform(-1.0f, 1.0f);
-    a.thrust = r.uniform(-1.0f, 1.0f);
-    a.radar = int16_t(r.below(11));
-    a.jammer = int16_t(r.below(12));
-    a.attack = int16_t(r.below(uint32_t(attack_choices)));
-  }
+  ActionLayout layout;  // K = 10 frequency points
+  layout.attack_choices = attack_choices;
+  for (auto& a : v) a = random_uav_action(r, layout);
   return v;
 }
 

@@ -2,6 +2,8 @@
 #pragma once
 #include <cstdint>
 
+#include "sim/random.h"
+
 namespace skyisle::sim {
 
 // Discrete heads use 0 for "off/none", so a zero-initialised action is idle-safe.
@@ -20,5 +22,21 @@ struct ActionLayout {
   int jammer_choices = 12;  // K + 2 (fighters only)
   int attack_choices = 8;   // N_enemy + 1 (fighters only)
 };
+
+// A uniformly random command: continuous commands in [-1, 1], each discrete
+// head uniform over its choices; jammer and attack only when `fighter_heads`
+// (recon have none). Draws in this order: roll, thrust, radar, jammer, attack
+// — the `random` policy, the benchmarks and the tests rely on it.
+inline UavAction random_uav_action(Rng& rng, const ActionLayout& layout, bool fighter_heads = true) {
+  UavAction a;
+  a.roll_rate = rng.uniform(-1.0f, 1.0f);
+  a.thrust = rng.uniform(-1.0f, 1.0f);
+  a.radar = int16_t(rng.below(uint32_t(layout.radar_choices)));
+  if (fighter_heads) {
+    a.jammer = int16_t(rng.below(uint32_t(layout.jammer_choices)));
+    a.attack = int16_t(rng.below(uint32_t(layout.attack_choices)));
+  }
+  return a;
+}
 
 }  // namespace skyisle::sim

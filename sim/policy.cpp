@@ -33,16 +33,8 @@ class RandomPolicy final : public Policy {
   void act(const Arena& arena, int team, std::span<UavAction> out) override {
     const WorldState& w = arena.state();
     for (size_t i = 0; i < out.size(); ++i) {
-      UavAction& a = out[i];
-      a = UavAction{};
-      a.roll_rate = rng_.uniform(-1.0f, 1.0f);
-      a.thrust = rng_.uniform(-1.0f, 1.0f);
-      a.radar = int16_t(rng_.below(uint32_t(layout_.radar_choices)));
       const bool fighter = int(i) < w.team_size[team] && w.uav(team, int(i)).type == UavType::Fighter;
-      if (fighter) {
-        a.jammer = int16_t(rng_.below(uint32_t(layout_.jammer_choices)));
-        a.attack = int16_t(rng_.below(uint32_t(layout_.attack_choices)));
-      }
+      out[i] = random_uav_action(rng_, layout_, fighter);
     }
   }
 

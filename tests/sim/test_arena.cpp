@@ -37,13 +37,9 @@ using testing::park_all;
 using testing::state_hash;
 
 void random_actions(Rng& r, std::vector<UavAction>& acts, int attack_choices) {
-  for (auto& x : acts) {
-    x.roll_rate = r.uniform(-1.0f, 1.0f);
-    x.thrust = r.uniform(-1.0f, 1.0f);
-    x.radar = int16_t(r.below(11));
-    x.jammer = int16_t(r.below(12));
-    x.attack = int16_t(r.below(uint32_t(attack_choices)));
-  }
+  ActionLayout layout;  // K = 10 frequency points
+  layout.attack_choices = attack_choices;
+  for (auto& x : acts) x = random_uav_action(r, layout);
 }
 
 uint64_t run_random(Arena& a, uint64_t seed, int steps) {
