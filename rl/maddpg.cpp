@@ -35,7 +35,21 @@ void for_each_head(const AgentSpec& a, F&& f) {
   }
 }
 
+// Zero weights and bias of the last layer: the network's output starts at 0.
+void zero_last_layer(Mlp& m) {
+  const auto& t = m.tensors();
+  for (size_t k = t.size() - 2; k < t.size(); ++k) std::fill_n(m.params() + t[k].offset, t[k].size, 0.0f);
+}
+
 }  // namespace
+
+void add_expert_prior(const AgentSpec& a, const float* e, float logit, float* raw) {
+  for (int c = 0; c < a.continuous; ++c) {
+    const float v = e[c];
+    raw[c] += v >= 1.0f ? kSaturatedPrior : v <= -1.0f ? -kSaturatedPrior : std::atanh(v);
+  }
+  for_each_head(a, [&](int off, int k) { raw[off + argmax(e + off, k)] += logit; });
+}
 
 Maddpg::Maddpg(std::vector<AgentSpec> agents, const MaddpgConfig& cfg, WorkerPool* pool)
     : agents_(std::move(agents)), cfg_(cfg), pool_(pool) {
@@ -50,6 +64,13 @@ Maddpg::Maddpg(std::vector<AgentSpec> agents, const MaddpgConfig& cfg, WorkerPoo
     total_act_ += a.action_dim();
   }
   if (cfg_.critic_obs < 0) throw std::invalid_argument("Maddpg: critic_obs must be >= 0");
+  if (cfg_.residual_logit < 0) throw std::invalid_argument("Maddpg: residual_logit must be >= 0");
+  if (residual())
+    for (const auto& a : agents_)
+      if (a.obs_dim <= a.action_dim())
+        throw std::invalid_argument("Maddpg: residual actors need the expert's action vector (" +
+                                    std::to_string(a.action_dim()) + " floats) after an observation, got obs_dim " +
+                                    std::to_string(a.obs_dim));
   total_obs_ += cfg_.critic_obs;
   const int D = critic_input();
   const size_t B = size_t(cfg_.max_batch);
@@ -69,6 +90,7 @@ Maddpg::Maddpg(std::vector<AgentSpec> agents, const MaddpgConfig& cfg, WorkerPoo
     sim::Rng init_rng(sim::mix_seed(cfg_.seed, uint64_t(3 * i)));
     n->actor.init(init_rng);
     n->critic.init(init_rng);
+    if (residual()) zero_last_layer(n->actor);  // the policy starts as the expert
     n->target_actor.copy_params_from(n->actor);
     n->target_critic.copy_params_from(n->critic);
     n->actor_opt = Adam(n->actor.num_params(), adam_config(cfg_.actor_lr, cfg_.grad_clip, cfg_.clip_mode));
@@ -86,11 +108,13 @@ Maddpg::Maddpg(std::vector<AgentSpec> agents, const MaddpgConfig& cfg, WorkerPoo
     w.next_obs.assign(B * size_t(a.obs_dim), 0.0f);
     w.act_in.assign(B * size_t(D), 0.0f);
     w.raw.assign(B * A, 0.0f);
+    if (residual()) w.total.assign(B * A, 0.0f);
     w.soft.assign(B * A, 0.0f);
     w.d_raw.assign(B * A, 0.0f);
     w.dq.assign(B, 0.0f);
     w.td.assign(B, 0.0f);
     work_.push_back(std::move(w));
+    if (residual()) forward_out_.emplace_back(B * A, 0.0f);
   }
   crit_in_.assign(B * size_t(D), 0.0f);
   crit_next_in_.assign(B * size_t(D), 0.0f);
@@ -99,7 +123,15 @@ Maddpg::Maddpg(std::vector<AgentSpec> agents, const MaddpgConfig& cfg, WorkerPoo
 Maddpg::~Maddpg() = default;
 
 const float* Maddpg::actor_forward(int i, const float* obs, int B) {
-  return nets_[size_t(i)]->actor.forward(obs, B);
+  const float* raw = nets_[size_t(i)]->actor.forward(obs, B);
+  if (!residual()) return raw;
+  const AgentSpec& a = agents_[size_t(i)];
+  const int A = a.action_dim(), O = a.obs_dim;
+  float* out = forward_out_[size_t(i)].data();
+  std::copy_n(raw, size_t(B) * A, out);
+  for (int r = 0; r < B; ++r)
+    add_expert_prior(a, obs + size_t(r) * O + (O - A), cfg_.residual_logit, out + size_t(r) * A);
+  return out;
 }
 
 void Maddpg::sync_targets() {
@@ -157,6 +189,15 @@ void Maddpg::target_pass(int j, const MaddpgBatch& b) {
   }
   // a'_j = mu'_j(o'_j), deterministic: tanh | one-hot argmax.
   const float* raw = nets_[size_t(j)]->target_actor.forward(w.next_obs.data(), B);
+  if (residual()) {
+    // The expert's action at o'_j (the tail of the stored next observation).
+    const int O = a.obs_dim;
+    std::copy_n(raw, size_t(B) * A, w.total.data());
+    for (int r = 0; r < B; ++r)
+      add_expert_prior(a, w.next_obs.data() + size_t(r) * O + (O - A), cfg_.residual_logit,
+                       w.total.data() + size_t(r) * A);
+    raw = w.total.data();
+  }
   for (int r = 0; r < B; ++r) {
     const float* x = raw + size_t(r) * A;
     float* y = crit_next_in_.data() + size_t(r) * D + total_obs_ + ao;
@@ -204,9 +245,18 @@ void Maddpg::actor_gradients(int i, const MaddpgBatch& b) {
   // -Q_i(o, a_1..mu_i(o_i)..a_N) + logit regulariser.
   const float* raw = n.actor.forward(w.obs.data(), B);
   std::memcpy(w.raw.data(), raw, sizeof(float) * size_t(B) * A);
-  tanh_forward(w.raw.data(), B, a.continuous, A, w.soft.data(), A);
+  // Residual actors: the action comes from raw + prior (a constant: same gradient).
+  const float* logits = w.raw.data();
+  if (residual()) {
+    const int O = a.obs_dim;
+    std::memcpy(w.total.data(), raw, sizeof(float) * size_t(B) * A);
+    for (int r = 0; r < B; ++r)
+      add_expert_prior(a, w.obs.data() + size_t(r) * O + (O - A), cfg_.residual_logit, w.total.data() + size_t(r) * A);
+    logits = w.total.data();
+  }
+  tanh_forward(logits, B, a.continuous, A, w.soft.data(), A);
   for_each_head(a, [&](int off, int k) {
-    gumbel_softmax_sample(w.raw.data() + off, B, k, A, cfg_.temperature, n.rng, w.soft.data() + off, A);
+    gumbel_softmax_sample(logits + off, B, k, A, cfg_.temperature, n.rng, w.soft.data() + off, A);
   });
   std::memcpy(w.act_in.data(), crit_in_.data(), sizeof(float) * size_t(B) * D);
   for (int r = 0; r < B; ++r) {

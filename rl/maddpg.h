@@ -25,6 +25,15 @@
 // are clipped and others are not. GlobalNorm stays the default: it is what the
 // shipped policies and the results in docs/ were trained with, and the two modes
 // agree whenever no tensor exceeds the norm.
+// Residual actors (residual_logit > 0; Silver et al. 2018, "Residual Policy
+// Learning"): the last act_i columns of o_i hold an expert's action vector e_i
+// (its commands and one-hots, in the agent's frame), and every actor pass —
+// rollouts, target actions, the actor loss — uses raw = mu_i(o_i) + prior(e_i),
+// prior = atanh(e) on the continuous columns (|e| = 1 -> +-kSaturatedPrior, whose
+// tanh is exactly +-1 in float) and residual_logit on e's chosen entry of each
+// discrete head. The actor's last layer starts at zero, so the deterministic
+// action starts as the expert's; learning moves the residual, the logit
+// regulariser keeps the residual (not the prior) small.
 // Only gradients that are used are computed: no dL/dInput for the critic's and
 // the actor's inputs (data), and for the actor loss only dQ/d(a_i), the columns
 // of agent i's actions in its critic's input.
@@ -59,8 +68,16 @@ struct MaddpgConfig {
   // opponents' observations, docs/training.md "Critics that see the opponents");
   // actors read their own slices and never these.
   int critic_obs = 0;
+  // > 0: residual actors on the expert action vector at the end of each
+  // agent's observation (see the header comment); 0: plain actors.
+  float residual_logit = 0.0f;
   uint64_t seed = 1;
 };
+
+// Raw output whose tanh reaches exactly +-1 in float (the prior of a saturated command).
+inline constexpr float kSaturatedPrior = 10.0f;
+// raw += prior(expert_vec) for one row of agent `a` (residual actors).
+void add_expert_prior(const AgentSpec& a, const float* expert_vec, float logit, float* raw);
 
 // The batch update() reads (row-major, B rows). IS weights may be nullptr (all 1).
 struct MaddpgBatch {
@@ -105,8 +122,10 @@ class Maddpg {
   int act_offset(int i) const { return act_off_[size_t(i)]; }
   int critic_input() const { return total_obs_ + total_act_; }
 
+  bool residual() const { return cfg_.residual_logit > 0.0f; }
   // Actor i on B contiguous observations [B][obs_i]: raw outputs [B][act_i]
-  // (workspace of that actor, valid until its next forward).
+  // (network + expert prior for residual actors; workspace of that actor,
+  // valid until its next forward).
   const float* actor_forward(int i, const float* obs, int B);
 
   // One MADDPG update of every agent on the batch; writes the global priority
@@ -159,13 +178,16 @@ class Maddpg {
     std::vector<float> obs;           // [B][obs_i]   o_i gathered
     std::vector<float> next_obs;      // [B][obs_i]   o'_i gathered
     AlignedFloats act_in;             // [B][D]       [o | a with a_i = mu_i(o_i)]
-    std::vector<float> raw;           // [B][act_i]   actor pre-activations
+    std::vector<float> raw;           // [B][act_i]   actor pre-activations (the residual)
+    std::vector<float> total;         // [B][act_i]   raw + expert prior (residual actors only)
     std::vector<float> soft;          // [B][act_i]   tanh | Gumbel-softmax y
     std::vector<float> d_raw;         // [B][act_i]
     std::vector<float> dq;            // [B]
     std::vector<float> td;            // [B]          delta = y - Q
     double critic_loss = 0, actor_loss = 0, mean_q = 0;
   };
+  // Residual actors: actor_forward's output rows (network + prior), per agent.
+  std::vector<std::vector<float>> forward_out_;
   std::vector<AgentWork> work_;
 };
 

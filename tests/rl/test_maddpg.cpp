@@ -267,6 +267,173 @@ TEST(Maddpg, UpdateIsDeterministicAcrossThreadCounts) {
                            m3.nets(0).actor.num_params() * 4));
 }
 
+// Residual actors: a row's expert action vector sits in the last act_i columns
+// of its observation. Before any update the deterministic action is the
+// expert's: its continuous commands (saturated ones exactly) and its choices.
+TEST(Maddpg, ResidualActorsStartAsTheExpert) {
+  MaddpgConfig cfg;
+  cfg.max_batch = 16;
+  cfg.residual_logit = 4.0f;
+  const AgentSpec base = spec(5, {4, 3});
+  AgentSpec a = base;
+  a.obs_dim = base.obs_dim + base.action_dim();
+  Maddpg m({a, a}, cfg, nullptr);
+  HeadLayout h;
+  h.continuous = 2;
+  h.radar = {2, 4};
+  h.jammer = {6, 3};
+  h.size = 9;
+  h.discrete[0] = h.radar;
+  h.discrete[1] = h.jammer;
+  h.num_discrete = 2;
+  sim::Rng rng(5);
+  std::vector<float> obs(size_t(16 * a.obs_dim)), v(9);
+  std::vector<std::vector<float>> expert(16, std::vector<float>(9, 0.0f));
+  for (int r = 0; r < 16; ++r) {
+    float* o = obs.data() + r * a.obs_dim;
+    for (int c = 0; c < base.obs_dim; ++c) o[c] = rng.uniform(-1, 1);
+    auto& e = expert[size_t(r)];
+    e[0] = r % 4 == 0 ? 1.0f : r % 4 == 1 ? -1.0f : rng.uniform(-0.99f, 0.99f);
+    e[1] = rng.uniform(-0.99f, 0.99f);
+    e[2 + rng.below(4)] = 1.0f;
+    e[6 + rng.below(3)] = 1.0f;
+    std::copy(e.begin(), e.end(), o + base.obs_dim);
+  }
+  for (int i = 0; i < 2; ++i) {
+    const float* raw = m.actor_forward(i, obs.data(), 16);
+    for (int r = 0; r < 16; ++r) {
+      deterministic_action(h, raw + r * 9, v.data());
+      const auto& e = expert[size_t(r)];
+      for (int c = 0; c < 2; ++c) {
+        if (std::fabs(e[size_t(c)]) == 1.0f)
+          EXPECT_EQ(v[size_t(c)], e[size_t(c)]) << "row " << r;
+        else
+          EXPECT_NEAR(v[size_t(c)], e[size_t(c)], 1e-5f) << "row " << r;
+      }
+      for (int c = 2; c < 9; ++c) EXPECT_EQ(v[size_t(c)], e[size_t(c)]) << "row " << r << " col " << c;
+    }
+  }
+  // An observation without room for the expert's vector is refused.
+  EXPECT_THROW(Maddpg({spec(5, {4, 3})}, cfg, nullptr), std::invalid_argument);
+}
+
+// The prior is a constant of the residual's output: when every row carries the
+// same expert vector e, a residual learner computes exactly the gradients of a
+// plain learner whose actors' (and target actors') last bias holds prior(e).
+TEST(Maddpg, ResidualGradientsEqualAPlainActorWithThePriorAsBias) {
+  MaddpgConfig cfg;
+  cfg.max_batch = 32;
+  cfg.seed = 12;
+  cfg.logit_reg = 0.0f;  // the regulariser reads the residual alone, by design
+  const AgentSpec base = spec(4, {3});
+  AgentSpec a = base;
+  a.obs_dim = base.obs_dim + base.action_dim();
+  const std::vector<float> e = {0.3f, -1.0f, 0.0f, 1.0f, 0.0f};
+  MaddpgConfig rc = cfg;
+  rc.residual_logit = 3.0f;
+  Maddpg res({a, a}, rc, nullptr), plain({a, a}, cfg, nullptr);
+  std::vector<float> prior(5, 0.0f);
+  add_expert_prior(a, e.data(), rc.residual_logit, prior.data());
+  for (int i = 0; i < 2; ++i) {
+    AgentNets& p = plain.nets(i);
+    const AgentNets& r = res.nets(i);
+    p.critic.copy_params_from(r.critic);
+    p.target_critic.copy_params_from(r.target_critic);
+    for (Mlp* net : {&p.actor, &p.target_actor}) {
+      net->copy_params_from(r.actor);
+      const MlpTensor& bias = net->tensors().back();
+      for (int c = 0; c < 5; ++c) net->params()[bias.offset + size_t(c)] += prior[size_t(c)];
+    }
+    p.rng = r.rng;
+  }
+  sim::Rng rng(8);
+  BatchData d(32, res.total_obs(), res.total_act(), 2);
+  fill_random(d, res, rng);
+  for (auto& x : d.ret) x = rng.uniform(-2, 2);
+  for (auto& x : d.disc) x = 0.9f;
+  for (int r = 0; r < 32; ++r)
+    for (int i = 0; i < 2; ++i)
+      for (float* o : {d.obs.data(), d.next_obs.data()})
+        std::copy(e.begin(), e.end(), o + size_t(r) * res.total_obs() + res.obs_offset(i) + base.obs_dim);
+  res.compute_gradients(d.view());
+  plain.compute_gradients(d.view());
+  for (int i = 0; i < 2; ++i) {
+    const Mlp &ra = res.nets(i).actor, &pa = plain.nets(i).actor;
+    const Mlp &rc2 = res.nets(i).critic, &pc = plain.nets(i).critic;
+    for (size_t k = 0; k < ra.num_params(); ++k) ASSERT_NEAR(ra.grads()[k], pa.grads()[k], 1e-5f) << "actor " << k;
+    for (size_t k = 0; k < rc2.num_params(); ++k) ASSERT_NEAR(rc2.grads()[k], pc.grads()[k], 1e-5f) << "critic " << k;
+  }
+  // A plain learner without the prior in its bias computes different actor gradients.
+  Maddpg other({a, a}, cfg, nullptr);
+  for (int i = 0; i < 2; ++i) {
+    other.nets(i).actor.copy_params_from(res.nets(i).actor);
+    other.nets(i).target_actor.copy_params_from(res.nets(i).actor);
+    other.nets(i).critic.copy_params_from(res.nets(i).critic);
+    other.nets(i).target_critic.copy_params_from(res.nets(i).target_critic);
+  }
+  other.compute_gradients(d.view());
+  double diff = 0;
+  for (size_t k = 0; k < other.nets(0).critic.num_params(); ++k)
+    diff += std::fabs(other.nets(0).critic.grads()[k] - res.nets(0).critic.grads()[k]);
+  EXPECT_GT(diff, 1e-3);
+}
+
+// A residual actor learns past a wrong expert: the expert flies (0, 0) and radar
+// choice 0 where the reward wants (0.5, -0.3) and choice 2.
+TEST(Maddpg, ResidualActorImprovesOnAWrongExpert) {
+  MaddpgConfig cfg;
+  cfg.max_batch = 64;
+  cfg.actor_lr = 3e-3f;
+  cfg.critic_lr = 3e-3f;
+  cfg.seed = 9;
+  cfg.residual_logit = 2.0f;
+  AgentSpec a = spec(3 + 6, {4});
+  Maddpg m({a}, cfg, nullptr);
+  HeadLayout h;
+  h.continuous = 2;
+  h.radar = {2, 4};
+  h.size = 6;
+  h.discrete[0] = h.radar;
+  h.num_discrete = 1;
+  sim::Rng rng(21);
+  const float expert[6] = {0, 0, 1, 0, 0, 0};
+  auto reward = [](const float* v) {
+    return 1.0f - (v[0] - 0.5f) * (v[0] - 0.5f) - (v[1] + 0.3f) * (v[1] + 0.3f) + (v[4] > 0.5f ? 1.0f : 0.0f);
+  };
+  auto fill_obs = [&](std::vector<float>& obs) {
+    for (int r = 0; r < 64; ++r) {
+      for (int c = 0; c < 3; ++c) obs[size_t(r * 9 + c)] = rng.uniform(-1, 1);
+      std::copy(expert, expert + 6, obs.begin() + r * 9 + 3);
+    }
+  };
+  auto greedy_return = [&]() {
+    std::vector<float> obs(64 * 9), v(6);
+    fill_obs(obs);
+    const float* raw = m.actor_forward(0, obs.data(), 64);
+    double s = 0;
+    for (int r = 0; r < 64; ++r) {
+      deterministic_action(h, raw + r * 6, v.data());
+      s += reward(v.data());
+    }
+    return s / 64;
+  };
+  const double before = greedy_return();
+  EXPECT_NEAR(before, 1.0 - 0.25 - 0.09, 1e-4);  // exactly the expert
+  BatchData d(64, 9, 6, 1);
+  for (int it = 0; it < 2000; ++it) {
+    fill_obs(d.obs);
+    const float* raw = m.actor_forward(0, d.obs.data(), 64);
+    for (int r = 0; r < 64; ++r) {
+      exploratory_action(h, raw + r * 6, 0.3f, 1.0f, 0.2f, rng, d.act.data() + r * 6);
+      d.ret[size_t(r)] = reward(d.act.data() + r * 6);
+      d.disc[size_t(r)] = 0.0f;
+    }
+    m.update(d.view(), nullptr);
+  }
+  const double after = greedy_return();
+  EXPECT_GT(after, 1.8) << "before " << before << " after " << after << "; optimum is 2.0";
+}
+
 TEST(EnvAdapter, LayoutAndRoundTrip) {
   sim::ActionLayout al;  // K = 10, 7 enemies
   HeadLayout f = make_head_layout(al, sim::UavType::Fighter);
