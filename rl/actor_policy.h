@@ -5,6 +5,7 @@
 // through sim::to_world_action (sim/side_frame.h), so red's actors fly blue. Used by
 // `eval`, by a frozen-checkpoint blue side and as a behaviour-cloning expert.
 #pragma once
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -21,13 +22,36 @@ struct TeamSpec {
   std::vector<sim::UavType> types;     // per unit
   std::vector<HeadLayout> heads;       // per unit
   std::vector<AgentSpec> agents;       // per unit (obs_dim, continuous, discrete sizes)
+  // Residual actors (docs/training.md "Residual on the expert"): the policy
+  // (sim::make_policy name) whose action vector ends every unit's observation,
+  // obs_dim including it; empty for plain actors.
+  std::string expert;
 };
-TeamSpec make_team_spec(const sim::Arena& arena, int team);
+TeamSpec make_team_spec(const sim::Arena& arena, int team, const std::string& expert = "");
 // Floats of every unit's observation of `team`, end to end (the critic-only
 // block of the other side, TrainConfig::critic_opponent_obs).
 int team_obs_size(const sim::Arena& arena, int team);
 // Writes team_obs_size(arena, team) floats: each unit's observation in slot order.
 void observe_team(const sim::Arena& arena, int team, float* dst);
+
+// The expert beside residual actors: once per step it acts for the whole team
+// (it keeps its memory: tracks, frequency model, plan), and each unit's actor
+// observation is the arena's followed by that unit's expert action vector in
+// the team's frame (rl/env_adapter.h layout).
+class ResidualExpert {
+ public:
+  explicit ResidualExpert(const TeamSpec& spec);
+  void reset(const sim::Arena& arena, int team, uint64_t seed);
+  // Runs the expert on the current state (once per step, before observe()).
+  void step(const sim::Arena& arena, int team);
+  // Unit u's actor observation: spec.agents[u].obs_dim floats.
+  void observe(const sim::Arena& arena, int team, int u, float* dst) const;
+
+ private:
+  TeamSpec spec_;
+  std::unique_ptr<sim::Policy> expert_;
+  std::vector<sim::UavAction> actions_;
+};
 
 class ActorPolicy : public sim::Policy {
  public:
@@ -42,6 +66,7 @@ class ActorPolicy : public sim::Policy {
   TeamSpec spec_;
   std::string name_;
   std::vector<float> obs_, act_;
+  std::unique_ptr<ResidualExpert> expert_;  // residual actors only
 };
 
 }  // namespace skyisle::rl

@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "sim/policy.h"
+
 namespace skyisle::rl {
 namespace fs = std::filesystem;
 
@@ -119,6 +121,7 @@ std::string team_spec_to_json(const TeamSpec& s) {
     units.push_back({{"type", type_name(s.types[u])}, {"obs", s.agents[u].obs_dim},
                      {"actions", s.agents[u].action_dim()}});
   j["units"] = units;
+  if (!s.expert.empty()) j["expert"] = s.expert;  // residual actors only: older files stay as they were
   return j.dump();
 }
 
@@ -148,6 +151,12 @@ TeamSpec team_spec_from_json(const std::string& text, const std::string& source)
       s.agents.push_back(a);
     }
     if (s.agents.empty()) throw std::runtime_error("no units");
+    if (j.contains("expert")) {
+      s.expert = j.at("expert").get<std::string>();
+      if (!sim::make_policy(s.expert)) throw std::runtime_error("unknown expert policy '" + s.expert + "'");
+      for (const AgentSpec& a : s.agents)
+        if (a.obs_dim <= a.action_dim()) throw std::runtime_error("observation too small for the expert's actions");
+    }
   } catch (const std::exception& e) {
     throw CheckpointError(source + ": metadata team spec is invalid: " + e.what());
   }
@@ -331,6 +340,11 @@ LoadedPolicy load_policy(const std::string& path_in, const std::string& side, in
   mc.critic_obs = critic_obs;
   mc.hidden = lp.config.hidden;
   mc.max_batch = max_batch;
+  if (!lp.spec.expert.empty()) {
+    if (!(lp.config.residual_logit > 0))
+      throw CheckpointError(lp.path + ": metadata config residual_logit must be > 0 for residual actors");
+    mc.residual_logit = float(lp.config.residual_logit);
+  }
   lp.nets = std::make_unique<Maddpg>(lp.spec.agents, mc, nullptr);
   try {
     if (actors_only)

@@ -17,7 +17,7 @@ namespace {
 using Member = std::variant<int TrainConfig::*, int64_t TrainConfig::*, uint64_t TrainConfig::*,
                             double TrainConfig::*, std::string TrainConfig::*, Variant TrainConfig::*,
                             PriorityMode TrainConfig::*, AllocationChoice TrainConfig::*,
-                            SilFilter TrainConfig::*, CheckpointBuffer TrainConfig::*>;
+                            SilFilter TrainConfig::*, CheckpointBuffer TrainConfig::*, Residual TrainConfig::*>;
 
 template <typename T>
 constexpr bool is_config_enum = std::is_enum_v<T>;
@@ -80,6 +80,8 @@ const std::vector<Field>& fields() {
       {"sil_filter", &TrainConfig::sil_filter},
       {"sil_capacity", &TrainConfig::sil_capacity},
       {"critic_opponent_obs", &TrainConfig::critic_opponent_obs},
+      {"residual", &TrainConfig::residual},
+      {"residual_logit", &TrainConfig::residual_logit},
       {"reward_allocation", &TrainConfig::reward_allocation},
       {"checkpoint_every", &TrainConfig::checkpoint_every},
       {"keep_checkpoints", &TrainConfig::keep_checkpoints},
@@ -175,6 +177,11 @@ std::span<const EnumName<AllocationChoice>> enum_names<AllocationChoice>() {
 template <>
 std::span<const EnumName<SilFilter>> enum_names<SilFilter>() {
   static constexpr EnumName<SilFilter> n[] = {{SilFilter::Win, "win"}, {SilFilter::Capture, "capture"}};
+  return n;
+}
+template <>
+std::span<const EnumName<Residual>> enum_names<Residual>() {
+  static constexpr EnumName<Residual> n[] = {{Residual::None, "none"}, {Residual::Rule, "rule"}};
   return n;
 }
 template <>
@@ -327,6 +334,14 @@ void validate_config(const TrainConfig& c) {
   require(c.bc_dagger_expert_share >= 0 && c.bc_dagger_expert_share <= 1, "bc_dagger_expert_share",
           "must be in [0, 1]");
   require(c.critic_opponent_obs == 0 || c.critic_opponent_obs == 1, "critic_opponent_obs", "must be 0 or 1");
+  require(c.residual_logit > 0 && c.residual_logit <= 20, "residual_logit", "must be in (0, 20]");
+  if (c.residual != Residual::None) {
+    // The expert is the starting point: cloning it (or a BC term toward it) is
+    // moot, and a blue side flying red's actors would need its own expert.
+    require(c.bc_episodes == 0, "residual", "flies the expert from the start: set bc_episodes=0");
+    require(c.bc_reg_lr == 0, "residual", "has no BC term: set bc_reg_lr=0");
+    require(c.blue != "self", "residual", "cannot fly blue = self (blue would need an expert of its own)");
+  }
   require(c.checkpoint_every >= 1, "checkpoint_every", "must be >= 1");
   require(c.keep_checkpoints >= 1, "keep_checkpoints", "must be >= 1");
   require(c.checkpoint_buffer_max_mb >= 0, "checkpoint_buffer_max_mb", "must be >= 0");

@@ -26,6 +26,8 @@ enum class Variant : uint8_t { Maddpg, MaddpgPer, MaddpgPerNstep, Rainbow };
 enum class AllocationChoice : uint8_t { Auto, Scenario, Individual, Team, Dynamic };
 // Which episodes self-imitation keeps (docs/training.md).
 enum class SilFilter : uint8_t { Win, Capture };
+// The expert residual actors correct (docs/training.md "Residual on the expert").
+enum class Residual : uint8_t { None, Rule };
 // Whether checkpoints include the replay buffer (bit-exact resume needs it).
 enum class CheckpointBuffer : uint8_t { Auto, Always, Never };
 
@@ -42,6 +44,7 @@ template <> std::span<const EnumName<PriorityMode>> enum_names<PriorityMode>();
 template <> std::span<const EnumName<AllocationChoice>> enum_names<AllocationChoice>();
 template <> std::span<const EnumName<SilFilter>> enum_names<SilFilter>();
 template <> std::span<const EnumName<CheckpointBuffer>> enum_names<CheckpointBuffer>();
+template <> std::span<const EnumName<Residual>> enum_names<Residual>();
 
 template <typename E>
 const char* enum_name(E v) {
@@ -136,6 +139,8 @@ struct TrainConfig {
   // TD3+BC, Fujimoto & Gu 2021), both ours and off by default:
   // critic-only updates on the demonstration transitions right after the warm
   // start (actors frozen), so the actor never follows an untrained critic;
+  // without a warm start (residual actors), the first this many online updates
+  // leave red's actors unchanged instead;
   int critic_warmup_updates = 0;
   // > 0: after every MADDPG update, one behaviour-cloning step of every actor on a
   // random bc_batch of the warm start's expert-labelled states, with its own Adam
@@ -154,6 +159,13 @@ struct TrainConfig {
   // observations to every replay row, read by the critics only. Actors, and so
   // the exported policies, are unchanged.
   int critic_opponent_obs = 0;
+  // Residual actors (docs/training.md; Silver et al. 2018): rule = red's actors
+  // learn a correction on top of the rule expert, which flies beside them and
+  // whose action ends every observation; the policy starts as the expert (no
+  // behaviour cloning needed). residual_logit: the logit the expert's discrete
+  // choices get (4: about 85 % of Gumbel samples at temperature 1 keep them).
+  Residual residual = Residual::None;
+  double residual_logit = 4.0;
   // --- reward allocation: auto = dynamic for rainbow (paper 2.1.3), the scenario's otherwise ---
   AllocationChoice reward_allocation = AllocationChoice::Auto;  // auto | scenario | individual | team | dynamic
   // --- checkpoints ---

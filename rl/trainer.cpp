@@ -132,7 +132,7 @@ sim::RewardAllocation allocation_for(const TrainConfig& c, sim::RewardAllocation
 
 // Keys that must agree between a checkpoint and the config of the resumed run.
 const char* kResumeKeys[] = {"variant", "blue", "blue_curriculum", "seed", "envs", "hidden", "buffer_size", "batch_size",
-                             "nstep", "max_steps", "reward_allocation", "train_every", "critic_opponent_obs",
+                             "nstep", "max_steps", "reward_allocation", "train_every", "critic_opponent_obs", "residual", "residual_logit",
                              "updates_per_round", "warmup_steps"};
 
 // One side driven by networks: the learner (red, or blue `maddpg`) or a frozen checkpoint.
@@ -160,8 +160,13 @@ struct NetSide {
   // Critic-only block after the agents' observations: the opponents' own
   // observations (critic_opponent_obs), opponent_obs floats, 0 when off.
   int opponent_obs = 0;
+  // Residual actors (spec.expert set): the expert beside them, one per env.
+  std::vector<std::unique_ptr<ResidualExpert>> experts;
 
   void init_buffers(int E) {
+    experts.clear();
+    if (!spec.expert.empty())
+      for (int k = 0; k < E; ++k) experts.push_back(std::make_unique<ResidualExpert>(spec));
     total_obs = total_act = 0;
     obs_off.clear();
     act_off.clear();
@@ -263,8 +268,8 @@ struct Trainer::Impl {
     } else if (fs::exists(b) || b.find(".safetensors") != std::string::npos) {
       blue_net = true;
       blue.team = 1;
-      blue.spec = make_team_spec(envs->arena(0), 1);
       blue.frozen = std::make_unique<LoadedPolicy>(load_policy(b, "red", std::max(E, 1)));
+      blue.spec = make_team_spec(envs->arena(0), 1, blue.frozen->spec.expert);
       check_team_compatible(blue.frozen->spec, blue.spec, b, "the blue side of this scenario");
       blue.nets = blue.frozen->nets.get();
       blue.init_buffers(E);
@@ -282,7 +287,8 @@ struct Trainer::Impl {
     auto opponent_obs = [&](int team) {
       return cfg.critic_opponent_obs ? double(team_obs_size(envs->arena(0), 1 - team)) : 0.0;
     };
-    MemoryEstimate m = estimate_side(make_team_spec(envs->arena(0), 0).agents, cfg, cfg.uses_per(), opponent_obs(0));
+    MemoryEstimate m = estimate_side(make_team_spec(envs->arena(0), 0, red_expert()).agents, cfg, cfg.uses_per(),
+                                     opponent_obs(0));
     if (cfg.blue == "maddpg") {
       TrainConfig bc = cfg;
       bc.variant = Variant::Maddpg;
@@ -294,7 +300,8 @@ struct Trainer::Impl {
     // Floats of one stored red unit-step (observation, action, label/target) of the
     // self-imitation ring and the demonstrations.
     double unit_step = 0;
-    for (const auto& a : make_team_spec(envs->arena(0), 0).agents) unit_step += double(a.obs_dim + 2 * a.action_dim());
+    for (const auto& a : make_team_spec(envs->arena(0), 0, red_expert()).agents)
+      unit_step += double(a.obs_dim + 2 * a.action_dim());
     if (cfg.sil_share > 0) {
       // Self-imitation: the ring of own unit-steps and one episode in flight per env.
       m.buffer += 4.0 * unit_step * (double(cfg.sil_capacity) + double(cfg.envs) * double(cfg.max_steps));
@@ -324,12 +331,15 @@ struct Trainer::Impl {
     throw ConfigError(buf);
   }
 
+  // The expert red's residual actors correct ("" for plain actors).
+  std::string red_expert() const { return cfg.residual == Residual::Rule ? "rule" : ""; }
+
   void setup_learner(NetSide& s, int team, Variant variant, uint64_t salt) {
     TrainConfig vc = cfg;
     vc.variant = variant;
     s.team = team;
     s.learning = true;
-    s.spec = make_team_spec(envs->arena(0), team);
+    s.spec = make_team_spec(envs->arena(0), team, team == 0 ? red_expert() : "");
     s.opponent_obs = cfg.critic_opponent_obs ? team_obs_size(envs->arena(0), 1 - team) : 0;
     MaddpgConfig mc;
     mc.critic_obs = s.opponent_obs;
@@ -343,6 +353,7 @@ struct Trainer::Impl {
     mc.max_batch = std::max(cfg.batch_size, cfg.envs);
     mc.priority = cfg.priority_mode;
     mc.seed = sim::mix_seed(cfg.seed, salt);
+    if (!s.spec.expert.empty()) mc.residual_logit = float(cfg.residual_logit);
     s.m = std::make_unique<Maddpg>(s.spec.agents, mc, pool.get());
     s.nets = s.m.get();
     ReplayConfig rc;
@@ -389,7 +400,14 @@ struct Trainer::Impl {
   // Observations of one net side for env k (team picture of each unit).
   void observe(NetSide& s, int k, float* dst) {
     const sim::Arena& a = envs->arena(k);
-    for (size_t u = 0; u < s.spec.agents.size(); ++u) a.observe(s.team, int(u), dst + s.obs_off[u]);
+    if (!s.experts.empty()) {
+      // Residual actors: the expert acts on this state once; its actions end the observations.
+      ResidualExpert& e = *s.experts[size_t(k)];
+      e.step(a, s.team);
+      for (size_t u = 0; u < s.spec.agents.size(); ++u) e.observe(a, s.team, int(u), dst + s.obs_off[u]);
+    } else {
+      for (size_t u = 0; u < s.spec.agents.size(); ++u) a.observe(s.team, int(u), dst + s.obs_off[u]);
+    }
     // The critic-only block: every opponent unit's own observation (its frame).
     if (s.opponent_obs > 0) observe_team(a, 1 - s.team, dst + (s.total_obs - s.opponent_obs));
   }
@@ -432,16 +450,30 @@ struct Trainer::Impl {
     });
   }
 
+  static void set_actor_lr(NetSide& s, float lr) {
+    for (int i = 0; i < s.m->num_agents(); ++i) s.m->nets(i).actor_opt.config().lr = lr;
+  }
+
   void train_side(NetSide& s) {
     if (!s.learning) return;
     PrioritizedReplay& r = *s.replay;
     if (r.sampleable() < size_t(cfg.batch_size) || r.steps_added() < uint64_t(cfg.warmup_steps)) return;
     ReplayBatch view = s.batch.view();
     for (int u = 0; u < cfg.updates_per_round; ++u) {
+      // Red's first critic_warmup_updates updates leave its actors unchanged when
+      // no warm start ran them offline (critic_warmup counts into updates()).
+      const bool frozen = &s == &red && s.m->updates() < cfg.critic_warmup_updates;
+      if (frozen) set_actor_lr(s, 0.0f);
       r.sample(cfg.batch_size, beta(), s.sample_rng, view);
       MaddpgBatch mb{cfg.batch_size, view.obs, view.actions, view.returns, view.next_obs, view.discount,
                      s.per ? view.weights : nullptr};
       UpdateStats st = s.m->update(mb, s.prio.data());
+      if (frozen) {
+        set_actor_lr(s, float(cfg.actor_lr));
+        // The actors start learning with fresh Adam moments (as after critic_warmup).
+        if (s.m->updates() == cfg.critic_warmup_updates)
+          for (int i = 0; i < s.m->num_agents(); ++i) s.m->nets(i).actor_opt.reset();
+      }
       if (s.per) r.update_priorities(view.indices, s.prio.data(), cfg.batch_size);
       if (bc_reg && &s == &red)
         for (int b = 0; b < cfg.bc_reg_steps; ++b) bc_reg->step(*s.m);
@@ -493,6 +525,8 @@ struct Trainer::Impl {
         if (b != blue_scripted[size_t(k)]->name()) blue_scripted[size_t(k)] = sim::make_policy(b);
       }
       if (!blue_scripted.empty()) blue_scripted[size_t(k)]->reset(envs->arena(k), 1, sim::mix_seed(seed, 7));
+      for (NetSide* s : {&red, &blue})
+        if (!s->experts.empty()) s->experts[size_t(k)]->reset(envs->arena(k), s->team, sim::mix_seed(seed, 11 + s->team));
       active[size_t(k)] = 1;
       if (!sil_len.empty()) sil_len[size_t(k)] = 0;
     }

@@ -10,12 +10,15 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
+#include "rl/actor_policy.h"
 #include "rl/behaviour_cloning.h"
 #include "rl/checkpoint.h"
 #include "rl/trainer.h"
 #include "sim/arena.h"
+#include "sim/episode.h"
 #include "sim/policy.h"
 #include "sim/scenario.h"
 
@@ -666,6 +669,75 @@ TEST(TrainerRunFolder, CriticWarmupKeepsTheCloneAndBcTermRefusesResume) {
     FAIL() << "resume with bc_reg_lr must be refused";
   } catch (const TrainError& e) {
     EXPECT_NE(std::string(e.what()).find("bc_reg_lr"), std::string::npos) << e.what();
+  }
+}
+
+// Residual actors on the rule expert: before the actors learn, the saved policy
+// fights exactly the rule expert's battles (same outcomes, lengths, rewards),
+// blue and red alike; while critic_warmup_updates lasts, online updates leave
+// the actors unchanged; the settings that contradict it are refused by name.
+TEST(TrainerRunFolder, ResidualActorsStartAsTheRuleExpert) {
+  sim::Scenario s = load("5v5_rectangle.json");
+  s.max_steps = 300;
+  TrainConfig c = tiny("rainbow");
+  c.residual = Residual::Rule;
+  c.bc_episodes = 0;
+  c.episodes = 4;
+  c.critic_warmup_updates = 1000000;  // every update of this run is critic-only
+  fs::path dir = fresh_dir("residual");
+  TrainSummary sum = Trainer(s, c, dir).run(false);
+  EXPECT_GT(sum.updates, 0);
+  LoadedPolicy lp = load_policy(dir.string());
+  EXPECT_EQ(lp.spec.expert, "rule");
+  sim::Arena arena(s);
+  EXPECT_EQ(lp.spec.agents[0].obs_dim, arena.obs_size(0, 0) + lp.spec.agents[0].action_dim());
+  ActorPolicy residual(*lp.nets, lp.spec);
+  auto rule_red = sim::make_policy("rule"), rule_blue = sim::make_policy("rule");
+  ActorPolicy residual_blue(*lp.nets, lp.spec);
+  auto rule_red2 = sim::make_policy("rule"), rule_blue2 = sim::make_policy("rule");
+  int differ_from_random = 0;
+  for (int e = 0; e < 6; ++e) {
+    const sim::EpisodeSeeds seeds = sim::episode_seeds(77, uint64_t(e));
+    const sim::EpisodeResult a = sim::run_episode(arena, residual, *rule_blue, seeds);
+    const sim::EpisodeResult b = sim::run_episode(arena, *rule_red, *rule_blue, seeds);
+    EXPECT_EQ(a.winner, b.winner) << "episode " << e;
+    EXPECT_EQ(a.metrics[0].length, b.metrics[0].length) << "episode " << e;
+    EXPECT_DOUBLE_EQ(a.metrics[0].average_reward, b.metrics[0].average_reward) << "episode " << e;
+    // Red's actors fly blue through the side-symmetric frame, with the expert beside them.
+    const sim::EpisodeResult c2 = sim::run_episode(arena, *rule_red2, residual_blue, seeds);
+    const sim::EpisodeResult d = sim::run_episode(arena, *rule_red2, *rule_blue2, seeds);
+    EXPECT_EQ(c2.winner, d.winner) << "blue, episode " << e;
+    EXPECT_EQ(c2.metrics[1].length, d.metrics[1].length) << "blue, episode " << e;
+    auto rnd = sim::make_policy("random");
+    const sim::EpisodeResult r = sim::run_episode(arena, *rnd, *rule_blue, seeds);
+    differ_from_random += r.metrics[0].length != b.metrics[0].length || r.winner != b.winner;
+  }
+  EXPECT_GE(differ_from_random, 3) << "the comparison cannot tell policies apart";
+  // Frozen actors: the last layer is still all zeros after the critic-only updates.
+  const Mlp& actor = lp.nets->nets(0).actor;
+  const MlpTensor& bias = actor.tensors().back();
+  for (size_t k = 0; k < bias.size; ++k) EXPECT_EQ(actor.params()[bias.offset + k], 0.0f);
+  // With the actors learning, they leave the expert.
+  TrainConfig learn = c;
+  learn.critic_warmup_updates = 0;
+  fs::path dir2 = fresh_dir("residual_learn");
+  Trainer(s, learn, dir2).run(false);
+  LoadedPolicy lq = load_policy(dir2.string());
+  const Mlp& la = lq.nets->nets(0).actor;
+  float moved = 0;
+  for (size_t k = 0; k < la.tensors().back().size; ++k) moved += std::fabs(la.params()[la.tensors().back().offset + k]);
+  EXPECT_GT(moved, 0.0f);
+  // Contradictory settings are refused, naming the key.
+  for (auto bad : {std::function<void(TrainConfig&)>([](TrainConfig& t) { t.bc_episodes = 2; }),
+                   std::function<void(TrainConfig&)>([](TrainConfig& t) { t.blue = "self"; })}) {
+    TrainConfig b = c;
+    bad(b);
+    try {
+      Trainer(s, b, fresh_dir("residual_bad")).run(false);
+      FAIL() << "accepted";
+    } catch (const std::exception& e) {
+      EXPECT_NE(std::string(e.what()).find("residual"), std::string::npos) << e.what();
+    }
   }
 }
 
