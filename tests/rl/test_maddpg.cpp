@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -184,14 +185,15 @@ TEST(Maddpg, SoftUpdateMath) {
 
 // One agent, one step: r = 1 - (a0 - 0.5)^2 - (a1 + 0.3)^2 + [discrete == 2].
 // Data comes from the current actor with exploration, so the actor must improve Q.
-TEST(Maddpg, ActorImprovesOnOneStepToy) {
-  MaddpgConfig cfg;
-  cfg.max_batch = 64;
-  cfg.actor_lr = 3e-3f;
-  cfg.critic_lr = 3e-3f;
-  cfg.seed = 9;
-  AgentSpec a = spec(3, {4});
-  Maddpg m({a}, cfg, nullptr);
+// A one-step toy (no bootstrapping): reward 1 - (a0 - 0.5)^2 - (a1 + 0.3)^2 +
+// [radar choice 2], optimum 2.0, for one agent with 2 commands and a 4-way radar
+// head. 2000 updates on batches of 64 whose observations fill_obs writes;
+// returns the greedy (deterministic) return before and after.
+struct ToyReturns {
+  double before = 0, after = 0;
+};
+ToyReturns train_on_one_step_toy(Maddpg& m, const std::function<void(std::vector<float>&, sim::Rng&)>& fill_obs) {
+  const int O = m.agents()[0].obs_dim;
   HeadLayout h;
   h.continuous = 2;
   h.radar = {2, 4};
@@ -203,8 +205,8 @@ TEST(Maddpg, ActorImprovesOnOneStepToy) {
     return 1.0f - (v[0] - 0.5f) * (v[0] - 0.5f) - (v[1] + 0.3f) * (v[1] + 0.3f) + (v[4] > 0.5f ? 1.0f : 0.0f);
   };
   auto greedy_return = [&]() {
-    std::vector<float> obs(64 * 3), v(6);
-    for (auto& x : obs) x = rng.uniform(-1, 1);
+    std::vector<float> obs(size_t(64 * O)), v(6);
+    fill_obs(obs, rng);
     const float* raw = m.actor_forward(0, obs.data(), 64);
     double s = 0;
     for (int r = 0; r < 64; ++r) {
@@ -213,10 +215,11 @@ TEST(Maddpg, ActorImprovesOnOneStepToy) {
     }
     return s / 64;
   };
-  const double before = greedy_return();
-  BatchData d(64, 3, 6, 1);
+  ToyReturns out;
+  out.before = greedy_return();
+  BatchData d(64, O, 6, 1);
   for (int it = 0; it < 2000; ++it) {
-    for (auto& x : d.obs) x = rng.uniform(-1, 1);
+    fill_obs(d.obs, rng);
     const float* raw = m.actor_forward(0, d.obs.data(), 64);
     for (int r = 0; r < 64; ++r) {
       exploratory_action(h, raw + r * 6, 0.3f, 1.0f, 0.2f, rng, d.act.data() + r * 6);
@@ -225,9 +228,26 @@ TEST(Maddpg, ActorImprovesOnOneStepToy) {
     }
     m.update(d.view(), nullptr);
   }
-  const double after = greedy_return();
-  EXPECT_GT(after, before + 0.3) << "before " << before << " after " << after;
-  EXPECT_GT(after, 1.8) << "optimum is 2.0";
+  out.after = greedy_return();
+  return out;
+}
+
+MaddpgConfig toy_config() {
+  MaddpgConfig cfg;
+  cfg.max_batch = 64;
+  cfg.actor_lr = 3e-3f;
+  cfg.critic_lr = 3e-3f;
+  cfg.seed = 9;
+  return cfg;
+}
+
+TEST(Maddpg, ActorImprovesOnOneStepToy) {
+  Maddpg m({spec(3, {4})}, toy_config(), nullptr);
+  const ToyReturns t = train_on_one_step_toy(m, [](std::vector<float>& obs, sim::Rng& rng) {
+    for (auto& x : obs) x = rng.uniform(-1, 1);
+  });
+  EXPECT_GT(t.after, t.before + 0.3) << "before " << t.before << " after " << t.after;
+  EXPECT_GT(t.after, 1.8) << "optimum is 2.0";
 }
 
 TEST(Maddpg, UpdateIsDeterministicAcrossThreadCounts) {
@@ -379,59 +399,20 @@ TEST(Maddpg, ResidualGradientsEqualAPlainActorWithThePriorAsBias) {
 }
 
 // A residual actor learns past a wrong expert: the expert flies (0, 0) and radar
-// choice 0 where the reward wants (0.5, -0.3) and choice 2.
+// choice 0 where the toy's reward wants (0.5, -0.3) and choice 2.
 TEST(Maddpg, ResidualActorImprovesOnAWrongExpert) {
-  MaddpgConfig cfg;
-  cfg.max_batch = 64;
-  cfg.actor_lr = 3e-3f;
-  cfg.critic_lr = 3e-3f;
-  cfg.seed = 9;
+  MaddpgConfig cfg = toy_config();
   cfg.residual_logit = 2.0f;
-  AgentSpec a = spec(3 + 6, {4});
-  Maddpg m({a}, cfg, nullptr);
-  HeadLayout h;
-  h.continuous = 2;
-  h.radar = {2, 4};
-  h.size = 6;
-  h.discrete[0] = h.radar;
-  h.num_discrete = 1;
-  sim::Rng rng(21);
+  Maddpg m({spec(3 + 6, {4})}, cfg, nullptr);
   const float expert[6] = {0, 0, 1, 0, 0, 0};
-  auto reward = [](const float* v) {
-    return 1.0f - (v[0] - 0.5f) * (v[0] - 0.5f) - (v[1] + 0.3f) * (v[1] + 0.3f) + (v[4] > 0.5f ? 1.0f : 0.0f);
-  };
-  auto fill_obs = [&](std::vector<float>& obs) {
-    for (int r = 0; r < 64; ++r) {
-      for (int c = 0; c < 3; ++c) obs[size_t(r * 9 + c)] = rng.uniform(-1, 1);
-      std::copy(expert, expert + 6, obs.begin() + r * 9 + 3);
+  const ToyReturns t = train_on_one_step_toy(m, [&](std::vector<float>& obs, sim::Rng& rng) {
+    for (size_t r = 0; r < obs.size() / 9; ++r) {
+      for (size_t c = 0; c < 3; ++c) obs[r * 9 + c] = rng.uniform(-1, 1);
+      std::copy(expert, expert + 6, obs.begin() + long(r * 9 + 3));
     }
-  };
-  auto greedy_return = [&]() {
-    std::vector<float> obs(64 * 9), v(6);
-    fill_obs(obs);
-    const float* raw = m.actor_forward(0, obs.data(), 64);
-    double s = 0;
-    for (int r = 0; r < 64; ++r) {
-      deterministic_action(h, raw + r * 6, v.data());
-      s += reward(v.data());
-    }
-    return s / 64;
-  };
-  const double before = greedy_return();
-  EXPECT_NEAR(before, 1.0 - 0.25 - 0.09, 1e-4);  // exactly the expert
-  BatchData d(64, 9, 6, 1);
-  for (int it = 0; it < 2000; ++it) {
-    fill_obs(d.obs);
-    const float* raw = m.actor_forward(0, d.obs.data(), 64);
-    for (int r = 0; r < 64; ++r) {
-      exploratory_action(h, raw + r * 6, 0.3f, 1.0f, 0.2f, rng, d.act.data() + r * 6);
-      d.ret[size_t(r)] = reward(d.act.data() + r * 6);
-      d.disc[size_t(r)] = 0.0f;
-    }
-    m.update(d.view(), nullptr);
-  }
-  const double after = greedy_return();
-  EXPECT_GT(after, 1.8) << "before " << before << " after " << after << "; optimum is 2.0";
+  });
+  EXPECT_NEAR(t.before, 1.0 - 0.25 - 0.09, 1e-4);  // exactly the expert
+  EXPECT_GT(t.after, 1.8) << "before " << t.before << " after " << t.after << "; optimum is 2.0";
 }
 
 TEST(EnvAdapter, LayoutAndRoundTrip) {
