@@ -131,7 +131,11 @@ void run_policy_act(const PolicyActArgs& a) {
     if (int(rows[r].size()) != spec.obs_dim)
       throw CliError(a.obs_file + ": row " + std::to_string(r) + " has " + std::to_string(rows[r].size()) +
                      " values; " + a.agent + " (" + (lp.spec.types[size_t(unit)] == sim::UavType::Fighter ? "fighter" : "recon") +
-                     ") observes " + std::to_string(spec.obs_dim));
+                     ") observes " + std::to_string(spec.obs_dim) +
+                     (lp.spec.expert.empty()
+                          ? std::string()
+                          : " (residual actors: the unit's observation, then the " + lp.spec.expert + " expert's " +
+                                std::to_string(spec.action_dim()) + "-float action vector)"));
     const float* raw = lp.nets->actor_forward(unit, rows[r].data(), 1);
     nlohmann::ordered_json o;
     o["row"] = r;
