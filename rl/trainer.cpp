@@ -132,8 +132,8 @@ sim::RewardAllocation allocation_for(const TrainConfig& c, sim::RewardAllocation
 
 // Keys that must agree between a checkpoint and the config of the resumed run.
 const char* kResumeKeys[] = {"variant", "blue", "blue_curriculum", "seed", "envs", "hidden", "buffer_size", "batch_size",
-                             "nstep", "max_steps", "reward_allocation", "train_every", "critic_opponent_obs", "residual", "residual_logit",
-                             "updates_per_round", "warmup_steps"};
+                             "nstep", "max_steps", "reward_allocation", "train_every", "critic_opponent_obs",
+                             "residual", "residual_logit", "updates_per_round", "warmup_steps"};
 
 // One side driven by networks: the learner (red, or blue `maddpg`) or a frozen checkpoint.
 struct NetSide {
