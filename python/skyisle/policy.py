@@ -40,6 +40,9 @@ class Policy:
         self._core = _core.PolicyCore(path, side)
         self.path = self._core.path
         self.num_agents = self._core.num_agents
+        # Residual actors (docs/training.md "Residual on the expert"): the expert
+        # whose action vector ends every observation row; "" for plain actors.
+        self.expert = self._core.expert
 
     def obs_dim(self, agent):
         return self._core.obs_dim(_unit(agent, self.side))
@@ -53,6 +56,11 @@ class Policy:
 
     def actions(self, observations):
         """{agent: obs} -> {agent: env action dict} for this side's agents (tanh, argmax)."""
+        if self.expert:
+            raise ValueError(
+                f"{self.path}: residual actors on the {self.expert} expert need its actions at the end of "
+                "every observation, which the env does not provide; fly this policy as "
+                "parallel_env(..., blue=CHECKPOINT) or with `skyisle simulate --red CHECKPOINT`")
         out = {}
         for agent, obs in observations.items():
             if not str(agent).startswith(self.side + "_"):

@@ -27,6 +27,8 @@ class PyPolicy {
   }
 
   int num_agents() const { return lp_.nets->num_agents(); }
+  // The expert residual actors fly beside ("" for plain actors; docs/training.md).
+  const std::string& expert() const { return lp_.spec.expert; }
   int obs_dim(int unit) const { return spec(unit).obs_dim; }
   std::string type(int unit) const {
     check(unit);
@@ -120,6 +122,7 @@ void bind_policy(pybind11::module_& m) {
       .def("type", &PyPolicy::type, pyb::arg("unit"))
       .def("heads", &PyPolicy::heads, pyb::arg("unit"))
       .def_property_readonly("num_agents", &PyPolicy::num_agents)
+      .def_property_readonly("expert", &PyPolicy::expert)
       .def_property_readonly("path", &PyPolicy::path);
 }
 

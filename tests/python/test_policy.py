@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import skyisle
-from conftest import run_cli, scenario_path
+from conftest import SOURCE_DIR, run_cli, scenario_path
 
 
 def observations_of_5v5(n_steps=30):
@@ -60,6 +60,20 @@ def test_checkpoint_as_blue_side(checkpoint):
     env.reset(seed=1)
     while env.agents:
         env.step({a: env.action_space(a).sample() for a in env.agents})
+
+
+def test_shipped_residual_policy_flies_with_its_expert():
+    shipped = os.path.join(SOURCE_DIR, "assets", "policies", "5v5_rectangle.safetensors")
+    policy = skyisle.Policy(shipped)
+    assert policy.expert == "rule"
+    env = skyisle.parallel_env(scenario_path("5v5_rectangle.json"), blue=shipped, max_steps=40)
+    obs, _ = env.reset(seed=1)
+    # Each row is the unit's observation followed by the expert's action vector.
+    assert policy.obs_dim(0) > len(obs["red_0"])
+    with pytest.raises(ValueError, match="rule expert"):
+        policy.actions(obs)
+    while env.agents:  # as blue, it flies with its expert beside it
+        obs, *_ = env.step({a: env.action_space(a).sample() for a in env.agents})
 
 
 def test_bad_checkpoints_raise_value_error(tmp_path, checkpoint):
