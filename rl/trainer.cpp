@@ -450,8 +450,14 @@ struct Trainer::Impl {
     });
   }
 
+  // Critic-only updates: the actors' learning rate at 0 while they last; the
+  // actors then start learning at actor_lr with fresh Adam moments.
   static void set_actor_lr(NetSide& s, float lr) {
     for (int i = 0; i < s.m->num_agents(); ++i) s.m->nets(i).actor_opt.config().lr = lr;
+  }
+  void thaw_actors(NetSide& s) const {
+    set_actor_lr(s, float(cfg.actor_lr));
+    for (int i = 0; i < s.m->num_agents(); ++i) s.m->nets(i).actor_opt.reset();
   }
 
   void train_side(NetSide& s) {
@@ -469,10 +475,10 @@ struct Trainer::Impl {
                      s.per ? view.weights : nullptr};
       UpdateStats st = s.m->update(mb, s.prio.data());
       if (frozen) {
-        set_actor_lr(s, float(cfg.actor_lr));
-        // The actors start learning with fresh Adam moments (as after critic_warmup).
         if (s.m->updates() == cfg.critic_warmup_updates)
-          for (int i = 0; i < s.m->num_agents(); ++i) s.m->nets(i).actor_opt.reset();
+          thaw_actors(s);
+        else
+          set_actor_lr(s, float(cfg.actor_lr));
       }
       if (s.per) r.update_priorities(view.indices, s.prio.data(), cfg.batch_size);
       if (bc_reg && &s == &red)
@@ -526,7 +532,8 @@ struct Trainer::Impl {
       }
       if (!blue_scripted.empty()) blue_scripted[size_t(k)]->reset(envs->arena(k), 1, sim::mix_seed(seed, 7));
       for (NetSide* s : {&red, &blue})
-        if (!s->experts.empty()) s->experts[size_t(k)]->reset(envs->arena(k), s->team, sim::mix_seed(seed, 11 + s->team));
+        if (!s->experts.empty())
+          s->experts[size_t(k)]->reset(envs->arena(k), s->team, sim::mix_seed(seed, 11 + uint64_t(s->team)));
       active[size_t(k)] = 1;
       if (!sil_len.empty()) sil_len[size_t(k)] = 0;
     }
@@ -786,12 +793,7 @@ struct Trainer::Impl {
       if (msg) msg("critic warm-up skipped: the replay holds fewer than batch_size transitions");
       return;
     }
-    const int N = red.m->num_agents();
-    std::vector<float> lr(static_cast<size_t>(N));
-    for (int i = 0; i < N; ++i) {
-      lr[size_t(i)] = red.m->nets(i).actor_opt.config().lr;
-      red.m->nets(i).actor_opt.config().lr = 0.0f;
-    }
+    set_actor_lr(red, 0.0f);
     ReplayBatch view = red.batch.view();
     double closs = 0, q = 0;
     for (int u = 0; u < cfg.critic_warmup_updates; ++u) {
@@ -803,10 +805,7 @@ struct Trainer::Impl {
       closs = st.critic_loss;
       q = st.mean_q;
     }
-    for (int i = 0; i < N; ++i) {
-      red.m->nets(i).actor_opt.reset();
-      red.m->nets(i).actor_opt.config().lr = lr[size_t(i)];
-    }
+    thaw_actors(red);
     if (msg) {
       char buf[200];
       std::snprintf(buf, sizeof buf, "critic warm-up: %d updates on %zu transitions, last critic loss %.4g, mean Q %.4g",
