@@ -4,6 +4,7 @@
 
 # Numerical core: MLP, Adam, Gumbel-softmax heads, sum tree, PER, n-step, safetensors.
 set(RL_CORE_SOURCES
+  network.cpp
   mlp.cpp
   adam.cpp
   gumbel_softmax.cpp
@@ -18,6 +19,7 @@ set(RL_CORE_SOURCES
 set(RL_TRAINER_SOURCES
   train_config.cpp
   env_adapter.cpp
+  entity_net.cpp
   maddpg.cpp
   actor_policy.cpp
   behaviour_cloning.cpp

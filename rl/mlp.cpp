@@ -69,8 +69,6 @@ void Mlp::init(sim::Rng& rng) {
   }
 }
 
-void Mlp::zero_grad() { std::fill(grads_.begin(), grads_.end(), 0.0f); }
-
 const float* Mlp::forward(const float* x, int batch) {
   if (batch <= 0 || batch > max_batch_)
     throw std::invalid_argument("Mlp::forward: batch " + std::to_string(batch) +
@@ -164,18 +162,6 @@ const float* Mlp::backward_impl(const float* dout, int batch, bool accumulate_pa
     delta = dx;
   }
   return delta;
-}
-
-void Mlp::copy_params_from(const Mlp& src) {
-  if (src.dims_ != dims_) throw std::invalid_argument("Mlp::copy_params_from: shape mismatch");
-  params_ = src.params_;
-}
-
-void Mlp::soft_update_from(const Mlp& src, float tau) {
-  if (src.dims_ != dims_) throw std::invalid_argument("Mlp::soft_update_from: shape mismatch");
-  VecMap t(params_.data(), Eigen::Index(params_.size()));
-  CVecMap s(src.params_.data(), Eigen::Index(src.params_.size()));
-  t = tau * s + (1.0f - tau) * t;
 }
 
 }  // namespace skyisle::rl

@@ -19,6 +19,7 @@
 #include <vector>
 #include <new>
 
+#include "rl/network.h"
 #include "sim/random.h"
 
 namespace skyisle::rl {
@@ -46,15 +47,7 @@ struct MlpShape {
   int out = 0;
 };
 
-// One tensor of the flat buffer (for checkpoints and per-tensor clipping).
-struct MlpTensor {
-  std::string name;           // "layer0.weight", "layer0.bias", ...
-  size_t offset = 0;          // in floats from params()
-  std::vector<int> shape;     // {out, in} for weights, {out} for biases
-  size_t size = 0;
-};
-
-class Mlp {
+class Mlp final : public Network {
  public:
   Mlp() = default;
   // input_grad_cols >= 0 makes a lean network for wide inputs (a centralised
@@ -65,32 +58,30 @@ class Mlp {
   Mlp(const MlpShape& shape, int max_batch, int input_grad_cols = -1);
 
   const MlpShape& shape() const { return shape_; }
-  int in() const { return shape_.in; }
-  int out() const { return shape_.out; }
+  int in() const override { return shape_.in; }
+  int out() const override { return shape_.out; }
   int num_layers() const { return int(dims_.size()) - 1; }
-  int max_batch() const { return max_batch_; }
+  int max_batch() const override { return max_batch_; }
   // Floats of the forward/backward workspace (activations and backward buffers).
-  size_t workspace_floats() const;
-  size_t num_params() const { return params_.size(); }
-  const std::vector<MlpTensor>& tensors() const { return tensors_; }
+  size_t workspace_floats() const override;
+  const std::vector<MlpTensor>& tensors() const override { return tensors_; }
 
-  float* params() { return params_.data(); }
-  const float* params() const { return params_.data(); }
-  float* grads() { return grads_.data(); }
-  const float* grads() const { return grads_.data(); }
+  float* params() override { return params_.data(); }
+  const float* params() const override { return params_.data(); }
+  float* grads() override { return grads_.data(); }
+  const float* grads() const override { return grads_.data(); }
 
   // Glorot uniform weights, zero biases (see header comment).
-  void init(sim::Rng& rng);
-  void zero_grad();
+  void init(sim::Rng& rng) override;
 
   // x: [batch][in] row-major (copied into the workspace, so the caller may reuse
   // it). Returns the output [batch][out] row-major, valid until the next forward.
-  const float* forward(const float* x, int batch);
+  const float* forward(const float* x, int batch) override;
   // The same without the copy: x is read in place, so it must stay valid and
   // unchanged until the backward of this batch (the update's critic inputs, 1 MB
   // per pass at 7 v 7, batch 256). Bit-identical to forward for a 64-byte
   // aligned x.
-  const float* forward_in_place(const float* x, int batch);
+  const float* forward_in_place(const float* x, int batch) override;
 
   // dout: [batch][out] = dLoss/dOutput for the batch of the LAST forward (same
   // batch size). Accumulates dLoss/dParams into grads() (+=) when
@@ -100,18 +91,15 @@ class Mlp {
   // need_input_grad=false skips the first layer's input gradient (returns nullptr);
   // the critic update does not need it, and it is 1/3 of a wide critic's backward.
   const float* backward(const float* dout, int batch, bool accumulate_param_grads = true,
-                        bool need_input_grad = true);
+                        bool need_input_grad = true) override;
 
   // dL/dInput restricted to input columns [begin, begin+count), as [batch][count]
   // row-major (workspace), without touching grads(). The MADDPG actor update needs
   // dQ/d(a_i) for one agent's action block only: ~count/in of the full cost.
   // Throws std::invalid_argument for a range outside [0, in).
-  const float* input_grad_range(const float* dout, int batch, int begin, int count);
+  const float* input_grad_range(const float* dout, int batch, int begin, int count) override;
 
-  // target <- src (same shape; throws std::invalid_argument otherwise).
-  void copy_params_from(const Mlp& src);
-  // Polyak soft update (MADDPG target networks): target <- tau*src + (1-tau)*target.
-  void soft_update_from(const Mlp& src, float tau);
+  // copy_params_from / soft_update_from: rl/network.h (same tensors or std::invalid_argument).
 
  private:
   MlpShape shape_;
