@@ -14,6 +14,8 @@ set(RL_TRAINER_TESTS
   test_train_config.cpp
   test_maddpg.cpp
   test_maddpg_gradcheck.cpp
+  test_entity_net.cpp
+  test_entity_maddpg.cpp
   test_wiring.cpp
   test_trainer.cpp
   test_behaviour_cloning.cpp
