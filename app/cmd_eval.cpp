@@ -61,8 +61,7 @@ void run_eval(const EvalArgs& a) {
     s.max_steps = lp.config.max_steps;
   sim::Arena arena(s);
   try {
-    rl::check_team_compatible(lp.spec, rl::make_team_spec(arena, 0, lp.spec.expert), lp.path,
-                              "scenario " + scenario_source);
+    rl::fit_policy_to(lp, rl::make_team_spec(arena, 0, lp.spec.expert), "scenario " + scenario_source);
   } catch (const rl::CheckpointError& e) {
     throw CliError(e.what());
   }

@@ -42,8 +42,8 @@ SidePolicy make_side_policy(const std::string& arg, int team, const sim::Arena& 
   }
   sp.nets = std::make_unique<rl::LoadedPolicy>(load_policy_or_throw(path, side, option));
   try {
-    rl::check_team_compatible(sp.nets->spec, rl::make_team_spec(arena, team, sp.nets->spec.expert),
-                              sp.nets->path, std::string("the ") + team_name + " side of this scenario");
+    rl::fit_policy_to(*sp.nets, rl::make_team_spec(arena, team, sp.nets->spec.expert),
+                      std::string("the ") + team_name + " side of this scenario");
   } catch (const rl::CheckpointError& e) {
     throw CliError(option + ": " + e.what());
   }

@@ -37,8 +37,20 @@ TeamSpec make_team_spec(const sim::Arena& arena, int team, const std::string& ex
     s.types.push_back(type);
     s.heads.push_back(h);
     s.agents.push_back(a);
+    const sim::ObservationLayout& L = arena.obs_layout(team, type);
+    s.slots.push_back({L.own, L.own_size, L.friends, L.friend_stride, L.friend_count, L.enemies, L.enemy_stride,
+                       L.enemy_count, L.objective, L.objective_size, L.size});
   }
   return s;
+}
+
+EntityTeam make_entity_team(const TeamSpec& spec) {
+  EntityTeam t;
+  for (size_t u = 0; u < spec.agents.size(); ++u)
+    t.units.push_back({spec.types[u] == sim::UavType::Recon, spec.slots.at(u), spec.heads[u]});
+  t.radar_choices = spec.action_layout.radar_choices;
+  t.jammer_choices = spec.action_layout.jammer_choices;
+  return t;
 }
 
 ResidualExpert::ResidualExpert(const TeamSpec& spec) : spec_(spec), expert_(sim::make_policy(spec.expert)) {

@@ -22,12 +22,15 @@ struct TeamSpec {
   std::vector<sim::UavType> types;     // per unit
   std::vector<HeadLayout> heads;       // per unit
   std::vector<AgentSpec> agents;       // per unit (obs_dim, continuous, discrete sizes)
+  std::vector<EntitySlots> slots;      // per unit: where its observation's slots are
   // Residual actors (docs/training.md "Residual on the expert"): the policy
   // (sim::make_policy name) whose action vector ends every unit's observation,
   // obs_dim including it; empty for plain actors.
   std::string expert;
 };
 TeamSpec make_team_spec(const sim::Arena& arena, int team, const std::string& expert = "");
+// What entity networks need of the team (rl/maddpg.h EntityTeam).
+EntityTeam make_entity_team(const TeamSpec& spec);
 // Floats of every unit's observation of `team`, end to end (the critic-only
 // block of the other side, TrainConfig::critic_opponent_obs).
 int team_obs_size(const sim::Arena& arena, int team);

@@ -216,7 +216,7 @@ void imitation_scores(Maddpg& m, const Demonstrations& d, double* accuracy, doub
       head_accuracy[k] = kcount[k] ? double(khits[k]) / double(kcount[k]) : -1.0;
 }
 
-double bc_loss_gradient(Mlp& net, const HeadLayout& h, int A, const float* obs, const float* target,
+double bc_loss_gradient(Network& net, const HeadLayout& h, int A, const float* obs, const float* target,
                         const int* labels, int b, float* yb, float* db, int* col) {
   const float* raw = net.forward(obs, b);
   std::fill(db, db + size_t(b) * A, 0.0f);
@@ -266,7 +266,7 @@ BcRegulariser::BcRegulariser(Demonstrations d, const Maddpg& m, int batch, float
     ac.lr = lr;
     ac.clip = ClipMode::GlobalNorm;
     ac.clip_norm = 1.0f;
-    opts_.emplace_back(m.nets(u).actor.num_params(), ac);
+    opts_.emplace_back(m.nets(u).actor->num_params(), ac);
     maxo = std::max(maxo, size_t(d_.spec.agents[size_t(u)].obs_dim));
     maxa = std::max(maxa, size_t(d_.spec.agents[size_t(u)].action_dim()));
     maxh = std::max(maxh, size_t(d_.spec.heads[size_t(u)].num_discrete));
@@ -316,7 +316,7 @@ double BcRegulariser::step(Maddpg& m) {
       std::copy_n(src.target[size_t(u)].data() + s * size_t(A), A, tb_.data() + size_t(r) * A);
       std::copy_n(src.labels[size_t(u)].data() + s * size_t(K), K, lb_.data() + size_t(r) * K);
     }
-    Mlp& net = m.nets(u).actor;
+    Network& net = *m.nets(u).actor;
     loss += bc_loss_gradient(net, h, A, xb_.data(), tb_.data(), lb_.data(), b, yb_.data(), db_.data(), col_.data());
     opts_[size_t(u)].step(net.params(), net.grads());
     ++n;
@@ -338,7 +338,7 @@ BcReport behaviour_clone(Maddpg& m, const Demonstrations& d, const BcOptions& op
     ac.lr = opt.lr;
     ac.clip = ClipMode::GlobalNorm;
     ac.clip_norm = 1.0f;
-    opts.emplace_back(m.nets(u).actor.num_params(), ac);
+    opts.emplace_back(m.nets(u).actor->num_params(), ac);
   }
   size_t maxo = 0, maxa = 0, maxh = 0;
   for (const auto& a : d.spec.agents) {
@@ -363,7 +363,7 @@ BcReport behaviour_clone(Maddpg& m, const Demonstrations& d, const BcOptions& op
       auto& ord = order[size_t(u)];
       // Fisher-Yates with the BC rng: deterministic shuffles.
       for (size_t i = ord.size(); i > 1; --i) std::swap(ord[i - 1], ord[rng.below(uint32_t(i))]);
-      Mlp& net = m.nets(u).actor;
+      Network& net = *m.nets(u).actor;
       for (size_t s0 = 0; s0 + 1 <= ord.size(); s0 += size_t(B)) {
         const int b = int(std::min(size_t(B), ord.size() - s0));
         for (int r = 0; r < b; ++r) {
@@ -381,7 +381,7 @@ BcReport behaviour_clone(Maddpg& m, const Demonstrations& d, const BcOptions& op
     }
     rep.epoch_loss.push_back(nb ? loss_sum / double(nb) : 0.0);
   }
-  for (int u = 0; u < N; ++u) m.nets(u).target_actor.copy_params_from(m.nets(u).actor);
+  for (int u = 0; u < N; ++u) m.nets(u).target_actor->copy_params_from(*m.nets(u).actor);
   imitation_scores(m, d, &rep.accuracy_after, &rep.mse_after, rep.head_accuracy);
   return rep;
 }

@@ -88,7 +88,7 @@ BcReport behaviour_clone(Maddpg& m, const Demonstrations& d, const BcOptions& op
 // The BC loss of one actor on b rows (obs [b][obs], target [b][A], labels
 // [b][num_discrete]) and its gradient, left in net.grads() (zeroed first):
 // yb, db [b][A] and col [b] are scratch. The loss behaviour_clone minimises.
-double bc_loss_gradient(Mlp& net, const HeadLayout& h, int A, const float* obs, const float* target,
+double bc_loss_gradient(Network& net, const HeadLayout& h, int A, const float* obs, const float* target,
                         const int* labels, int b, float* yb, float* db, int* col);
 
 // The behaviour-cloning term of RL fine-tuning (docs/training.md; DAPG,

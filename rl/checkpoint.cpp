@@ -21,14 +21,14 @@ constexpr double kMaxInferenceBytes = 8.0 * 1024 * 1024 * 1024;
 
 const char* type_name(sim::UavType t) { return t == sim::UavType::Fighter ? "fighter" : "recon"; }
 
-void add_mlp(SafetensorsWriter& w, const std::string& prefix, const Mlp& m) {
+void add_mlp(SafetensorsWriter& w, const std::string& prefix, const Network& m) {
   for (const auto& t : m.tensors()) {
     std::vector<int64_t> shape(t.shape.begin(), t.shape.end());
     w.add_f32(prefix + "." + t.name, shape, m.params() + t.offset);
   }
 }
 
-void read_mlp(const SafetensorsFile& f, const std::string& prefix, Mlp& m) {
+void read_mlp(const SafetensorsFile& f, const std::string& prefix, Network& m) {
   for (const auto& t : m.tensors()) {
     std::vector<int64_t> shape(t.shape.begin(), t.shape.end());
     f.read_f32(prefix + "." + t.name, shape, m.params() + t.offset);
@@ -81,7 +81,10 @@ void check_sizes_against_tensors(const SafetensorsFile& f, const std::string& si
     if (t.shape != shape) {
       auto str = [](const std::vector<int64_t>& v) {
         std::string r = "[";
-        for (size_t i = 0; i < v.size(); ++i) r += (i ? "," : "") + std::to_string(v[i]);
+        for (size_t i = 0; i < v.size(); ++i) {
+          if (i) r += ',';
+          r += std::to_string(v[i]);
+        }
         return r + "]";
       };
       throw CheckpointError(src + ": tensor '" + name + "' has shape " + str(t.shape) + " but metadata key '" + key +
@@ -109,7 +112,7 @@ void check_sizes_against_tensors(const SafetensorsFile& f, const std::string& si
 
 }  // namespace
 
-std::string team_spec_to_json(const TeamSpec& s) {
+std::string team_spec_to_json(const TeamSpec& s, bool with_slots) {
   nlohmann::ordered_json j;
   j["team"] = s.team;
   j["action_layout"] = {{"continuous", s.action_layout.continuous},
@@ -118,8 +121,17 @@ std::string team_spec_to_json(const TeamSpec& s) {
                         {"attack", s.action_layout.attack_choices}};
   auto units = nlohmann::ordered_json::array();
   for (size_t u = 0; u < s.agents.size(); ++u)
-    units.push_back({{"type", type_name(s.types[u])}, {"obs", s.agents[u].obs_dim},
-                     {"actions", s.agents[u].action_dim()}});
+  {
+    nlohmann::ordered_json unit = {{"type", type_name(s.types[u])}, {"obs", s.agents[u].obs_dim},
+                                   {"actions", s.agents[u].action_dim()}};
+    if (with_slots) {
+      // Entity networks rebuild each unit's slot structure from these.
+      const EntitySlots& l = s.slots.at(u);
+      unit["slots"] = {l.own,     l.own_size,     l.friends,   l.friend_stride,  l.friend_count, l.enemies,
+                       l.enemy_stride, l.enemy_count, l.objective, l.objective_size, l.size};
+    }
+    units.push_back(unit);
+  }
   j["units"] = units;
   if (!s.expert.empty()) j["expert"] = s.expert;  // residual actors only: older files stay as they were
   return j.dump();
@@ -146,11 +158,24 @@ TeamSpec team_spec_from_json(const std::string& text, const std::string& source)
       for (int d = 0; d < h.num_discrete; ++d) a.discrete_heads.push_back(h.discrete[size_t(d)].size);
       if (a.obs_dim <= 0 || a.action_dim() != u.at("actions").get<int>())
         throw std::runtime_error("inconsistent unit sizes");
+      if (u.contains("slots")) {
+        const std::vector<int> v = u.at("slots").get<std::vector<int>>();
+        if (v.size() != 11) throw std::runtime_error("unit slots need 11 numbers");
+        EntitySlots l{v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[9], v[10]};
+        if (l.size != a.obs_dim || l.own != 0 || l.own_size < 1 || l.friends != l.own + l.own_size ||
+            l.friend_stride < 1 || l.friend_count < 0 || l.friend_count > kMaxUnitsPerTeam ||
+            l.enemies != l.friends + l.friend_stride * l.friend_count || l.enemy_stride < 1 || l.enemy_count < 1 ||
+            l.enemy_count > kMaxUnitsPerTeam || l.objective != l.enemies + l.enemy_stride * l.enemy_count ||
+            l.size != l.objective + l.objective_size)
+          throw std::runtime_error("unit slots do not add up to its observation size");
+        s.slots.push_back(l);
+      }
       s.types.push_back(type);
       s.heads.push_back(h);
       s.agents.push_back(a);
     }
     if (s.agents.empty()) throw std::runtime_error("no units");
+    if (!s.slots.empty() && s.slots.size() != s.agents.size()) throw std::runtime_error("slots for some units only");
     if (j.contains("expert")) {
       s.expert = j.at("expert").get<std::string>();
       if (!sim::make_policy(s.expert)) throw std::runtime_error("unknown expert policy '" + s.expert + "'");
@@ -188,11 +213,11 @@ void add_team_tensors(SafetensorsWriter& w, const std::string& side, const Maddp
   for (int i = 0; i < m.num_agents(); ++i) {
     const std::string p = side + ".agent" + std::to_string(i);
     const AgentNets& n = m.nets(i);
-    add_mlp(w, p + ".actor", n.actor);
-    add_mlp(w, p + ".critic", n.critic);
+    add_mlp(w, p + ".actor", *n.actor);
+    add_mlp(w, p + ".critic", *n.critic);
     if (!training_state) continue;
-    add_mlp(w, p + ".target_actor", n.target_actor);
-    add_mlp(w, p + ".target_critic", n.target_critic);
+    add_mlp(w, p + ".target_actor", *n.target_actor);
+    add_mlp(w, p + ".target_critic", *n.target_critic);
     add_adam(w, p + ".actor_opt", n.actor_opt);
     add_adam(w, p + ".critic_opt", n.critic_opt);
     uint64_t rng[2] = {n.rng.state(), n.rng.increment()};
@@ -207,11 +232,11 @@ void read_team_tensors(const SafetensorsFile& f, const std::string& side, Maddpg
   for (int i = 0; i < m.num_agents(); ++i) {
     const std::string p = side + ".agent" + std::to_string(i);
     AgentNets& n = m.nets(i);
-    read_mlp(f, p + ".actor", n.actor);
-    read_mlp(f, p + ".critic", n.critic);
+    read_mlp(f, p + ".actor", *n.actor);
+    read_mlp(f, p + ".critic", *n.critic);
     if (!training_state) continue;
-    read_mlp(f, p + ".target_actor", n.target_actor);
-    read_mlp(f, p + ".target_critic", n.target_critic);
+    read_mlp(f, p + ".target_actor", *n.target_actor);
+    read_mlp(f, p + ".target_critic", *n.target_critic);
     read_adam(f, p + ".actor_opt", n.actor_opt);
     read_adam(f, p + ".critic_opt", n.critic_opt);
     uint64_t rng[2];
@@ -225,12 +250,12 @@ void read_team_tensors(const SafetensorsFile& f, const std::string& side, Maddpg
 
 void add_team_actors(SafetensorsWriter& w, const std::string& side, const Maddpg& m) {
   for (int i = 0; i < m.num_agents(); ++i)
-    add_mlp(w, side + ".agent" + std::to_string(i) + ".actor", m.nets(i).actor);
+    add_mlp(w, side + ".agent" + std::to_string(i) + ".actor", *m.nets(i).actor);
 }
 
 void read_team_actors(const SafetensorsFile& f, const std::string& side, Maddpg& m) {
   for (int i = 0; i < m.num_agents(); ++i)
-    read_mlp(f, side + ".agent" + std::to_string(i) + ".actor", m.nets(i).actor);
+    read_mlp(f, side + ".agent" + std::to_string(i) + ".actor", *m.nets(i).actor);
 }
 
 void export_policy(const std::string& checkpoint, const std::string& out) {
@@ -335,8 +360,23 @@ LoadedPolicy load_policy(const std::string& path_in, const std::string& side, in
                             " wide, less than the team's own observations and actions (" + std::to_string(own) + ")");
     critic_obs = int(x);
   }
-  check_sizes_against_tensors(f, side, lp.spec, lp.config.hidden, max_batch, !actors_only, critic_obs);
+  const bool entity = lp.config.arch == Architecture::Entity;
+  if (entity) {
+    // Entity tensors do not grow with the team: their shapes are checked as they are read.
+    if (lp.spec.slots.empty())
+      throw CheckpointError(lp.path + ": metadata key '" + side + ".spec' has no unit slots, which entity networks "
+                            "(config arch = entity) need");
+    if (int(lp.spec.agents.size()) > kMaxUnitsPerTeam)
+      throw CheckpointError(lp.path + ": metadata key '" + side + ".spec': more than " +
+                            std::to_string(kMaxUnitsPerTeam) + " units");
+    if (lp.config.hidden < 1 || lp.config.hidden > kMaxHidden)
+      throw CheckpointError(lp.path + ": metadata key 'config': hidden outside [1, " + std::to_string(kMaxHidden) + "]");
+  } else {
+    check_sizes_against_tensors(f, side, lp.spec, lp.config.hidden, max_batch, !actors_only, critic_obs);
+  }
   MaddpgConfig mc;
+  mc.arch = lp.config.arch;
+  mc.entity_width = lp.config.entity_width;
   mc.critic_obs = critic_obs;
   mc.hidden = lp.config.hidden;
   mc.max_batch = max_batch;
@@ -345,7 +385,12 @@ LoadedPolicy load_policy(const std::string& path_in, const std::string& side, in
       throw CheckpointError(lp.path + ": metadata config residual_logit must be > 0 for residual actors");
     mc.residual_logit = float(lp.config.residual_logit);
   }
-  lp.nets = std::make_unique<Maddpg>(lp.spec.agents, mc, nullptr);
+  try {
+    lp.nets = std::make_unique<Maddpg>(lp.spec.agents, mc, nullptr, entity ? make_entity_team(lp.spec) : EntityTeam{});
+  } catch (const std::invalid_argument& e) {
+    throw CheckpointError(lp.path + ": metadata key '" + side + ".spec' describes networks that cannot be built: " +
+                          e.what());
+  }
   try {
     if (actors_only)
       read_team_actors(f, side, *lp.nets);
@@ -354,8 +399,45 @@ LoadedPolicy load_policy(const std::string& path_in, const std::string& side, in
   } catch (const SafetensorsError& e) {
     throw CheckpointError(e.what());
   }
+  lp.max_batch = max_batch;
   lp.actors_only = actors_only;
   return lp;
+}
+
+void fit_policy_to(LoadedPolicy& lp, const TeamSpec& env, const std::string& what) {
+  if (lp.config.arch != Architecture::Entity) {
+    check_team_compatible(lp.spec, env, lp.path, what);
+    return;
+  }
+  // Entity networks: one set of tensors per unit type flies any number of units.
+  Maddpg& old = *lp.nets;
+  bool same = lp.spec.agents.size() == env.agents.size();
+  for (size_t u = 0; same && u < env.agents.size(); ++u)
+    same = lp.spec.types[u] == env.types[u] && lp.spec.agents[u].obs_dim == env.agents[u].obs_dim;
+  if (same) return;
+  MaddpgConfig mc = old.config();
+  auto nets = std::make_unique<Maddpg>(env.agents, mc, nullptr, make_entity_team(env));
+  for (int i = 0; i < nets->num_agents(); ++i) {
+    if (nets->type_group(i).front() != i) continue;  // one source per type
+    const sim::UavType type = env.types[size_t(i)];
+    const std::string kind = type_name(type);
+    int from = -1;
+    for (int j = 0; j < old.num_agents() && from < 0; ++j)
+      if (lp.spec.types[size_t(j)] == type) from = j;
+    if (from < 0) throw CheckpointError(lp.path + ": has no " + kind + " networks, but " + what + " has " + kind + " units");
+    AgentNets& dst = nets->nets(i);
+    const AgentNets& src = old.nets(from);
+    if (!dst.actor->same_tensors(*src.actor) || !dst.critic->same_tensors(*src.critic))
+      throw CheckpointError(lp.path + ": the " + kind + " networks do not fit " + what +
+                            " (its electronic-warfare frequencies or observation blocks differ)");
+    dst.actor->copy_params_from(*src.actor);
+    dst.critic->copy_params_from(*src.critic);
+    dst.target_actor->copy_params_from(*src.actor);
+    dst.target_critic->copy_params_from(*src.critic);
+    nets->share_from(i);
+  }
+  lp.nets = std::move(nets);
+  lp.spec = env;
 }
 
 }  // namespace skyisle::rl

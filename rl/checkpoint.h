@@ -26,7 +26,8 @@ class CheckpointError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-std::string team_spec_to_json(const TeamSpec& s);
+// with_slots: also each unit's observation slots (entity networks rebuild from them).
+std::string team_spec_to_json(const TeamSpec& s, bool with_slots = false);
 TeamSpec team_spec_from_json(const std::string& text, const std::string& source);
 // Throws CheckpointError when the units' types, observation sizes or heads differ.
 void check_team_compatible(const TeamSpec& ckpt, const TeamSpec& env, const std::string& source,
@@ -58,6 +59,7 @@ struct LoadedPolicy {
   int64_t episode = 0;
   bool actors_only = false;   // an exported policy file (no critics stored)
   std::string scenario_json;  // metadata "scenario" (canonical scenario JSON), empty when absent
+  int max_batch = 1;
 };
 // Loads one side's actors (and critics) for inference. Throws CheckpointError
 // (missing, truncated, corrupted, not a skyisle checkpoint, no such side,
@@ -65,5 +67,10 @@ struct LoadedPolicy {
 // file and the metadata key, before building any network.
 LoadedPolicy load_policy(const std::string& path, const std::string& side = "red",
                          int max_batch = 256);
+// Makes `lp` fly the team `env` (`what` names it in messages): paper networks
+// must match it unit for unit (check_team_compatible); entity networks are rebuilt
+// for env's units from the checkpoint's per-type tensors (transfer across team
+// sizes, docs/training.md "Entity networks"). Throws CheckpointError.
+void fit_policy_to(LoadedPolicy& lp, const TeamSpec& env, const std::string& what);
 
 }  // namespace skyisle::rl

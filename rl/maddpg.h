@@ -40,12 +40,26 @@
 // Agents update independently after the shared target pass, split over the worker
 // pool (task i = agent i): deterministic for any thread count. No allocation in
 // update(): every buffer is sized at construction for max_batch.
+//
+// Entity networks (arch = Entity; docs/training.md "Entity networks"): actors and
+// critics are rl/entity_net.h networks, and every unit of one type shares ONE set
+// of actor, critic and target tensors (parameter sharing across agents of a type,
+// as in mean-field MARL and MAAC), so their size does not grow with the team and
+// one trained set flies any team size. Each agent keeps its own network objects
+// (workspaces) holding copies of its type's tensors. One update: the target pass
+// for every agent; then, per type, the critic-loss gradients of update_agents
+// agents of that type (all when 0; otherwise drawn without replacement by the
+// type's first agent's rng), averaged into one Adam step of the shared critic,
+// copied to every agent of the type; the same for the actors with the stepped
+// critic; one Polyak step of the shared targets. The priority of a row is the mean
+// (or max) |delta| over the agents that were updated.
 #pragma once
 #include <cstdint>
 #include <memory>
 #include <vector>
 
 #include "rl/adam.h"
+#include "rl/entity_net.h"
 #include "rl/mlp.h"
 #include "rl/prioritized_replay.h"
 #include "rl/worker_pool.h"
@@ -53,7 +67,23 @@
 
 namespace skyisle::rl {
 
+// What entity networks need to know of a team: each unit's type, observation
+// slots and heads, and the team's radar and jammer head sizes (the ally encoder's).
+struct EntityUnit {
+  bool recon = false;
+  EntitySlots slots;
+  HeadLayout heads;
+};
+struct EntityTeam {
+  std::vector<EntityUnit> units;   // one per agent, agent order
+  int radar_choices = 0;
+  int jammer_choices = 0;
+};
+
 struct MaddpgConfig {
+  Architecture arch = Architecture::Paper;
+  int entity_width = 32;       // W of rl/entity_net.h (entity networks only)
+  int update_agents = 0;       // entity networks: agents per type per update, 0 = all
   int hidden = 64;
   float actor_lr = 1e-4f;      // paper Table 2
   float critic_lr = 1e-3f;     // paper Table 2
@@ -98,7 +128,8 @@ struct UpdateStats {
 };
 
 struct AgentNets {
-  Mlp actor, critic, target_actor, target_critic;
+  // Mlp (paper) or EntityActor / EntityCritic (entity networks).
+  std::unique_ptr<Network> actor, critic, target_actor, target_critic;
   Adam actor_opt, critic_opt;
   sim::Rng rng;             // Gumbel noise of this agent's actor update
 };
@@ -106,7 +137,9 @@ struct AgentNets {
 class Maddpg {
  public:
   // pool may be nullptr (serial). Networks are initialised from cfg.seed.
-  Maddpg(std::vector<AgentSpec> agents, const MaddpgConfig& cfg, WorkerPool* pool);
+  // Entity networks (cfg.arch == Entity) need `team` (one unit per agent, whose
+  // slots and heads agree with the agent's sizes); std::invalid_argument otherwise.
+  Maddpg(std::vector<AgentSpec> agents, const MaddpgConfig& cfg, WorkerPool* pool, EntityTeam team = {});
   ~Maddpg();
   Maddpg(const Maddpg&) = delete;
   Maddpg& operator=(const Maddpg&) = delete;
@@ -123,6 +156,13 @@ class Maddpg {
   int critic_input() const { return total_obs_ + total_act_; }
 
   bool residual() const { return cfg_.residual_logit > 0.0f; }
+  bool entity() const { return cfg_.arch == Architecture::Entity; }
+  const EntityTeam& entity_team() const { return team_; }
+  // Entity networks: the agents sharing agent i's tensors (its type), agent order.
+  const std::vector<int>& type_group(int i) const { return groups_[size_t(group_of_[size_t(i)])]; }
+  // Entity networks: after writing one agent's tensors (a checkpoint, a transfer),
+  // copies agent `from`'s networks, optimiser state and rng to every agent of its type.
+  void share_from(int from);
   // Actor i on B contiguous observations [B][obs_i]: raw outputs [B][act_i]
   // (network + expert prior for residual actors; workspace of that actor,
   // valid until its next forward).
@@ -147,7 +187,7 @@ class Maddpg {
   // target critic forward, critic forward + weight gradients + hidden-layer input
   // gradients, the actor-loss critic forward + dQ/d(a_i) (hidden layers and the
   // a_i columns of the first layer), actor forward + weight gradients; plus every
-  // target actor's forward once. A FLOP figure is 2 x this.
+  // target actor's forward once. A FLOP figure is 2 x this. 0 for entity networks.
   double update_macs(int B) const;
 
   AgentNets& nets(int i) { return *nets_[size_t(i)]; }
@@ -161,9 +201,19 @@ class Maddpg {
   void critic_gradients(int i, const MaddpgBatch& b);
   void actor_gradients(int i, const MaddpgBatch& b);
   void check_batch(const MaddpgBatch& b) const;
+  UpdateStats update_shared(const MaddpgBatch& b, float* priority_out);
+  void step_shared(int g, bool actor);
 
   std::vector<AgentSpec> agents_;
   MaddpgConfig cfg_;
+  EntityTeam team_;
+  // Entity networks: agents by type (group), each agent's group, the agents of each
+  // group updated this round, and per group the averaged gradient.
+  std::vector<std::vector<int>> groups_;
+  std::vector<int> group_of_;
+  std::vector<std::vector<int>> chosen_;
+  std::vector<int> chosen_all_;
+  std::vector<AlignedFloats> mean_grad_;
   WorkerPool* pool_ = nullptr;
   std::vector<std::unique_ptr<AgentNets>> nets_;
   std::vector<int> obs_off_, act_off_;
@@ -177,7 +227,8 @@ class Maddpg {
   struct AgentWork {
     std::vector<float> obs;           // [B][obs_i]   o_i gathered
     std::vector<float> next_obs;      // [B][obs_i]   o'_i gathered
-    AlignedFloats act_in;             // [B][D]       [o | a with a_i = mu_i(o_i)]
+    AlignedFloats act_in;             // [B][D]       [o | a with a_i = mu_i(o_i)] (paper networks)
+    std::vector<float> own_act;       // [B][act_i]   a_i = mu_i(o_i) for the entity critic
     std::vector<float> raw;           // [B][act_i]   actor pre-activations (the residual)
     std::vector<float> total;         // [B][act_i]   raw + expert prior (residual actors only)
     std::vector<float> soft;          // [B][act_i]   tanh | Gumbel-softmax y

@@ -38,8 +38,7 @@ class Battle {
       if (!blue_) {
         try {
           blue_nets_ = std::make_unique<rl::LoadedPolicy>(rl::load_policy(blue, "red", 1));
-          rl::check_team_compatible(blue_nets_->spec, rl::make_team_spec(arena_, 1, blue_nets_->spec.expert),
-                                    blue_nets_->path, "the blue side");
+          rl::fit_policy_to(*blue_nets_, rl::make_team_spec(arena_, 1, blue_nets_->spec.expert), "the blue side");
         } catch (const rl::CheckpointError& e) {
           throw pyb::value_error("blue: " + std::string(e.what()) + " (scripted policies: " +
                                  sim::scripted_policy_names() + ")");

@@ -44,8 +44,8 @@ TEST(BehaviourCloning, ImitatesTheRuleExpert) {
   EXPECT_LT(r.mse_after, r.mse_before);
   // Targets follow the actors (BC is the starting point of RL).
   for (int i = 0; i < m.num_agents(); ++i)
-    EXPECT_EQ(0, std::memcmp(m.nets(i).actor.params(), m.nets(i).target_actor.params(),
-                             m.nets(i).actor.num_params() * sizeof(float)));
+    EXPECT_EQ(0, std::memcmp(m.nets(i).actor->params(), m.nets(i).target_actor->params(),
+                             m.nets(i).actor->num_params() * sizeof(float)));
 }
 
 TEST(BehaviourCloning, SuccessThresholdDropsBadEpisodes) {

@@ -65,7 +65,7 @@ TEST(Maddpg, CriticOnlyBlockIsReadByTheCriticsAlone) {
   auto a = make(), b = make(), c = make();
   EXPECT_EQ(a->total_obs(), 6 + 5 + 4);
   EXPECT_EQ(a->critic_input(), 6 + 5 + 4 + a->total_act());
-  EXPECT_EQ(a->nets(0).critic.num_params(), size_t(a->critic_input() * cfg.hidden + cfg.hidden) +
+  EXPECT_EQ(a->nets(0).critic->num_params(), size_t(a->critic_input() * cfg.hidden + cfg.hidden) +
                                                  size_t(cfg.hidden * cfg.hidden + cfg.hidden) + size_t(cfg.hidden + 1));
   sim::Rng rng(3);
   BatchData d(32, a->total_obs(), a->total_act(), 2);
@@ -82,14 +82,14 @@ TEST(Maddpg, CriticOnlyBlockIsReadByTheCriticsAlone) {
   b->update(e.view(), nullptr);
   c->update(d.view(), nullptr);
   for (int i = 0; i < 2; ++i) {
-    const Mlp& ca = a->nets(i).critic;
-    const Mlp& cb = b->nets(i).critic;
-    const Mlp& cc = c->nets(i).critic;
+    const Network& ca = *a->nets(i).critic;
+    const Network& cb = *b->nets(i).critic;
+    const Network& cc = *c->nets(i).critic;
     EXPECT_NE(0, std::memcmp(ca.params(), cb.params(), ca.num_params() * sizeof(float))) << "critic " << i << " ignored the block";
     EXPECT_EQ(0, std::memcmp(ca.params(), cc.params(), ca.num_params() * sizeof(float))) << "critic " << i;
   }
   // Actors take only their own observations: the input width is the agent's.
-  EXPECT_EQ(a->nets(0).actor.num_params(), b->nets(0).actor.num_params());
+  EXPECT_EQ(a->nets(0).actor->num_params(), b->nets(0).actor->num_params());
   cfg.critic_obs = -1;
   EXPECT_THROW(make(), std::invalid_argument);
 }
@@ -144,8 +144,8 @@ TEST(Maddpg, PriorityIsMeanOrMaxOfAbsTd) {
                   d.act.data() + size_t(r) * m.total_act(), sizeof(float) * size_t(m.total_act()));
     }
     std::vector<float> q0(16), q1(16), qn0(16), qn1(16);
-    std::memcpy(q0.data(), twin.nets(0).critic.forward_in_place(in.data(), 16), 64);
-    std::memcpy(q1.data(), twin.nets(1).critic.forward_in_place(in.data(), 16), 64);
+    std::memcpy(q0.data(), twin.nets(0).critic->forward_in_place(in.data(), 16), 64);
+    std::memcpy(q1.data(), twin.nets(1).critic->forward_in_place(in.data(), 16), 64);
     std::vector<float> prio(16);
     for (auto& x : d.disc) x = 0.0f;  // y = R exactly
     m.update(d.view(), prio.data());
@@ -169,17 +169,17 @@ TEST(Maddpg, SoftUpdateMath) {
   for (auto& x : d.disc) x = 0.9f;
   m.update(d.view(), nullptr);  // online and target now differ
   auto& n = m.nets(0);
-  std::vector<float> t0(n.target_critic.params(), n.target_critic.params() + n.target_critic.num_params());
-  std::vector<float> a0(n.target_actor.params(), n.target_actor.params() + n.target_actor.num_params());
+  std::vector<float> t0(n.target_critic->params(), n.target_critic->params() + n.target_critic->num_params());
+  std::vector<float> a0(n.target_actor->params(), n.target_actor->params() + n.target_actor->num_params());
   m.update(d.view(), nullptr);
   size_t differ = 0;
   for (size_t k = 0; k < t0.size(); ++k) {
-    float want = 0.25f * n.critic.params()[k] + 0.75f * t0[k];
-    EXPECT_NEAR(n.target_critic.params()[k], want, 1e-6f);
-    differ += std::fabs(n.target_critic.params()[k] - n.critic.params()[k]) > 1e-7f;
+    float want = 0.25f * n.critic->params()[k] + 0.75f * t0[k];
+    EXPECT_NEAR(n.target_critic->params()[k], want, 1e-6f);
+    differ += std::fabs(n.target_critic->params()[k] - n.critic->params()[k]) > 1e-7f;
   }
   for (size_t k = 0; k < a0.size(); ++k)
-    EXPECT_NEAR(n.target_actor.params()[k], 0.25f * n.actor.params()[k] + 0.75f * a0[k], 1e-6f);
+    EXPECT_NEAR(n.target_actor->params()[k], 0.25f * n.actor->params()[k] + 0.75f * a0[k], 1e-6f);
   EXPECT_GT(differ, t0.size() / 2);
 }
 
@@ -274,17 +274,17 @@ TEST(Maddpg, UpdateIsDeterministicAcrossThreadCounts) {
   for (int i = 0; i < 3; ++i) {
     const auto& a = serial.nets(i);
     const auto& b = threaded.nets(i);
-    EXPECT_EQ(0, std::memcmp(a.actor.params(), b.actor.params(), a.actor.num_params() * 4));
-    EXPECT_EQ(0, std::memcmp(a.critic.params(), b.critic.params(), a.critic.num_params() * 4));
-    EXPECT_EQ(0, std::memcmp(a.target_critic.params(), b.target_critic.params(),
-                             a.target_critic.num_params() * 4));
+    EXPECT_EQ(0, std::memcmp(a.actor->params(), b.actor->params(), a.actor->num_params() * 4));
+    EXPECT_EQ(0, std::memcmp(a.critic->params(), b.critic->params(), a.critic->num_params() * 4));
+    EXPECT_EQ(0, std::memcmp(a.target_critic->params(), b.target_critic->params(),
+                             a.target_critic->num_params() * 4));
   }
   // A different seed gives different networks.
   MaddpgConfig other = cfg;
   other.seed = 78;
   Maddpg m3(agents, other, nullptr);
-  EXPECT_NE(0, std::memcmp(m3.nets(0).actor.params(), Maddpg(agents, cfg, nullptr).nets(0).actor.params(),
-                           m3.nets(0).actor.num_params() * 4));
+  EXPECT_NE(0, std::memcmp(m3.nets(0).actor->params(), Maddpg(agents, cfg, nullptr).nets(0).actor->params(),
+                           m3.nets(0).actor->num_params() * 4));
 }
 
 // Residual actors: a row's expert action vector sits in the last act_i columns
@@ -357,10 +357,10 @@ TEST(Maddpg, ResidualGradientsEqualAPlainActorWithThePriorAsBias) {
   for (int i = 0; i < 2; ++i) {
     AgentNets& p = plain.nets(i);
     const AgentNets& r = res.nets(i);
-    p.critic.copy_params_from(r.critic);
-    p.target_critic.copy_params_from(r.target_critic);
-    for (Mlp* net : {&p.actor, &p.target_actor}) {
-      net->copy_params_from(r.actor);
+    p.critic->copy_params_from(*r.critic);
+    p.target_critic->copy_params_from(*r.target_critic);
+    for (Network* net : {p.actor.get(), p.target_actor.get()}) {
+      net->copy_params_from(*r.actor);
       const MlpTensor& bias = net->tensors().back();
       for (int c = 0; c < 5; ++c) net->params()[bias.offset + size_t(c)] += prior[size_t(c)];
     }
@@ -378,23 +378,23 @@ TEST(Maddpg, ResidualGradientsEqualAPlainActorWithThePriorAsBias) {
   res.compute_gradients(d.view());
   plain.compute_gradients(d.view());
   for (int i = 0; i < 2; ++i) {
-    const Mlp &ra = res.nets(i).actor, &pa = plain.nets(i).actor;
-    const Mlp &rc2 = res.nets(i).critic, &pc = plain.nets(i).critic;
+    const Network &ra = *res.nets(i).actor, &pa = *plain.nets(i).actor;
+    const Network &rc2 = *res.nets(i).critic, &pc = *plain.nets(i).critic;
     for (size_t k = 0; k < ra.num_params(); ++k) ASSERT_NEAR(ra.grads()[k], pa.grads()[k], 1e-5f) << "actor " << k;
     for (size_t k = 0; k < rc2.num_params(); ++k) ASSERT_NEAR(rc2.grads()[k], pc.grads()[k], 1e-5f) << "critic " << k;
   }
   // A plain learner without the prior in its bias computes different actor gradients.
   Maddpg other({a, a}, cfg, nullptr);
   for (int i = 0; i < 2; ++i) {
-    other.nets(i).actor.copy_params_from(res.nets(i).actor);
-    other.nets(i).target_actor.copy_params_from(res.nets(i).actor);
-    other.nets(i).critic.copy_params_from(res.nets(i).critic);
-    other.nets(i).target_critic.copy_params_from(res.nets(i).target_critic);
+    other.nets(i).actor->copy_params_from(*res.nets(i).actor);
+    other.nets(i).target_actor->copy_params_from(*res.nets(i).actor);
+    other.nets(i).critic->copy_params_from(*res.nets(i).critic);
+    other.nets(i).target_critic->copy_params_from(*res.nets(i).target_critic);
   }
   other.compute_gradients(d.view());
   double diff = 0;
-  for (size_t k = 0; k < other.nets(0).critic.num_params(); ++k)
-    diff += std::fabs(other.nets(0).critic.grads()[k] - res.nets(0).critic.grads()[k]);
+  for (size_t k = 0; k < other.nets(0).critic->num_params(); ++k)
+    diff += std::fabs(other.nets(0).critic->grads()[k] - res.nets(0).critic->grads()[k]);
   EXPECT_GT(diff, 1e-3);
 }
 

@@ -113,10 +113,10 @@ MaddpgConfig config(float T) {
 void perturb_targets(Maddpg& m) {
   sim::Rng rng(5);
   for (int i = 0; i < m.num_agents(); ++i) {
-    for (Mlp* net : {&m.nets(i).target_actor, &m.nets(i).target_critic})
+    for (Network* net : {m.nets(i).target_actor.get(), m.nets(i).target_critic.get()})
       for (size_t k = 0; k < net->num_params(); ++k) net->params()[k] += rng.uniform(-0.3f, 0.3f);
-    for (size_t k = 0; k < m.nets(i).critic.num_params(); ++k)  // nonzero biases too
-      m.nets(i).critic.params()[k] += rng.uniform(-0.1f, 0.1f);
+    for (size_t k = 0; k < m.nets(i).critic->num_params(); ++k)  // nonzero biases too
+      m.nets(i).critic->params()[k] += rng.uniform(-0.1f, 0.1f);
   }
 }
 
@@ -147,8 +147,8 @@ struct Reference {
       for (int k = 0; k < p.total_obs; ++k) x[k] = p.next[size_t(r) * p.total_obs + k];
       for (int j = 0; j < N; ++j) {
         const AgentSpec& ag = p.agents[size_t(j)];
-        const auto raw = mlp_forward(actor_dims(j), to_double(m.nets(j).target_actor.params(),
-                                                              m.nets(j).target_actor.num_params()),
+        const auto raw = mlp_forward(actor_dims(j), to_double(m.nets(j).target_actor->params(),
+                                                              m.nets(j).target_actor->num_params()),
                                      obs_of(p.next, r, j));
         double* ai = x + p.total_obs + act_off[size_t(j)];
         for (int c = 0; c < ag.continuous; ++c) ai[c] = std::tanh(raw[size_t(c)]);
@@ -162,7 +162,7 @@ struct Reference {
     }
     y.resize(size_t(B) * N);
     for (int i = 0; i < N; ++i) {
-      const auto tp = to_double(m.nets(i).target_critic.params(), m.nets(i).target_critic.num_params());
+      const auto tp = to_double(m.nets(i).target_critic->params(), m.nets(i).target_critic->num_params());
       for (int r = 0; r < B; ++r) {
         const std::vector<double> x(next_in.begin() + long(r) * D(), next_in.begin() + long(r + 1) * D());
         y[size_t(r) * N + i] = double(p.ret[size_t(r) * N + i]) + double(p.disc[size_t(r)]) * mlp_forward(critic_dims(), tp, x)[0];
@@ -185,7 +185,7 @@ struct Reference {
         off += k;
       }
       g.push_back(gi);
-      const auto p0 = to_double(m.nets(i).actor.params(), m.nets(i).actor.num_params());
+      const auto p0 = to_double(m.nets(i).actor->params(), m.nets(i).actor->num_params());
       std::vector<double> soft(size_t(B) * A, 0.0), hard(size_t(B) * A, 0.0);
       for (int r = 0; r < B; ++r) heads(i, r, p0, soft.data() + size_t(r) * A, hard.data() + size_t(r) * A);
       s0.push_back(soft);
@@ -240,7 +240,7 @@ struct Reference {
   double actor_loss(int i, const std::vector<double>& ap) const {
     const AgentSpec& ag = p.agents[size_t(i)];
     const int A = ag.action_dim();
-    const auto cp = to_double(m.nets(i).critic.params(), m.nets(i).critic.num_params());
+    const auto cp = to_double(m.nets(i).critic->params(), m.nets(i).critic->num_params());
     double q = 0, l2 = 0;
     std::vector<double> soft(static_cast<size_t>(A)), hard(static_cast<size_t>(A));
     for (int r = 0; r < p.B; ++r) {
@@ -310,12 +310,12 @@ Checked run_check(float T_impl, double T_ref, bool impl_uses_weights,
   if (mutate) mutate(m);
   Checked c;
   for (int i = 0; i < m.num_agents(); ++i) {
-    const auto cp = to_double(m.nets(i).critic.params(), m.nets(i).critic.num_params());
-    const auto ap = to_double(m.nets(i).actor.params(), m.nets(i).actor.num_params());
+    const auto cp = to_double(m.nets(i).critic->params(), m.nets(i).critic->num_params());
+    const auto ap = to_double(m.nets(i).actor->params(), m.nets(i).actor->num_params());
     auto fdc = central_differences([&](const std::vector<double>& t) { return ref.critic_loss(i, t); }, cp);
     auto fda = central_differences([&](const std::vector<double>& t) { return ref.actor_loss(i, t); }, ap);
-    c.critic = std::max(c.critic, check_ratio(m.nets(i).critic.grads(), fdc));
-    c.actor = std::max(c.actor, check_ratio(m.nets(i).actor.grads(), fda));
+    c.critic = std::max(c.critic, check_ratio(m.nets(i).critic->grads(), fdc));
+    c.actor = std::max(c.actor, check_ratio(m.nets(i).actor->grads(), fda));
     for (double v : fdc) c.critic_scale = std::max(c.critic_scale, std::fabs(v));
     for (double v : fda) c.actor_scale = std::max(c.actor_scale, std::fabs(v));
     c.fd_critic.push_back(fdc);
@@ -336,11 +336,11 @@ TEST(MaddpgGradCheck, WholeUpdateMatchesFiniteDifferences) {
 TEST(MaddpgGradCheck, NegativeControlPerturbedGradientFails) {
   // One actor weight and one critic weight off by 2 % of the largest gradient entry.
   const Checked c = run_check(0.7f, 0.7, true, [](Maddpg& m) {
-    float* ga = m.nets(1).actor.grads();
-    float* gc = m.nets(0).critic.grads();
+    float* ga = m.nets(1).actor->grads();
+    float* gc = m.nets(0).critic->grads();
     float amax = 0, cmax = 0;
-    for (size_t k = 0; k < m.nets(1).actor.num_params(); ++k) amax = std::max(amax, std::fabs(ga[k]));
-    for (size_t k = 0; k < m.nets(0).critic.num_params(); ++k) cmax = std::max(cmax, std::fabs(gc[k]));
+    for (size_t k = 0; k < m.nets(1).actor->num_params(); ++k) amax = std::max(amax, std::fabs(ga[k]));
+    for (size_t k = 0; k < m.nets(0).critic->num_params(); ++k) cmax = std::max(cmax, std::fabs(gc[k]));
     ga[7] += 0.02f * amax;
     gc[11] += 0.02f * cmax;
   });
@@ -369,7 +369,7 @@ TEST(MaddpgGradCheck, PerTensorClippingClipsEveryTensorGlobalNormTheWhole) {
     MaddpgBatch b{p.B, p.obs.data(), p.act.data(), p.ret.data(), p.next.data(), p.disc.data(), p.w.data()};
     m.compute_gradients(b);
     for (int i = 0; i < m.num_agents(); ++i) {
-      Mlp& net = m.nets(i).critic;
+      Network& net = *m.nets(i).critic;
       m.nets(i).critic_opt.step(net.params(), net.grads());  // clips the gradient in place
       double total = 0;
       for (const MlpTensor& t : net.tensors()) {

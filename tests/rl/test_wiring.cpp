@@ -63,7 +63,7 @@ int64_t updates_of(const fs::path& d) {
 }
 
 // Largest |a - b| over a network's parameters.
-double max_diff(const Mlp& a, const Mlp& b) {
+double max_diff(const Network& a, const Network& b) {
   double d = 0;
   for (size_t k = 0; k < a.num_params(); ++k) d = std::max(d, std::fabs(double(a.params()[k]) - double(b.params()[k])));
   return d;
@@ -80,7 +80,7 @@ TEST(TrainerWiring, ImportanceWeightsReachTheCriticLoss) {
   ASSERT_GT(updates_of(da), 0);
   LoadedPolicy pa = load_policy(ckpt(da)), pb = load_policy(ckpt(db));
   double d = 0;
-  for (int i = 0; i < pa.nets->num_agents(); ++i) d = std::max(d, max_diff(pa.nets->nets(i).critic, pb.nets->nets(i).critic));
+  for (int i = 0; i < pa.nets->num_agents(); ++i) d = std::max(d, max_diff(*pa.nets->nets(i).critic, *pb.nets->nets(i).critic));
   EXPECT_GT(d, 0.0) << "critics trained with IS weights 1 and with beta = 1 are identical: the weights are ignored";
 }
 
@@ -118,8 +118,8 @@ TEST(TrainerWiring, ActorAndCriticLearningRatesReachTheirOptimizers) {
   ASSERT_GT(t, 0);
   LoadedPolicy p0 = load_policy(ckpt(d0)), p1 = load_policy(ckpt(d1));
   for (int i = 0; i < p0.nets->num_agents(); ++i) {
-    const double da = max_diff(p0.nets->nets(i).actor, p1.nets->nets(i).actor);
-    const double dc = max_diff(p0.nets->nets(i).critic, p1.nets->nets(i).critic);
+    const double da = max_diff(*p0.nets->nets(i).actor, *p1.nets->nets(i).actor);
+    const double dc = max_diff(*p0.nets->nets(i).critic, *p1.nets->nets(i).critic);
     EXPECT_GE(da, 0.5 * c.actor_lr) << "agent " << i;
     EXPECT_LE(da, 3.5 * double(t) * c.actor_lr) << "agent " << i << ": the actor moved by the critic's rate";
     EXPECT_GE(dc, 0.5 * c.critic_lr) << "agent " << i << ": the critic moved by the actor's rate";
