@@ -23,11 +23,12 @@ namespace {
 struct TrainArgs {
   std::string scenario, variant, blue, config_file, out;
   int episodes = 0, max_steps = 0, threads = 0;
+  double max_memory = 0;
   uint64_t seed = 0;
   std::vector<std::string> sets;
   bool resume = false;
   CLI::Option *o_variant = nullptr, *o_blue = nullptr, *o_episodes = nullptr, *o_max_steps = nullptr,
-              *o_seed = nullptr, *o_threads = nullptr;
+              *o_seed = nullptr, *o_threads = nullptr, *o_max_memory = nullptr;
 };
 
 // Set by SIGINT/SIGTERM; the trainer stops after the current round, checkpoints
@@ -74,6 +75,7 @@ void run_train(const TrainArgs& a) {
     if (a.o_max_steps->count()) cfg.max_steps = a.max_steps;
     if (a.o_seed->count()) cfg.seed = a.seed;
     if (a.o_threads->count()) cfg.threads = a.threads;
+    if (a.o_max_memory->count()) cfg.max_memory_gb = a.max_memory;
     for (const auto& kv : a.sets) rl::apply_setting(cfg, kv);
     rl::validate_config(cfg);
   } catch (const rl::ConfigError& e) {
@@ -139,6 +141,9 @@ void add_train_command(CLI::App& app, CommandResult&) {
   a->o_max_steps = c->add_option("--max-steps", a->max_steps, "Steps per episode (paper Table 2: 13000)");
   a->o_seed = c->add_option("--seed", a->seed, "Seed of the run");
   a->o_threads = c->add_option("--threads", a->threads, "Worker threads (default 2)");
+  a->o_max_memory = c->add_option("--max-memory", a->max_memory,
+                                  "Refuse to start when the run's estimated memory (printed at start) exceeds this many GB "
+                                  "(config key max_memory_gb; default: 80 % of the memory available)");
   c->add_option("--set", a->sets, "Override a config key: --set key=value (repeatable)");
   c->add_option("--config", a->config_file, "Start from a JSON config (as written to RUN_DIR/config.json)");
   c->add_option("--out", a->out, "Run folder (default runs/SCENARIO_VARIANT)");

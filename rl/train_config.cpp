@@ -17,7 +17,8 @@ namespace {
 using Member = std::variant<int TrainConfig::*, int64_t TrainConfig::*, uint64_t TrainConfig::*,
                             double TrainConfig::*, std::string TrainConfig::*, Variant TrainConfig::*,
                             PriorityMode TrainConfig::*, AllocationChoice TrainConfig::*,
-                            SilFilter TrainConfig::*, CheckpointBuffer TrainConfig::*, Residual TrainConfig::*>;
+                            SilFilter TrainConfig::*, CheckpointBuffer TrainConfig::*, Residual TrainConfig::*,
+                            Architecture TrainConfig::*>;
 
 template <typename T>
 constexpr bool is_config_enum = std::is_enum_v<T>;
@@ -41,6 +42,10 @@ const std::vector<Field>& fields() {
       {"envs", &TrainConfig::envs},
       {"threads", &TrainConfig::threads},
       {"hidden", &TrainConfig::hidden},
+      {"arch", &TrainConfig::arch},
+      {"entity_width", &TrainConfig::entity_width},
+      {"update_agents", &TrainConfig::update_agents},
+      {"max_memory_gb", &TrainConfig::max_memory_gb},
       {"actor_lr", &TrainConfig::actor_lr},
       {"critic_lr", &TrainConfig::critic_lr},
       {"gamma", &TrainConfig::gamma},
@@ -185,6 +190,11 @@ std::span<const EnumName<Residual>> enum_names<Residual>() {
   return n;
 }
 template <>
+std::span<const EnumName<Architecture>> enum_names<Architecture>() {
+  static constexpr EnumName<Architecture> n[] = {{Architecture::Paper, "paper"}, {Architecture::Entity, "entity"}};
+  return n;
+}
+template <>
 std::span<const EnumName<CheckpointBuffer>> enum_names<CheckpointBuffer>() {
   static constexpr EnumName<CheckpointBuffer> n[] = {
       {CheckpointBuffer::Auto, "auto"}, {CheckpointBuffer::Always, "always"}, {CheckpointBuffer::Never, "never"}};
@@ -301,8 +311,8 @@ void validate_config(const TrainConfig& c) {
   require(c.grad_clip >= 0, "grad_clip", "must be >= 0 (0 disables clipping)");
   require(c.logit_reg >= 0, "logit_reg", "must be >= 0");
   require(c.gumbel_temperature > 0, "gumbel_temperature", "must be > 0");
-  require(c.buffer_size >= 16, "buffer_size", "must be >= 16");
-  require(c.batch_size >= 1 && c.batch_size <= c.buffer_size, "batch_size",
+  require(c.buffer_size == 0 || c.buffer_size >= 16, "buffer_size", "must be 0 (sized for the scenario) or >= 16");
+  require(c.batch_size >= 1 && (c.buffer_size == 0 || c.batch_size <= c.buffer_size), "batch_size",
           "must be in 1..buffer_size");
   require(c.per_alpha >= 0, "per_alpha", "must be >= 0");
   require(c.per_beta0 >= 0 && c.per_beta0 <= 1, "per_beta0", "must be in [0, 1]");
@@ -341,6 +351,19 @@ void validate_config(const TrainConfig& c) {
     require(c.bc_episodes == 0, "residual", "flies the expert from the start: set bc_episodes=0");
     require(c.bc_reg_lr == 0, "residual", "has no BC term: set bc_reg_lr=0");
     require(c.blue != "self", "residual", "cannot fly blue = self (blue would need an expert of its own)");
+  }
+  require(c.entity_width >= 1 && c.entity_width <= 1024, "entity_width", "must be in [1, 1024]");
+  require(c.update_agents >= 0, "update_agents", "must be >= 0 (0 = every agent)");
+  require(c.max_memory_gb >= 0, "max_memory_gb", "must be >= 0 (0 = 80 % of the available memory)");
+  if (c.arch == Architecture::Entity) {
+    // Shared per-type tensors are stepped by the MADDPG update only; the per-unit
+    // imitation terms and experts would move one unit's copy away from its type's.
+    require(!c.uses_bc() || c.bc_episodes == 0, "arch", "entity networks have no behaviour cloning: set bc_episodes=0");
+    require(c.bc_reg_lr == 0, "arch", "entity networks have no BC term: set bc_reg_lr=0");
+    require(c.sil_share == 0, "arch", "entity networks have no self-imitation: set sil_share=0");
+    require(c.residual == Residual::None, "arch", "entity networks have no residual actors: set residual=none");
+    require(c.critic_opponent_obs == 0, "arch", "entity critics do not read the opponents' block: set critic_opponent_obs=0");
+    require(c.blue != "self", "arch", "entity networks cannot fly blue = self");
   }
   require(c.checkpoint_every >= 1, "checkpoint_every", "must be >= 1");
   require(c.keep_checkpoints >= 1, "keep_checkpoints", "must be >= 1");

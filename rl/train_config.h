@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "rl/network.h"
 #include "rl/prioritized_replay.h"
 
 namespace skyisle::rl {
@@ -45,6 +46,7 @@ template <> std::span<const EnumName<AllocationChoice>> enum_names<AllocationCho
 template <> std::span<const EnumName<SilFilter>> enum_names<SilFilter>();
 template <> std::span<const EnumName<CheckpointBuffer>> enum_names<CheckpointBuffer>();
 template <> std::span<const EnumName<Residual>> enum_names<Residual>();
+template <> std::span<const EnumName<Architecture>> enum_names<Architecture>();
 
 template <typename E>
 const char* enum_name(E v) {
@@ -93,6 +95,15 @@ struct TrainConfig {
   int threads = 2;                  // worker threads for rollouts and agent updates (ours)
   // --- networks and optimisation (paper Table 2; section 4.1: two hidden layers of 64) ---
   int hidden = 64;
+  // Networks (docs/training.md "Entity networks"): paper = per-agent MLPs of the
+  // flat observation (paper 4.2); entity = slot encoders with pooling, one set per
+  // unit type, whose size does not grow with the team (ours).
+  Architecture arch = Architecture::Paper;
+  int entity_width = 32;            // entity networks: width of the slot encoders (ours)
+  int update_agents = 0;            // entity networks: agents per type per update, 0 = all (ours)
+  // A run whose estimated memory exceeds this many GB is refused before it
+  // allocates; 0 = 80 % of the memory the machine has available (ours).
+  double max_memory_gb = 0;
   double actor_lr = 1e-4;
   double critic_lr = 1e-3;
   double gamma = 0.95;
@@ -101,7 +112,9 @@ struct TrainConfig {
   double logit_reg = 1e-3;          // public MADDPG code: 1e-3 * mean(logits^2)
   double gumbel_temperature = 1.0;  // public MADDPG code samples Gumbel-softmax at T = 1
   // --- replay (paper Table 2 and section 2.2) ---
-  int64_t buffer_size = 500000;
+  // Replay slots; 0 = sized for the scenario when the run starts: the paper's 5e5
+  // (Table 2) unless its slots need more than 2 GiB (large teams; rl/trainer.cpp).
+  int64_t buffer_size = 0;
   int batch_size = 256;
   double per_alpha = 0.6;           // paper 4.1 (Schaul et al.)
   double per_beta0 = 0.4;           // IS exponent, annealed linearly to 1 over the run

@@ -65,9 +65,68 @@ struct MemoryEstimate {
   double total() const { return buffer + nets + batch; }
 };
 
+// Bytes of one replay slot (rl/prioritized_replay.h storage: float16 observations,
+// continuous actions and argmax indices, rewards, links, flags, stream, sequence,
+// and the sum tree's leaf and node when prioritized).
+double replay_slot_bytes(const std::vector<AgentSpec>& agents, bool per, double critic_obs) {
+  double tot_obs = critic_obs, cont = 0, heads = 0;
+  for (const auto& a : agents) {
+    tot_obs += a.obs_dim;
+    cont += a.continuous;
+    heads += double(a.discrete_heads.size());
+  }
+  return 2 * tot_obs + 2 * cont + heads + 4 * double(agents.size()) + 4 + 1 + 2 + 8 + (per ? 16 : 0);
+}
+
+}  // namespace
+
+int64_t auto_buffer_slots(const std::vector<AgentSpec>& agents, bool per, double critic_obs) {
+  constexpr double kAutoBufferBytes = 2.0 * 1024 * 1024 * 1024;
+  return std::min<int64_t>(500000, int64_t(kAutoBufferBytes / replay_slot_bytes(agents, per, critic_obs)));
+}
+
+namespace {
+
+// Entity networks (rl/entity_net.h): the sizes of one agent's networks, measured on
+// networks built at batch 1 (their workspace grows linearly with the batch).
+struct EntityNetSizes {
+  double params = 0, workspace_per_row = 0;
+};
+EntityNetSizes entity_net_sizes(const TeamSpec& spec, const TrainConfig& c, int i) {
+  const EntityTeam team = make_entity_team(spec);
+  int D = 0, obs_off = 0, act_off = 0;
+  for (const auto& a : spec.agents) D += a.obs_dim + a.action_dim();
+  const int total_obs = D - [&] { int t = 0; for (const auto& a : spec.agents) t += a.action_dim(); return t; }();
+  EntityCriticShape cs;
+  cs.row = D;
+  for (int j = 0; j < int(spec.agents.size()); ++j) {
+    const EntityUnit& u = team.units[size_t(j)];
+    if (j == i) {
+      cs.obs_offset = obs_off;
+      cs.obs = u.slots;
+      cs.act_offset = total_obs + act_off;
+      cs.heads = u.heads;
+    } else {
+      cs.allies.push_back({obs_off, u.slots.own_size, u.recon, total_obs + act_off, u.heads});
+    }
+    obs_off += spec.agents[size_t(j)].obs_dim;
+    act_off += spec.agents[size_t(j)].action_dim();
+  }
+  cs.radar_choices = team.radar_choices;
+  cs.jammer_choices = team.jammer_choices;
+  cs.hidden = c.hidden;
+  cs.width = c.entity_width;
+  const EntityUnit& u = team.units[size_t(i)];
+  EntityActor actor({u.slots, u.heads, c.hidden, c.entity_width}, 1), target_actor({u.slots, u.heads, c.hidden, c.entity_width}, 1, true);
+  EntityCritic critic(cs, 1), target_critic(cs, 1, true);
+  return {double(actor.num_params() + critic.num_params()),
+          double(actor.workspace_floats() + target_actor.workspace_floats() + critic.workspace_floats() +
+                 target_critic.workspace_floats())};
+}
+
 // critic_obs: the critic-only block of every row (critic_opponent_obs), 0 when off.
-MemoryEstimate estimate_side(const std::vector<AgentSpec>& agents, const TrainConfig& c, bool per,
-                             double critic_obs = 0) {
+MemoryEstimate estimate_side(const TeamSpec& spec, const TrainConfig& c, bool per, double critic_obs = 0) {
+  const std::vector<AgentSpec>& agents = spec.agents;
   double tot_obs = critic_obs, tot_act = 0, heads = 0, cont = 0, widest_act = 0;
   for (const auto& a : agents) {
     tot_obs += a.obs_dim;
@@ -78,8 +137,7 @@ MemoryEstimate estimate_side(const std::vector<AgentSpec>& agents, const TrainCo
   }
   const double N = double(agents.size()), H = c.hidden, D = tot_obs + tot_act;
   MemoryEstimate m;
-  const double slot = 2 * tot_obs + 2 * cont + heads + 4 * N + 4 + 1 + 2 + 8 + (per ? 16 : 0);
-  m.buffer = double(c.buffer_size) * slot;
+  m.buffer = double(c.buffer_size) * replay_slot_bytes(agents, per, critic_obs);
   double params = 0;
   for (const auto& a : agents) {
     params += a.obs_dim * H + H + H * H + H + H * a.action_dim() + a.action_dim();  // actor
@@ -101,6 +159,20 @@ MemoryEstimate estimate_side(const std::vector<AgentSpec>& agents, const TrainCo
   }
   work += Bs * (2 * tot_obs + tot_act + N + 4);
   m.batch = 4.0 * work;
+  if (c.arch == Architecture::Entity) {
+    // Per agent: its networks (copies of its type's tensors, with targets, gradients
+    // and Adam moments) and their workspaces, the gathered rows and its action
+    // buffers; shared, the critic rows of s and s' and the sampled batch.
+    m.nets = 0;
+    work = 2.0 * B * D + Bs * (2 * tot_obs + tot_act + N + 4);
+    for (int i = 0; i < int(agents.size()); ++i) {
+      const EntityNetSizes z = entity_net_sizes(spec, c, i);
+      m.nets += 4.0 * 6.0 * z.params;
+      const double O = agents[size_t(i)].obs_dim, A = agents[size_t(i)].action_dim();
+      work += B * z.workspace_per_row + 2.0 * B * O + 5.0 * B * A + 2.0 * B;
+    }
+    m.batch = 4.0 * work;
+  }
   return m;
 }
 
@@ -131,7 +203,7 @@ sim::RewardAllocation allocation_for(const TrainConfig& c, sim::RewardAllocation
 }
 
 // Keys that must agree between a checkpoint and the config of the resumed run.
-const char* kResumeKeys[] = {"variant", "blue", "blue_curriculum", "seed", "envs", "hidden", "buffer_size", "batch_size",
+const char* kResumeKeys[] = {"variant", "blue", "blue_curriculum", "seed", "envs", "hidden", "arch", "entity_width", "buffer_size", "batch_size",
                              "nstep", "max_steps", "reward_allocation", "train_every", "critic_opponent_obs",
                              "residual", "residual_logit", "updates_per_round", "warmup_steps"};
 
@@ -242,6 +314,7 @@ struct Trainer::Impl {
     active.assign(size_t(E), 0);
     active_list.reserve(size_t(E));
     ep_metrics.resize(size_t(E));
+    resolve_buffer_size();
     check_memory();
     setup_learner(red, 0, cfg.variant, 101);
     const std::string& b = cfg.blue;
@@ -270,13 +343,24 @@ struct Trainer::Impl {
       blue.team = 1;
       blue.frozen = std::make_unique<LoadedPolicy>(load_policy(b, "red", std::max(E, 1)));
       blue.spec = make_team_spec(envs->arena(0), 1, blue.frozen->spec.expert);
-      check_team_compatible(blue.frozen->spec, blue.spec, b, "the blue side of this scenario");
+      fit_policy_to(*blue.frozen, blue.spec, "the blue side of this scenario");
       blue.nets = blue.frozen->nets.get();
       blue.init_buffers(E);
     } else {
       throw ConfigError("config key 'blue': '" + b + "' is neither a policy (" +
                         std::string(sim::scripted_policy_names()) + ", maddpg, self) nor a checkpoint file");
     }
+  }
+
+  // buffer_size = 0 (the default): the paper's 5e5 slots (Table 2), or as many as
+  // fit in kAutoBufferBytes when the team's slots are larger (2 GiB: 500,000 slots
+  // up to 10 v 10; about 27,000 at 50 v 50). With a learning blue side each side's
+  // buffer is sized so.
+  void resolve_buffer_size() {
+    if (cfg.buffer_size != 0) return;
+    cfg.buffer_size = auto_buffer_slots(make_team_spec(envs->arena(0), 0, red_expert()).agents, cfg.uses_per(),
+                                        cfg.critic_opponent_obs ? double(team_obs_size(envs->arena(0), 1)) : 0.0);
+    cfg.buffer_size = std::max<int64_t>(cfg.buffer_size, std::max<int64_t>(16, cfg.batch_size));
   }
 
   // Refuses a run whose buffer and networks would not fit in the machine's
@@ -287,12 +371,12 @@ struct Trainer::Impl {
     auto opponent_obs = [&](int team) {
       return cfg.critic_opponent_obs ? double(team_obs_size(envs->arena(0), 1 - team)) : 0.0;
     };
-    MemoryEstimate m = estimate_side(make_team_spec(envs->arena(0), 0, red_expert()).agents, cfg, cfg.uses_per(),
+    MemoryEstimate m = estimate_side(make_team_spec(envs->arena(0), 0, red_expert()), cfg, cfg.uses_per(),
                                      opponent_obs(0));
     if (cfg.blue == "maddpg") {
       TrainConfig bc = cfg;
       bc.variant = Variant::Maddpg;
-      MemoryEstimate b = estimate_side(make_team_spec(envs->arena(0), 1).agents, bc, false, opponent_obs(1));
+      MemoryEstimate b = estimate_side(make_team_spec(envs->arena(0), 1), bc, false, opponent_obs(1));
       m.buffer += b.buffer;
       m.nets += b.nets;
       m.batch += b.batch;
@@ -320,14 +404,18 @@ struct Trainer::Impl {
                   "update workspaces %.2f) of %.2f GB available",
                   m.total() / 1e9, m.buffer / 1e9, m.nets / 1e9, m.batch / 1e9, avail / 1e9);
     memory_line = line;
-    if (avail <= 0 || m.total() <= 0.8 * avail) return;
-    char buf[512];
+    const bool limited = cfg.max_memory_gb > 0;
+    const double limit = limited ? cfg.max_memory_gb * 1e9 : 0.8 * avail;
+    if ((!limited && avail <= 0) || m.total() <= limit) return;
+    char buf[640];
     std::snprintf(buf, sizeof buf,
                   "this run needs about %.2f GB (replay buffer and demonstrations %.2f GB at buffer_size=%lld, networks and "
-                  "optimiser %.2f GB at hidden=%d, update workspaces %.2f GB at batch_size=%d) but only %.2f GB of memory "
-                  "is available; lower buffer_size (or hidden / batch_size)",
+                  "optimiser %.2f GB at hidden=%d, update workspaces %.2f GB at batch_size=%d) but %s %.2f GB; lower "
+                  "buffer_size (or hidden / batch_size%s)",
                   m.total() / 1e9, m.buffer / 1e9, (long long)cfg.buffer_size, m.nets / 1e9, cfg.hidden,
-                  m.batch / 1e9, cfg.batch_size, avail / 1e9);
+                  m.batch / 1e9, cfg.batch_size,
+                  limited ? "max_memory_gb (--max-memory) allows" : "80 % of the memory available is", limit / 1e9,
+                  cfg.arch == Architecture::Entity ? "" : ", or arch=entity for large teams");
     throw ConfigError(buf);
   }
 
@@ -354,7 +442,11 @@ struct Trainer::Impl {
     mc.priority = cfg.priority_mode;
     mc.seed = sim::mix_seed(cfg.seed, salt);
     if (!s.spec.expert.empty()) mc.residual_logit = float(cfg.residual_logit);
-    s.m = std::make_unique<Maddpg>(s.spec.agents, mc, pool.get());
+    mc.arch = cfg.arch;
+    mc.entity_width = cfg.entity_width;
+    mc.update_agents = cfg.update_agents;
+    s.m = std::make_unique<Maddpg>(s.spec.agents, mc, pool.get(),
+                                   cfg.arch == Architecture::Entity ? make_entity_team(s.spec) : EntityTeam{});
     s.nets = s.m.get();
     ReplayConfig rc;
     rc.capacity = size_t(cfg.buffer_size);
@@ -494,7 +586,7 @@ struct Trainer::Impl {
   void snapshot_red() {
     std::vector<float> p;
     for (int i = 0; i < red.m->num_agents(); ++i) {
-      const Mlp& a = red.m->nets(i).actor;
+      const Network& a = *red.m->nets(i).actor;
       p.insert(p.end(), a.params(), a.params() + a.num_params());
     }
     self_pool.push_back(std::move(p));
@@ -510,7 +602,7 @@ struct Trainer::Impl {
     const std::vector<float>& p = self_pool[self_rng.below(uint32_t(self_pool.size()))];
     size_t at = 0;
     for (int i = 0; i < blue.m->num_agents(); ++i) {
-      Mlp& a = blue.m->nets(i).actor;
+      Network& a = *blue.m->nets(i).actor;
       std::copy_n(p.data() + at, a.num_params(), a.params());
       at += a.num_params();
     }
@@ -639,8 +731,8 @@ struct Trainer::Impl {
     w.set_metadata("episode", std::to_string(episodes_done));
     w.set_metadata("env_steps", std::to_string(env_steps));
     w.set_metadata("variant", variant_name(cfg.variant));
-    w.set_metadata("red.spec", team_spec_to_json(red.spec));
-    if (blue.learning) w.set_metadata("blue.spec", team_spec_to_json(blue.spec));
+    w.set_metadata("red.spec", team_spec_to_json(red.spec, cfg.arch == Architecture::Entity));
+    if (blue.learning) w.set_metadata("blue.spec", team_spec_to_json(blue.spec, cfg.arch == Architecture::Entity));
     bool with_buffer = cfg.checkpoint_buffer == CheckpointBuffer::Always;
     if (cfg.checkpoint_buffer == CheckpointBuffer::Auto) {
       size_t bytes = ReplayStateIO::state_bytes(*red.replay) +

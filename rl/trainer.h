@@ -67,6 +67,10 @@ struct TrainSummary {
   std::string last_checkpoint;
 };
 
+// Replay slots that buffer_size = 0 stands for with these learning agents: the
+// paper's 5e5 (Table 2), or as many as fit in 2 GiB when the slots are larger.
+int64_t auto_buffer_slots(const std::vector<AgentSpec>& agents, bool per, double critic_obs = 0);
+
 using EpisodeCallback = std::function<void(const EpisodeRow&, const TrainProgress&)>;
 using MessageCallback = std::function<void(const std::string&)>;
 

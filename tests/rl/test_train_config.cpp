@@ -15,7 +15,7 @@ TEST(TrainConfig, DefaultsArePaperTable2) {
   EXPECT_DOUBLE_EQ(c.critic_lr, 1e-3);
   EXPECT_DOUBLE_EQ(c.gamma, 0.95);
   EXPECT_DOUBLE_EQ(c.tau, 0.01);
-  EXPECT_EQ(c.buffer_size, 500000);
+  EXPECT_EQ(c.buffer_size, 0);  // sized for the scenario: 5e5 up to 10 v 10
   EXPECT_EQ(c.batch_size, 256);
   EXPECT_DOUBLE_EQ(c.per_alpha, 0.6);
   EXPECT_DOUBLE_EQ(c.per_beta0, 0.4);

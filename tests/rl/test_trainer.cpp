@@ -128,7 +128,7 @@ TEST(Trainer, CriticsThatSeeTheOpponentsResumeIdentically) {
   for (int u = 0; u < arena.team_size(1); ++u) blue_obs += arena.obs_size(1, u);
   LoadedPolicy lf = load_policy(full.string()), lp = load_policy(plain.string());
   EXPECT_EQ(lf.nets->critic_input(), lp.nets->critic_input() + blue_obs);
-  EXPECT_EQ(lf.nets->nets(0).actor.num_params(), lp.nets->nets(0).actor.num_params());
+  EXPECT_EQ(lf.nets->nets(0).actor->num_params(), lp.nets->nets(0).actor->num_params());
   // Resuming with the flag flipped is refused, naming the key.
   TrainConfig off = c;
   off.critic_opponent_obs = 0;
@@ -163,8 +163,8 @@ TEST(Trainer, ResumeAfterKillEndsIdentical) {
   // Final networks are identical too.
   LoadedPolicy pa = load_policy(full.string()), pb = load_policy(cut.string());
   for (int i = 0; i < pa.nets->num_agents(); ++i) {
-    const Mlp& x = pa.nets->nets(i).actor;
-    const Mlp& y = pb.nets->nets(i).actor;
+    const Network& x = *pa.nets->nets(i).actor;
+    const Network& y = *pb.nets->nets(i).actor;
     ASSERT_EQ(x.num_params(), y.num_params());
     EXPECT_EQ(0, std::memcmp(x.params(), y.params(), x.num_params() * sizeof(float))) << "agent " << i;
   }
@@ -402,7 +402,7 @@ TEST(BcTerm, GradientMatchesFiniteDifferences) {
   std::vector<int> lab(d.labels[u].begin(), d.labels[u].begin() + b * K);
   std::vector<int> wrong = lab;
   for (int r = 0; r < b; ++r) wrong[size_t(r * K)] = (lab[size_t(r * K)] + 1) % h.discrete[0].size;
-  Mlp& net = m.nets(u).actor;
+  Network& net = *m.nets(u).actor;
   const size_t P = net.num_params();
   auto loss_at = [&](const std::vector<int>& l) {
     return bc_loss_gradient(net, h, A, obs, tgt, l.data(), b, yb.data(), db.data(), col.data());
@@ -645,12 +645,12 @@ TEST(TrainerRunFolder, CriticWarmupKeepsTheCloneAndBcTermRefusesResume) {
   LoadedPolicy a = load_policy((plain / "checkpoints" / "ckpt_000000.safetensors").string());
   LoadedPolicy b = load_policy((warm / "checkpoints" / "ckpt_000000.safetensors").string());
   for (int i = 0; i < a.nets->num_agents(); ++i) {
-    const Mlp& aa = a.nets->nets(i).actor;
-    const Mlp& ba = b.nets->nets(i).actor;
+    const Network& aa = *a.nets->nets(i).actor;
+    const Network& ba = *b.nets->nets(i).actor;
     ASSERT_EQ(aa.num_params(), ba.num_params());
     EXPECT_EQ(0, std::memcmp(aa.params(), ba.params(), aa.num_params() * sizeof(float))) << "actor " << i;
-    EXPECT_NE(0, std::memcmp(a.nets->nets(i).critic.params(), b.nets->nets(i).critic.params(),
-                             a.nets->nets(i).critic.num_params() * sizeof(float)))
+    EXPECT_NE(0, std::memcmp(a.nets->nets(i).critic->params(), b.nets->nets(i).critic->params(),
+                             a.nets->nets(i).critic->num_params() * sizeof(float)))
         << "critic " << i;
   }
 
@@ -660,8 +660,8 @@ TEST(TrainerRunFolder, CriticWarmupKeepsTheCloneAndBcTermRefusesResume) {
   Trainer(s, r, reg).run(false);
   LoadedPolicy pa = load_policy(resolve_checkpoint_path(plain.string()));
   LoadedPolicy pr = load_policy(resolve_checkpoint_path(reg.string()));
-  EXPECT_NE(0, std::memcmp(pa.nets->nets(0).actor.params(), pr.nets->nets(0).actor.params(),
-                           pa.nets->nets(0).actor.num_params() * sizeof(float)));
+  EXPECT_NE(0, std::memcmp(pa.nets->nets(0).actor->params(), pr.nets->nets(0).actor->params(),
+                           pa.nets->nets(0).actor->num_params() * sizeof(float)));
   TrainConfig more = r;
   more.episodes = 4;
   try {
@@ -714,7 +714,7 @@ TEST(TrainerRunFolder, ResidualActorsStartAsTheRuleExpert) {
   }
   EXPECT_GE(differ_from_random, 3) << "the comparison cannot tell policies apart";
   // Frozen actors: the last layer is still all zeros after the critic-only updates.
-  const Mlp& actor = lp.nets->nets(0).actor;
+  const Network& actor = *lp.nets->nets(0).actor;
   const MlpTensor& bias = actor.tensors().back();
   for (size_t k = 0; k < bias.size; ++k) EXPECT_EQ(actor.params()[bias.offset + k], 0.0f);
   // With the actors learning, they leave the expert.
@@ -723,7 +723,7 @@ TEST(TrainerRunFolder, ResidualActorsStartAsTheRuleExpert) {
   fs::path dir2 = fresh_dir("residual_learn");
   Trainer(s, learn, dir2).run(false);
   LoadedPolicy lq = load_policy(dir2.string());
-  const Mlp& la = lq.nets->nets(0).actor;
+  const Network& la = *lq.nets->nets(0).actor;
   float moved = 0;
   for (size_t k = 0; k < la.tensors().back().size; ++k) moved += std::fabs(la.params()[la.tensors().back().offset + k]);
   EXPECT_GT(moved, 0.0f);
