@@ -28,6 +28,7 @@
 #include "rl/actor_policy.h"
 #include "rl/maddpg.h"
 #include "rl/prioritized_replay.h"
+#include "rl/trainer.h"
 #include "rl/worker_pool.h"
 #include "sim/arena.h"
 #include "sim/policy.h"
@@ -37,8 +38,9 @@ namespace {
 
 struct BenchTrainArgs {
   int agents = 7, batch = 256, repeats = 5, threads = 2, updates = 40, train_every = 100;
-  long long buffer = 500000;
-  std::string scenario;
+  long long buffer = 0;  // 0: as training sizes it (rl::auto_buffer_slots)
+  std::string scenario, arch = "paper";
+  int entity_width = 32, update_agents = 0;
   bool peer = false;
 };
 
@@ -101,21 +103,35 @@ void run_bench_train(const BenchTrainArgs& a) {
                                               "v" + std::to_string(a.agents) + "_rectangle.json"
                                         : a.scenario;
   sim::Scenario s = load_scenario_or_throw(path);
-  if (a.batch < 1 || a.repeats < 1 || a.updates < 1 || a.buffer < a.batch)
-    throw CliError("bench train: --batch, --repeat, --updates must be >= 1 and --buffer >= --batch", 2);
+  if (a.batch < 1 || a.repeats < 1 || a.updates < 1 || (a.buffer != 0 && a.buffer < a.batch))
+    throw CliError("bench train: --batch, --repeat, --updates must be >= 1 and --buffer 0 or >= --batch", 2);
+  if (a.arch != "paper" && a.arch != "entity")
+    throw CliError("bench train: --arch must be paper or entity, got '" + a.arch + "'", 2);
+  if (a.entity_width < 1 || a.update_agents < 0)
+    throw CliError("bench train: --entity-width must be >= 1 and --update-agents >= 0", 2);
   sim::Arena arena(s);
   rl::TeamSpec spec = rl::make_team_spec(arena, 0);
   rl::WorkerPool pool(a.threads);
   rl::MaddpgConfig mc;
   mc.max_batch = a.batch;
-  rl::Maddpg m(spec.agents, mc, &pool);
+  const bool entity = a.arch == "entity";
+  mc.arch = entity ? rl::Architecture::Entity : rl::Architecture::Paper;
+  mc.entity_width = a.entity_width;
+  mc.update_agents = a.update_agents;
+  rl::Maddpg m(spec.agents, mc, &pool, entity ? rl::make_entity_team(spec) : rl::EntityTeam{});
+  const long long buffer = a.buffer != 0 ? a.buffer : std::max<long long>(a.batch, rl::auto_buffer_slots(spec.agents, true));
+  size_t net_params = 0;
+  for (int i = 0; i < m.num_agents(); ++i)
+    if (!entity || m.type_group(i).front() == i) net_params += m.nets(i).actor->num_params() + m.nets(i).critic->num_params();
   rl::ReplayConfig rc;
-  rc.capacity = size_t(a.buffer);
+  rc.capacity = size_t(buffer);
   rc.agents = spec.agents;
   rl::PrioritizedReplay replay(rc);
-  std::printf("bench train: %s (%d v %d), %d learning agents, critic input %d, batch %d, buffer %lld, %d threads\n",
-              s.name.c_str(), s.red.size, s.blue.size, m.num_agents(), m.critic_input(), a.batch, a.buffer,
-              a.threads);
+  std::printf("bench train: %s (%d v %d), %d learning agents, %s networks, critic input %d, batch %d, buffer %lld, "
+              "%d threads\n",
+              s.name.c_str(), s.red.size, s.blue.size, m.num_agents(), a.arch.c_str(), m.critic_input(), a.batch,
+              buffer, a.threads);
+  std::printf("  network parameters (actors and critics%s): %zu\n", entity ? ", one set per unit type" : "", net_params);
 
   // Rollouts: the actors act for red (deterministic heads are as costly as
   // exploratory ones), rule for blue; every transition is stored in the replay.
@@ -186,11 +202,12 @@ void run_bench_train(const BenchTrainArgs& a) {
   std::printf("  gradient updates/s (batch %d): %.1f  (median of %d repeats of %d updates)\n", a.batch, ups,
               a.repeats, a.updates);
   std::printf("  agent-updates/s:               %.1f\n", ups * m.num_agents());
-  std::printf("  update work: %.4f GFLOP (2 x multiply-adds of its network passes) -> %.1f GFLOP/s\n", gflop,
-              gflop * ups);
+  if (gflop > 0)
+    std::printf("  update work: %.4f GFLOP (2 x multiply-adds of its network passes) -> %.1f GFLOP/s\n", gflop,
+                gflop * ups);
   std::printf("  fp32 SGEMM peak (Eigen 1024^3): %.1f GFLOP/s on 1 thread, %.1f GFLOP/s on %d threads at once\n",
               peak1, peakN, a.threads);
-  std::printf("  update / SGEMM peak at %d threads: %.1f %%\n", a.threads, 100.0 * gflop * ups / peakN);
+  if (gflop > 0) std::printf("  update / SGEMM peak at %d threads: %.1f %%\n", a.threads, 100.0 * gflop * ups / peakN);
   std::printf("  env steps/s with actors acting: %.0f (median of %d repeats)\n", sps, a.repeats);
   std::printf("  paper budget 100 x 13000 steps, one update every %d steps: %.1f min projected\n", a.train_every,
               projected / 60.0);
@@ -221,7 +238,11 @@ void add_bench_train_command(CLI::App& bench, CommandResult&) {
               "Also run the PyTorch peer (bench/peer/run-peer.sh, OpenBLAS) on the same shapes and print the ratio");
   c->add_option("--updates", a->updates, "Updates per repeat (default 40)");
   c->add_option("--threads", a->threads, "Worker threads (default 2)");
-  c->add_option("--buffer", a->buffer, "Replay capacity allocated (default 5e5)");
+  c->add_option("--buffer", a->buffer,
+                "Replay capacity allocated (default 0: as `train` sizes it, 5e5 slots or as many as fit in 2 GiB)");
+  c->add_option("--arch", a->arch, "Networks: paper (per-agent MLPs) or entity (docs/training.md \"Entity networks\")");
+  c->add_option("--entity-width", a->entity_width, "Entity networks: slot encoder width (default 32)");
+  c->add_option("--update-agents", a->update_agents, "Entity networks: agents per type per update, 0 = all (default)");
   c->add_option("--train-every", a->train_every, "Env steps per update round for the projection (default 100)");
   c->callback([a] { run_bench_train(*a); });
 }

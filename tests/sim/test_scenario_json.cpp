@@ -263,13 +263,13 @@ std::vector<fs::path> shipped() {
 TEST(ScenarioJson, ShippedScenariosAreTheSixScalesTimesThreeShapesPlusDefault) {
   std::set<std::string> names;
   for (const auto& p : shipped()) names.insert(p.filename().string());
-  // 18 paper scales x shapes, default.json, and one beyond the paper (50 v 50).
-  EXPECT_EQ(names.size(), 20u);
-  {
-    ScenarioLoad big = load_scenario_file(kScenarios + "/50v50_rectangle.json");
+  // 18 paper scales x shapes, default.json, and two beyond the paper (20 v 20, 50 v 50).
+  EXPECT_EQ(names.size(), 21u);
+  for (int n : {20, 50}) {
+    ScenarioLoad big = load_scenario_file(kScenarios + "/" + std::to_string(n) + "v" + std::to_string(n) + "_rectangle.json");
     ASSERT_TRUE(big.scenario) << dump(big.problems);
-    EXPECT_EQ(big.scenario->red.size, 50);
-    EXPECT_EQ(big.scenario->blue.size, 50);
+    EXPECT_EQ(big.scenario->red.size, n);
+    EXPECT_EQ(big.scenario->blue.size, n);
   }
   for (int n = 5; n <= 10; ++n) {
     for (const char* shape : {"ellipse", "rectangle", "triangle"}) {
