@@ -10,7 +10,7 @@
 // gathers them into a contiguous [B*slots][stride] buffer; that copy is what the
 // backward's weight gradient needs anyway, and it makes every GEMM operand a
 // 64-byte aligned workspace buffer whatever the caller's pointer, so results do
-// not depend on where the caller's rows live (rl/mlp.h Aligned64Allocator).
+// not depend on where the caller's rows live (rl/aligned_allocator.h).
 // Masked means skip absent slots instead of multiplying them by 0: the sum over
 // the present slots is then computed in the same order whatever the number of
 // empty slots, so a 50 v 50 network reproduces the 5 v 5 one on the same units.

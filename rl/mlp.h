@@ -19,27 +19,12 @@
 #include <vector>
 #include <new>
 
+#include "rl/aligned_allocator.h"
 #include "rl/network.h"
 #include "sim/random.h"
 
 namespace skyisle::rl {
 
-// 64-byte aligned storage (added by trainer): Eigen's kernels peel loops by the
-// data's alignment, so with plain std::vector the float summation order (and the
-// result bits) depended on where malloc put each buffer — two identical networks
-// gave different updates, and a resumed process diverged from an uninterrupted one.
-template <typename T>
-struct Aligned64Allocator {
-  using value_type = T;
-  Aligned64Allocator() = default;
-  template <typename U>
-  Aligned64Allocator(const Aligned64Allocator<U>&) {}
-  T* allocate(size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t(64))); }
-  void deallocate(T* p, size_t) { ::operator delete(p, std::align_val_t(64)); }
-  template <typename U>
-  bool operator==(const Aligned64Allocator<U>&) const { return true; }
-};
-using AlignedFloats = std::vector<float, Aligned64Allocator<float>>;
 
 struct MlpShape {
   int in = 0;

@@ -38,6 +38,7 @@
 #include <vector>
 
 #include "sim/random.h"
+#include "rl/aligned_allocator.h"
 #include "rl/sum_tree.h"
 
 namespace skyisle::rl {
@@ -149,8 +150,9 @@ class PrioritizedReplay {
   size_t total_obs_ = 0, total_act_ = 0, total_cont_ = 0, total_heads_ = 0;
   std::vector<size_t> obs_off_, act_off_;
   // Storage, indexed by slot.
-  std::vector<uint16_t> obs_;        // [capacity][total_obs] float16
-  std::vector<uint16_t> act_half_;   // [capacity][total_cont or total_act] float16
+  // The two stores that grow with the team (gigabytes at 50 v 50): huge pages (rl/aligned_allocator.h).
+  std::vector<uint16_t, Aligned64Allocator<uint16_t>> obs_;       // [capacity][total_obs] float16
+  std::vector<uint16_t, Aligned64Allocator<uint16_t>> act_half_;  // [capacity][total_cont or total_act] float16
   std::vector<uint8_t> act_idx_;     // [capacity][total_heads] argmax indices
   std::vector<float> rew_;           // [capacity][num_agents]
   std::vector<uint32_t> next_;       // [capacity]

@@ -7,8 +7,8 @@
 namespace skyisle::rl {
 namespace {
 
-template <typename T>
-size_t bytes_of(const std::vector<T>& v, size_t rows, size_t capacity) {
+template <typename T, typename Alloc>
+size_t bytes_of(const std::vector<T, Alloc>& v, size_t rows, size_t capacity) {
   return capacity ? v.size() / capacity * rows * sizeof(T) : 0;
 }
 

@@ -1,0 +1,57 @@
+#pragma once
+// The allocator of the learner's numeric buffers.
+//
+// 64-byte alignment: Eigen's kernels peel loops by the data's alignment, so with
+// plain std::vector the float summation order (and the result bits) depended on
+// where malloc put each buffer — two identical networks gave different updates,
+// and a resumed process diverged from an uninterrupted one.
+//
+// Huge pages for large buffers (the replay's observation store and the update
+// workspaces, gigabytes at 50 v 50): madvise(MADV_HUGEPAGE), honoured when the
+// kernel's transparent-huge-page mode is "madvise" or "always", makes touching a
+// buffer cost one page fault per 2 MiB instead of one per 4 KiB; on these virtual
+// machines that more than halves the time to zero-fill it. Elsewhere it is a no-op.
+#include <cstddef>
+#include <cstdlib>
+#include <new>
+#include <vector>
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
+namespace skyisle::rl {
+
+template <typename T>
+struct Aligned64Allocator {
+  using value_type = T;
+  static constexpr size_t kHugePage = size_t(2) << 20;
+  static constexpr size_t kHugeThreshold = size_t(8) << 20;  // smaller buffers gain nothing
+
+  Aligned64Allocator() noexcept = default;
+  template <typename U>
+  Aligned64Allocator(const Aligned64Allocator<U>&) noexcept {}
+
+  T* allocate(size_t n) {
+    const size_t bytes = n * sizeof(T);
+    if (bytes < kHugeThreshold) return static_cast<T*>(::operator new(bytes, std::align_val_t(64)));
+    const size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
+    void* p = std::aligned_alloc(kHugePage, rounded);
+    if (!p) throw std::bad_alloc();
+#if defined(__linux__)
+    madvise(p, rounded, MADV_HUGEPAGE);  // advisory: a refusal only costs speed
+#endif
+    return static_cast<T*>(p);
+  }
+  void deallocate(T* p, size_t n) noexcept {
+    if (n * sizeof(T) < kHugeThreshold)
+      ::operator delete(p, std::align_val_t(64));
+    else
+      std::free(p);
+  }
+  template <typename U>
+  bool operator==(const Aligned64Allocator<U>&) const noexcept { return true; }
+};
+
+using AlignedFloats = std::vector<float, Aligned64Allocator<float>>;
+
+}  // namespace skyisle::rl
