@@ -224,6 +224,7 @@ struct NetSide {
   // Rollout buffers, [E][...].
   std::vector<float> obs, act, rew, final_obs;
   std::vector<std::vector<float>> gather;  // per agent [E][obs_i]
+  std::vector<float> type_gather;           // entity networks: one type's rows, agent-major
   // Loss means over the current round's updates.
   double aloss = 0, closs = 0, q = 0;
   int64_t n_upd = 0;
@@ -255,6 +256,7 @@ struct NetSide {
     final_obs.assign(size_t(E) * total_obs, 0.0f);
     gather.resize(spec.agents.size());
     for (size_t i = 0; i < spec.agents.size(); ++i) gather[i].assign(size_t(E) * spec.agents[i].obs_dim, 0.0f);
+    type_gather.assign(size_t(E) * size_t(total_obs - opponent_obs), 0.0f);  // room for every agent's rows
   }
 };
 
@@ -504,41 +506,62 @@ struct Trainer::Impl {
     if (s.opponent_obs > 0) observe_team(a, 1 - s.team, dst + (s.total_obs - s.opponent_obs));
   }
 
-  // Batched actor inference over the active envs, one task per agent.
+  // Batched actor inference over the active envs: one task per agent, or, for
+  // entity networks, one pass per unit type over all its agents' rows (they share
+  // one actor, so 50 passes of batch E become one of batch 50 E).
   void act(NetSide& s, bool explore) {
     const int n = int(active_list.size());
     const int team_base = s.team == 0 ? 0 : envs->arena(0).team_size(0);
     const int U = envs->arena(0).num_uavs();
     const float sigma = noise();
+    // Agent i's raw outputs `x` for active env row j -> its command in `actions`.
+    auto emit = [&](int i, int j, const float* x) {
+      const HeadLayout& h = s.spec.heads[size_t(i)];
+      const int k = active_list[size_t(j)];
+      float* av = s.act.data() + size_t(k) * s.total_act + s.act_off[size_t(i)];
+      if (explore) {
+        exploratory_action(h, x, sigma, float(cfg.gumbel_temperature), float(cfg.explore_random),
+                           s.explore[size_t(i)], av);
+        // explore_discrete < 1: this unit-step keeps the noisy commands but flies
+        // the actor's argmax heads (the evaluated policy) instead of the samples.
+        if (cfg.explore_discrete < 1.0 && s.explore[size_t(i)].uniform() >= cfg.explore_discrete) {
+          for (int d = 0; d < h.num_discrete; ++d) {
+            const HeadBlock& b = h.discrete[size_t(d)];
+            std::fill(av + b.offset, av + b.offset + b.size, 0.0f);
+            av[b.offset + argmax(x + b.offset, b.size)] = 1.0f;
+          }
+        }
+      } else
+        deterministic_action(h, x, av);
+      // Nets see their side in the team-relative frame; blue's command is mirrored back.
+      actions[size_t(k) * U + size_t(team_base + i)] = sim::to_world_action(to_uav_action(h, av), s.team);
+    };
+    auto obs_row = [&](int i, int j) {
+      return s.obs.data() + size_t(active_list[size_t(j)]) * s.total_obs + s.obs_off[size_t(i)];
+    };
+    if (s.nets->entity()) {
+      const int max_b = s.nets->config().max_batch;
+      for (int rep = 0; rep < int(s.spec.agents.size()); ++rep) {
+        const std::vector<int>& g = s.nets->type_group(rep);
+        if (g.front() != rep) continue;
+        const int O = s.spec.agents[size_t(rep)].obs_dim, A = s.spec.agents[size_t(rep)].action_dim();
+        const int rows = int(g.size()) * n;
+        for (int r0 = 0; r0 < rows; r0 += max_b) {
+          const int b = std::min(max_b, rows - r0);
+          for (int r = 0; r < b; ++r)
+            std::copy_n(obs_row(g[size_t((r0 + r) / n)], (r0 + r) % n), O, s.type_gather.data() + size_t(r) * O);
+          const float* raw = s.nets->actor_forward(rep, s.type_gather.data(), b);
+          for (int r = 0; r < b; ++r) emit(g[size_t((r0 + r) / n)], (r0 + r) % n, raw + size_t(r) * A);
+        }
+      }
+      return;
+    }
     for_tasks(int(s.spec.agents.size()), [&](int i) {
       const int O = s.spec.agents[size_t(i)].obs_dim, A = s.spec.agents[size_t(i)].action_dim();
       float* g = s.gather[size_t(i)].data();
-      for (int j = 0; j < n; ++j)
-        std::copy_n(s.obs.data() + size_t(active_list[size_t(j)]) * s.total_obs + s.obs_off[size_t(i)], O,
-                    g + size_t(j) * O);
+      for (int j = 0; j < n; ++j) std::copy_n(obs_row(i, j), O, g + size_t(j) * O);
       const float* raw = s.nets->actor_forward(i, g, n);
-      const HeadLayout& h = s.spec.heads[size_t(i)];
-      for (int j = 0; j < n; ++j) {
-        const int k = active_list[size_t(j)];
-        float* av = s.act.data() + size_t(k) * s.total_act + s.act_off[size_t(i)];
-        if (explore) {
-          exploratory_action(h, raw + size_t(j) * A, sigma, float(cfg.gumbel_temperature),
-                             float(cfg.explore_random), s.explore[size_t(i)], av);
-          // explore_discrete < 1: this unit-step keeps the noisy commands but flies
-          // the actor's argmax heads (the evaluated policy) instead of the samples.
-          if (cfg.explore_discrete < 1.0 && s.explore[size_t(i)].uniform() >= cfg.explore_discrete) {
-            const float* x = raw + size_t(j) * A;
-            for (int d = 0; d < h.num_discrete; ++d) {
-              const HeadBlock& b = h.discrete[size_t(d)];
-              std::fill(av + b.offset, av + b.offset + b.size, 0.0f);
-              av[b.offset + argmax(x + b.offset, b.size)] = 1.0f;
-            }
-          }
-        } else
-          deterministic_action(h, raw + size_t(j) * A, av);
-        // Nets see their side in the team-relative frame; blue's command is mirrored back.
-        actions[size_t(k) * U + size_t(team_base + i)] = sim::to_world_action(to_uav_action(h, av), s.team);
-      }
+      for (int j = 0; j < n; ++j) emit(i, j, raw + size_t(j) * A);
     });
   }
 

@@ -7,8 +7,11 @@
 
 #include <cmath>
 #include <cstring>
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "rl/actor_policy.h"
@@ -247,6 +250,58 @@ TEST(EntityMaddpg, TrainedPolicyFliesOtherTeamSizes) {
   EXPECT_THROW(fit_policy_to(lp, make_team_spec(five, 0), "5v5"), CheckpointError);
   fs::remove_all(dir);
   fs::remove_all(pdir);
+}
+
+// Entity training in the trainer (rollouts act one pass per unit type over all its
+// agents and envs; updates draw update_agents per type): the same metrics at 1
+// and 2 threads, and a run stopped after its episode-2 checkpoint and resumed
+// ends with the uninterrupted run's metrics and actors.
+std::string metrics_without_wall(const fs::path& dir) {
+  std::ifstream in(dir / "metrics.csv");
+  std::string line, out;
+  while (std::getline(in, line)) out += line.substr(0, line.rfind(',')) + "\n";
+  return out;
+}
+
+TEST(EntityMaddpg, TrainingIsDeterministicAcrossThreadsAndResumesBitExact) {
+  const sim::Scenario s = load("5v5_rectangle.json");
+  TrainConfig c;
+  c.arch = Architecture::Entity;
+  c.variant = Variant::Rainbow;
+  c.bc_episodes = 0;
+  c.episodes = 4;
+  c.max_steps = 80;
+  c.envs = 2;
+  c.buffer_size = 2000;
+  c.batch_size = 32;
+  c.warmup_steps = 64;
+  c.train_every = 16;
+  c.update_agents = 2;
+  c.checkpoint_every = 2;
+  const fs::path base = fs::temp_directory_path() / "skyisle_entity_det";
+  fs::remove_all(base);
+  TrainConfig one = c, two = c;
+  one.threads = 1;
+  two.threads = 2;
+  const TrainSummary a = Trainer(s, one, base / "t1").run(false);
+  Trainer(s, two, base / "t2").run(false);
+  EXPECT_GT(a.updates, 0);
+  const std::string m1 = metrics_without_wall(base / "t1");
+  EXPECT_EQ(std::count(m1.begin(), m1.end(), '\n'), 5);
+  EXPECT_EQ(m1, metrics_without_wall(base / "t2"));
+  {
+    Trainer t(s, two, base / "cut");
+    t.stop_after(2);
+    t.run(false);
+  }
+  const TrainSummary r = Trainer(s, two, base / "cut").run(true);
+  EXPECT_TRUE(r.resumed);
+  EXPECT_TRUE(r.bit_exact_resume);
+  EXPECT_EQ(m1, metrics_without_wall(base / "cut"));
+  LoadedPolicy pa = load_policy((base / "t2").string()), pb = load_policy((base / "cut").string());
+  for (int i = 0; i < pa.nets->num_agents(); ++i)
+    EXPECT_TRUE(same_params(*pa.nets->nets(i).actor, *pb.nets->nets(i).actor)) << "agent " << i;
+  fs::remove_all(base);
 }
 
 // The start-up estimate refuses a run above max_memory_gb before allocating it,
