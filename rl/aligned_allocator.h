@@ -54,4 +54,11 @@ struct Aligned64Allocator {
 
 using AlignedFloats = std::vector<float, Aligned64Allocator<float>>;
 
+// Floats held by a set of workspace buffers (a network's workspace_floats()).
+inline size_t total_floats(const std::vector<AlignedFloats>& buffers) {
+  size_t n = 0;
+  for (const AlignedFloats& b : buffers) n += b.size();
+  return n;
+}
+
 }  // namespace skyisle::rl

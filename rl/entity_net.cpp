@@ -355,11 +355,7 @@ EntityActor::EntityActor(const EntityActorShape& shape, int max_batch, bool forw
   for (size_t k = 0; k < kActorWsCount; ++k) ws_[k].assign(forward_only && k >= kAwDOut ? 0 : sizes[k], 0.0f);
 }
 
-size_t EntityActor::workspace_floats() const {
-  size_t n = 0;
-  for (const AlignedFloats& a : ws_) n += a.size();
-  return n;
-}
+size_t EntityActor::workspace_floats() const { return total_floats(ws_); }
 
 void EntityActor::init(sim::Rng& rng) { glorot_init(tensors_, params_.data(), rng); }
 
@@ -638,11 +634,7 @@ EntityCritic::EntityCritic(const EntityCriticShape& shape, int max_batch, bool f
   for (size_t k = 0; k < kCriticWsCount; ++k) ws_[k].assign(forward_only && k >= kCwDQ ? 0 : sizes[k], 0.0f);
 }
 
-size_t EntityCritic::workspace_floats() const {
-  size_t n = 0;
-  for (const AlignedFloats& a : ws_) n += a.size();
-  return n;
-}
+size_t EntityCritic::workspace_floats() const { return total_floats(ws_); }
 
 void EntityCritic::init(sim::Rng& rng) { glorot_init(tensors_, params_.data(), rng); }
 

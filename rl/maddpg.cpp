@@ -190,6 +190,7 @@ Maddpg::Maddpg(std::vector<AgentSpec> agents, const MaddpgConfig& cfg, WorkerPoo
                               0.0f);
     }
   }
+  for (int i = 0; i < num_agents(); ++i) all_agents_.push_back(i);
   crit_in_.assign(B * size_t(D), 0.0f);
   crit_next_in_.assign(B * size_t(D), 0.0f);
 }
@@ -477,25 +478,7 @@ UpdateStats Maddpg::update_shared(const MaddpgBatch& b, float* priority_out) {
       nets_[size_t(all[k])]->target_critic->copy_params_from(*rep.target_critic);
     }
   }
-  UpdateStats s;
-  for (int i : chosen_all_) {
-    s.critic_loss += work_[size_t(i)].critic_loss / C;
-    s.actor_loss += work_[size_t(i)].actor_loss / C;
-    s.mean_q += work_[size_t(i)].mean_q / C;
-  }
-  double psum = 0;
-  for (int r = 0; r < b.size; ++r) {
-    float p = 0;
-    for (int i : chosen_all_) {
-      float d = std::fabs(work_[size_t(i)].td[size_t(r)]);
-      p = cfg_.priority == PriorityMode::Max ? std::max(p, d) : p + d / float(C);
-    }
-    if (priority_out) priority_out[r] = p;
-    psum += p;
-  }
-  s.mean_abs_td = psum / b.size;
-  ++updates_;
-  return s;
+  return finish_update(chosen_all_, b.size, priority_out);
 }
 
 UpdateStats Maddpg::update(const MaddpgBatch& b, float* priority_out) {
@@ -511,23 +494,29 @@ UpdateStats Maddpg::update(const MaddpgBatch& b, float* priority_out) {
     for (int j = 0; j < N; ++j) pass(j);
     for (int i = 0; i < N; ++i) upd(i);
   }
+  return finish_update(all_agents_, b.size, priority_out);
+}
+
+UpdateStats Maddpg::finish_update(const std::vector<int>& updated, int B, float* priority_out) {
+  const int C = int(updated.size());
   UpdateStats s;
-  for (int i = 0; i < N; ++i) {
-    s.critic_loss += work_[size_t(i)].critic_loss / N;
-    s.actor_loss += work_[size_t(i)].actor_loss / N;
-    s.mean_q += work_[size_t(i)].mean_q / N;
+  for (int i : updated) {
+    s.critic_loss += work_[size_t(i)].critic_loss / C;
+    s.actor_loss += work_[size_t(i)].actor_loss / C;
+    s.mean_q += work_[size_t(i)].mean_q / C;
   }
+  // The timestep's new priority from the TD errors of the agents updated (mean or max).
   double psum = 0;
-  for (int r = 0; r < b.size; ++r) {
+  for (int r = 0; r < B; ++r) {
     float p = 0;
-    for (int i = 0; i < N; ++i) {
+    for (int i : updated) {
       float d = std::fabs(work_[size_t(i)].td[size_t(r)]);
-      p = cfg_.priority == PriorityMode::Max ? std::max(p, d) : p + d / float(N);
+      p = cfg_.priority == PriorityMode::Max ? std::max(p, d) : p + d / float(C);
     }
     if (priority_out) priority_out[r] = p;
     psum += p;
   }
-  s.mean_abs_td = psum / b.size;
+  s.mean_abs_td = psum / B;
   ++updates_;
   return s;
 }

@@ -198,6 +198,8 @@ class Maddpg {
  private:
   void target_pass(int j, const MaddpgBatch& b);
   void update_agent(int i, const MaddpgBatch& b);
+  // Loss means and the new priorities over the agents an update trained.
+  UpdateStats finish_update(const std::vector<int>& updated, int B, float* priority_out);
   void critic_gradients(int i, const MaddpgBatch& b);
   void actor_gradients(int i, const MaddpgBatch& b);
   void check_batch(const MaddpgBatch& b) const;
@@ -213,6 +215,7 @@ class Maddpg {
   std::vector<int> group_of_;
   std::vector<std::vector<int>> chosen_;
   std::vector<int> chosen_all_;
+  std::vector<int> all_agents_;  // 0..N-1 (the paper's update: every agent)
   std::vector<AlignedFloats> mean_grad_;
   WorkerPool* pool_ = nullptr;
   std::vector<std::unique_ptr<AgentNets>> nets_;

@@ -52,11 +52,7 @@ Mlp::Mlp(const MlpShape& shape, int max_batch, int input_grad_cols) : shape_(sha
   delta_b_.assign(size_t(widest) * max_batch, 0.0f);
 }
 
-size_t Mlp::workspace_floats() const {
-  size_t n = delta_a_.size() + delta_b_.size();
-  for (const AlignedFloats& a : acts_) n += a.size();
-  return n;
-}
+size_t Mlp::workspace_floats() const { return delta_a_.size() + delta_b_.size() + total_floats(acts_); }
 
 void Mlp::init(sim::Rng& rng) {
   for (int l = 0; l < num_layers(); ++l) {
