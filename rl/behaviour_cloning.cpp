@@ -236,7 +236,7 @@ double bc_loss_gradient(Network& net, const HeadLayout& h, int A, const float* o
     l += softmax_cross_entropy(raw + hb.offset, col, b, hb.size, A, db + hb.offset, A, 1.0f, false);
   }
   net.zero_grad();
-  net.backward(db, b, true);
+  net.backward(db, b, true, /*need_input_grad=*/false);  // an actor's input is data
   return l;
 }
 
@@ -331,14 +331,26 @@ BcReport behaviour_clone(Maddpg& m, const Demonstrations& d, const BcOptions& op
   imitation_scores(m, d, &rep.accuracy_before, &rep.mse_before);
   const int B = std::min(opt.batch, m.config().max_batch);
   sim::Rng rng(sim::mix_seed(opt.seed, 0xbc));
-  // Per-unit supervised training with its own optimiser and batch buffers.
+  // The networks trained: one per unit (paper), or one per unit type on the
+  // samples of all its units (entity networks share one actor per type; the
+  // clone is copied to the type's other units at the end).
+  std::vector<std::vector<int>> groups;
+  for (int u = 0; u < N; ++u)
+    if (!m.entity())
+      groups.push_back({u});
+    else if (m.type_group(u).front() == u)
+      groups.push_back(m.type_group(u));
+  // Per network: its own optimiser, and its samples as (unit, sample) pairs.
   std::vector<Adam> opts;
-  for (int u = 0; u < N; ++u) {
+  std::vector<std::vector<std::pair<int, uint32_t>>> order(groups.size());
+  for (size_t g = 0; g < groups.size(); ++g) {
     AdamConfig ac;
     ac.lr = opt.lr;
     ac.clip = ClipMode::GlobalNorm;
     ac.clip_norm = 1.0f;
-    opts.emplace_back(m.nets(u).actor->num_params(), ac);
+    opts.emplace_back(m.nets(groups[g].front()).actor->num_params(), ac);
+    for (int u : groups[g])
+      for (size_t k = 0; k < d.samples(u); ++k) order[g].emplace_back(u, uint32_t(k));
   }
   size_t maxo = 0, maxa = 0, maxh = 0;
   for (const auto& a : d.spec.agents) {
@@ -348,40 +360,40 @@ BcReport behaviour_clone(Maddpg& m, const Demonstrations& d, const BcOptions& op
   for (const auto& h : d.spec.heads) maxh = std::max(maxh, size_t(h.num_discrete));
   std::vector<float> xb(static_cast<size_t>(B) * maxo), tb(size_t(B) * maxa), yb(size_t(B) * maxa), db(size_t(B) * maxa);
   std::vector<int> lb(static_cast<size_t>(B) * std::max<size_t>(maxh, 1)), col(static_cast<size_t>(B));
-  std::vector<std::vector<uint32_t>> order(static_cast<size_t>(N));
-  for (int u = 0; u < N; ++u) {
-    order[size_t(u)].resize(d.samples(u));
-    std::iota(order[size_t(u)].begin(), order[size_t(u)].end(), 0u);
-  }
   for (int ep = 0; ep < opt.epochs; ++ep) {
     double loss_sum = 0;
     int64_t nb = 0;
-    for (int u = 0; u < N; ++u) {
-      const AgentSpec& sp = d.spec.agents[size_t(u)];
-      const HeadLayout& h = d.spec.heads[size_t(u)];
+    for (size_t g = 0; g < groups.size(); ++g) {
+      const int net_u = groups[g].front();  // the units of a group share sizes and heads
+      const AgentSpec& sp = d.spec.agents[size_t(net_u)];
+      const HeadLayout& h = d.spec.heads[size_t(net_u)];
       const int O = sp.obs_dim, A = sp.action_dim();
-      auto& ord = order[size_t(u)];
+      auto& ord = order[g];
       // Fisher-Yates with the BC rng: deterministic shuffles.
       for (size_t i = ord.size(); i > 1; --i) std::swap(ord[i - 1], ord[rng.below(uint32_t(i))]);
-      Network& net = *m.nets(u).actor;
+      Network& net = *m.nets(net_u).actor;
       for (size_t s0 = 0; s0 + 1 <= ord.size(); s0 += size_t(B)) {
         const int b = int(std::min(size_t(B), ord.size() - s0));
         for (int r = 0; r < b; ++r) {
-          const size_t s = ord[s0 + size_t(r)];
-          std::copy_n(d.obs[size_t(u)].data() + s * size_t(O), O, xb.data() + size_t(r) * O);
-          std::copy_n(d.target[size_t(u)].data() + s * size_t(A), A, tb.data() + size_t(r) * A);
+          const auto [u, s] = ord[s0 + size_t(r)];
+          std::copy_n(d.obs[size_t(u)].data() + size_t(s) * size_t(O), O, xb.data() + size_t(r) * O);
+          std::copy_n(d.target[size_t(u)].data() + size_t(s) * size_t(A), A, tb.data() + size_t(r) * A);
           for (int k = 0; k < h.num_discrete; ++k)
-            lb[size_t(r) * size_t(h.num_discrete) + size_t(k)] = d.labels[size_t(u)][s * size_t(h.num_discrete) + size_t(k)];
+            lb[size_t(r) * size_t(h.num_discrete) + size_t(k)] =
+                d.labels[size_t(u)][size_t(s) * size_t(h.num_discrete) + size_t(k)];
         }
         double l = bc_loss_gradient(net, h, A, xb.data(), tb.data(), lb.data(), b, yb.data(), db.data(), col.data());
-        opts[size_t(u)].step(net.params(), net.grads());
+        opts[g].step(net.params(), net.grads());
         loss_sum += l;
         ++nb;
       }
     }
     rep.epoch_loss.push_back(nb ? loss_sum / double(nb) : 0.0);
   }
-  for (int u = 0; u < N; ++u) m.nets(u).target_actor->copy_params_from(*m.nets(u).actor);
+  for (const auto& g : groups) {
+    m.nets(g.front()).target_actor->copy_params_from(*m.nets(g.front()).actor);
+    if (m.entity()) m.share_from(g.front());
+  }
   imitation_scores(m, d, &rep.accuracy_after, &rep.mse_after, rep.head_accuracy);
   return rep;
 }

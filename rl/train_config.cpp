@@ -356,9 +356,9 @@ void validate_config(const TrainConfig& c) {
   require(c.update_agents >= 0, "update_agents", "must be >= 0 (0 = every agent)");
   require(c.max_memory_gb >= 0, "max_memory_gb", "must be >= 0 (0 = 80 % of the available memory)");
   if (c.arch == Architecture::Entity) {
-    // Shared per-type tensors are stepped by the MADDPG update only; the per-unit
-    // imitation terms and experts would move one unit's copy away from its type's.
-    require(!c.uses_bc() || c.bc_episodes == 0, "arch", "entity networks have no behaviour cloning: set bc_episodes=0");
+    // Shared per-type tensors are stepped by the MADDPG update and the warm-start
+    // clone only; the per-unit imitation terms and experts during RL would move one
+    // unit's copy away from its type's.
     require(c.bc_reg_lr == 0, "arch", "entity networks have no BC term: set bc_reg_lr=0");
     require(c.sil_share == 0, "arch", "entity networks have no self-imitation: set sil_share=0");
     require(c.residual == Residual::None, "arch", "entity networks have no residual actors: set residual=none");

@@ -4,6 +4,7 @@
 
 #include <cstring>
 
+#include "rl/actor_policy.h"
 #include "rl/behaviour_cloning.h"
 #include "sim/arena.h"
 #include "sim/policy.h"
@@ -46,6 +47,40 @@ TEST(BehaviourCloning, ImitatesTheRuleExpert) {
   for (int i = 0; i < m.num_agents(); ++i)
     EXPECT_EQ(0, std::memcmp(m.nets(i).actor->params(), m.nets(i).target_actor->params(),
                              m.nets(i).actor->num_params() * sizeof(float)));
+}
+
+// Entity networks clone per unit type: one actor per type learns from all its
+// units' samples, and every unit of the type ends with those tensors.
+TEST(BehaviourCloning, EntityNetworksCloneOneActorPerType) {
+  auto l = sim::load_scenario_file(std::string(SKYISLE_SOURCE_DIR) + "/scenarios/5v5_rectangle.json");
+  ASSERT_TRUE(l.scenario);
+  sim::Scenario s = *l.scenario;
+  s.max_steps = 300;
+  auto expert = sim::make_policy("rule");
+  auto blue = sim::make_policy("rule");
+  DemoOptions opt;
+  opt.episodes = 6;
+  opt.seed = 3;
+  Demonstrations d = collect_demonstrations(s, *expert, *blue, opt);
+  MaddpgConfig mc;
+  mc.arch = Architecture::Entity;
+  mc.max_batch = 128;
+  mc.seed = 4;
+  Maddpg m(d.spec.agents, mc, nullptr, make_entity_team(d.spec));
+  BcOptions bo;
+  bo.epochs = 30;
+  bo.batch = 128;
+  bo.lr = 3e-3f;
+  BcReport r = behaviour_clone(m, d, bo);
+  EXPECT_LT(r.epoch_loss.back(), 0.5 * r.epoch_loss.front()) << r.epoch_loss.front() << " -> " << r.epoch_loss.back();
+  EXPECT_GT(r.accuracy_after, r.accuracy_before + 0.2) << r.accuracy_before << " -> " << r.accuracy_after;
+  EXPECT_LT(r.mse_after, r.mse_before);
+  for (int i = 0; i < m.num_agents(); ++i) {
+    const int rep = m.type_group(i).front();
+    const size_t P = m.nets(i).actor->num_params();
+    EXPECT_EQ(0, std::memcmp(m.nets(i).actor->params(), m.nets(rep).actor->params(), P * sizeof(float))) << i;
+    EXPECT_EQ(0, std::memcmp(m.nets(i).target_actor->params(), m.nets(rep).actor->params(), P * sizeof(float))) << i;
+  }
 }
 
 TEST(BehaviourCloning, SuccessThresholdDropsBadEpisodes) {

@@ -336,10 +336,9 @@ TEST(EntityMaddpg, ConfigRefusesWhatEntityNetworksCannotDo) {
   TrainConfig c;
   c.arch = Architecture::Entity;
   c.variant = Variant::Rainbow;
-  EXPECT_THROW(validate_config(c), ConfigError);  // bc_episodes = 8 by default
-  c.bc_episodes = 0;
-  EXPECT_NO_THROW(validate_config(c));
+  EXPECT_NO_THROW(validate_config(c));  // the warm-start clone is per type
   for (auto set : std::vector<std::function<void(TrainConfig&)>>{
+           [](TrainConfig& x) { x.bc_reg_lr = 1e-4; },
            [](TrainConfig& x) { x.sil_share = 0.2; }, [](TrainConfig& x) { x.residual = Residual::Rule; },
            [](TrainConfig& x) { x.critic_opponent_obs = 1; }, [](TrainConfig& x) { x.blue = "self"; }}) {
     TrainConfig d = c;
