@@ -12,9 +12,10 @@
 namespace skyisle::rl {
 namespace {
 
-TEST(BehaviourCloning, ImitatesTheRuleExpert) {
+// Six rule-expert missions at 5 v 5 (at most 300 steps each), seed 3.
+Demonstrations rule_demonstrations() {
   auto l = sim::load_scenario_file(std::string(SKYISLE_SOURCE_DIR) + "/scenarios/5v5_rectangle.json");
-  ASSERT_TRUE(l.scenario);
+  EXPECT_TRUE(l.scenario);
   sim::Scenario s = *l.scenario;
   s.max_steps = 300;
   auto expert = sim::make_policy("rule");
@@ -22,7 +23,11 @@ TEST(BehaviourCloning, ImitatesTheRuleExpert) {
   DemoOptions opt;
   opt.episodes = 6;
   opt.seed = 3;
-  Demonstrations d = collect_demonstrations(s, *expert, *blue, opt);
+  return collect_demonstrations(s, *expert, *blue, opt);
+}
+
+TEST(BehaviourCloning, ImitatesTheRuleExpert) {
+  Demonstrations d = rule_demonstrations();
   ASSERT_EQ(d.episodes_run, 6);
   ASSERT_EQ(d.episodes_kept, 6);
   ASSERT_GT(d.samples(0), 50u);
@@ -52,16 +57,7 @@ TEST(BehaviourCloning, ImitatesTheRuleExpert) {
 // Entity networks clone per unit type: one actor per type learns from all its
 // units' samples, and every unit of the type ends with those tensors.
 TEST(BehaviourCloning, EntityNetworksCloneOneActorPerType) {
-  auto l = sim::load_scenario_file(std::string(SKYISLE_SOURCE_DIR) + "/scenarios/5v5_rectangle.json");
-  ASSERT_TRUE(l.scenario);
-  sim::Scenario s = *l.scenario;
-  s.max_steps = 300;
-  auto expert = sim::make_policy("rule");
-  auto blue = sim::make_policy("rule");
-  DemoOptions opt;
-  opt.episodes = 6;
-  opt.seed = 3;
-  Demonstrations d = collect_demonstrations(s, *expert, *blue, opt);
+  Demonstrations d = rule_demonstrations();
   MaddpgConfig mc;
   mc.arch = Architecture::Entity;
   mc.max_batch = 128;
