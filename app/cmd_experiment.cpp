@@ -25,6 +25,7 @@ struct ExperimentArgs {
   int jobs = 2;
   bool jobs_given = false;
   bool resume = false, report_only = false;
+  std::vector<std::string> groups;  // empty: every group of the plan
 };
 
 // Plans name scenarios relative to the repository; find it from the plan's folder.
@@ -45,6 +46,7 @@ void run(const ExperimentArgs& a, CommandResult& result) {
   ExperimentPlan plan;
   try {
     plan = load_experiment_plan(a.plan);
+    if (!a.groups.empty()) plan = select_groups(plan, a.groups);
   } catch (const std::exception& e) {
     throw CliError(e.what());
   }
@@ -82,8 +84,12 @@ void run(const ExperimentArgs& a, CommandResult& result) {
 
   // The command as a reader would retype it; how the runs were spread is left out
   // so that a report does not depend on it.
-  std::string command = "skyisle experiment " + a.plan + " --setting " + setting->name + " --budget " + a.budget +
-                        " --out " + out;
+  std::string command = "skyisle experiment " + a.plan + " --setting " + setting->name + " --budget " + a.budget;
+  if (!a.groups.empty()) {
+    command += " --groups ";
+    for (size_t i = 0; i < a.groups.size(); ++i) command += (i ? "," : "") + a.groups[i];
+  }
+  command += " --out " + out;
   const auto precheck = [&]() -> std::string {
     if (!a.resume && fs::exists(fs::path(out) / "runs") && !fs::is_empty(fs::path(out) / "runs"))
       return "--out: " + out + " already holds runs; pass --resume to continue them, or choose another --out";
@@ -143,6 +149,10 @@ void add_experiment_command(CLI::App& app, CommandResult& result) {
   cmd->add_option("--out", a->out, "output folder (default out/experiments/NAME_SETTING_BUDGET)");
   cmd->add_flag("--resume", a->resume, "skip finished runs, resume unfinished ones from their last checkpoint");
   cmd->add_flag("--report-only", a->report_only, "only (re)write REPORT.md and the plots");
+  cmd->add_option("--groups", a->groups,
+                  "only the runs of these groups (rows of the report), e.g. --groups 10v10 or --groups 5v5,6v6; "
+                  "the report covers them alone")
+      ->delimiter(',');
   cmd->callback([a, &result] { run(*a, result); });
 }
 

@@ -1,5 +1,6 @@
 #include "app/experiment_plan.h"
 
+#include <algorithm>
 #include <climits>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -120,6 +121,28 @@ ExperimentSetting read_setting(const std::string& name, const json& s, const std
 }  // namespace
 
 std::string job_key(const ExperimentRunSpec& r) { return r.group + "/" + r.variant; }
+
+ExperimentPlan select_groups(const ExperimentPlan& plan, const std::vector<std::string>& groups) {
+  ExperimentPlan out = plan;
+  out.runs.clear();
+  for (const std::string& g : groups) {
+    bool found = false;
+    for (const auto& r : plan.runs) found = found || r.group == g;
+    if (!found) {
+      std::vector<std::string> seen;
+      std::string names;
+      for (const auto& r : plan.runs)
+        if (std::find(seen.begin(), seen.end(), r.group) == seen.end()) {
+          seen.push_back(r.group);
+          names += (names.empty() ? "" : ", ") + r.group;
+        }
+      throw std::runtime_error("--groups: plan " + plan.source + " has no group '" + g + "' (it has: " + names + ")");
+    }
+  }
+  for (const auto& r : plan.runs)
+    if (std::find(groups.begin(), groups.end(), r.group) != groups.end()) out.runs.push_back(r);
+  return out;
+}
 
 std::string eval_file_name(const std::string& blue) { return "eval_" + sanitize(blue) + ".json"; }
 

@@ -57,6 +57,9 @@ std::vector<ExperimentJob> expand_jobs(const ExperimentPlan& plan);
 std::string job_key(const ExperimentRunSpec& r);   // "group/variant"
 // The setting called `name` ("" = the plan's default); throws naming the choices.
 const ExperimentSetting& plan_setting(const ExperimentPlan& plan, const std::string& name);
+// The plan restricted to the runs of `groups` (the report then covers those rows
+// only); throws naming a group the plan does not have and the ones it has.
+ExperimentPlan select_groups(const ExperimentPlan& plan, const std::vector<std::string>& groups);
 // File name of a job's evaluation against `blue`: eval_BLUE.json (sanitised).
 std::string eval_file_name(const std::string& blue);
 

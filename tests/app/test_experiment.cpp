@@ -40,6 +40,22 @@ TEST(ExperimentPlan, ShippedPlansLoadWithThreeSeedsAndAllBudgets) {
   EXPECT_DOUBLE_EQ(t5.paper_values.at("10v10/maddpg"), 7.3);
 }
 
+TEST(ExperimentPlan, SelectGroupsKeepsThoseRunsAndNamesAnUnknownGroup) {
+  const ExperimentPlan t5 = load_experiment_plan(std::string(SKYISLE_SOURCE_DIR) + "/experiments/table5.json");
+  const ExperimentPlan ten = select_groups(t5, {"10v10"});
+  ASSERT_EQ(ten.runs.size(), 2u);  // maddpg and rainbow
+  for (const auto& r : ten.runs) EXPECT_EQ(r.group, "10v10");
+  EXPECT_EQ(expand_jobs(ten).size(), 6u);
+  EXPECT_EQ(select_groups(t5, {"5v5", "6v6"}).runs.size(), 4u);
+  try {
+    select_groups(t5, {"11v11"});
+    FAIL() << "no error for an unknown group";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("'11v11'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("5v5, 6v6"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ExperimentPlan, ErrorsNameTheFieldAndTheFile) {
   auto expect_error = [](const std::string& text, const std::string& needle) {
     const std::string path = write_tmp("plan.json", text);
