@@ -201,7 +201,17 @@ void run_bench_train(const BenchTrainArgs& a) {
   const double projected = budget_steps / sps + budget_steps / a.train_every / ups;
   std::printf("  gradient updates/s (batch %d): %.1f  (median of %d repeats of %d updates)\n", a.batch, ups,
               a.repeats, a.updates);
-  std::printf("  agent-updates/s:               %.1f\n", ups * m.num_agents());
+  // Agents whose gradients one update computes (entity networks: update_agents per type).
+  int updated = 0;
+  for (int i = 0; i < m.num_agents(); ++i) {
+    if (!entity) {
+      ++updated;
+    } else if (m.type_group(i).front() == i) {
+      const int g = int(m.type_group(i).size());
+      updated += a.update_agents > 0 ? std::min(a.update_agents, g) : g;
+    }
+  }
+  std::printf("  agent-updates/s:               %.1f  (%d agents per update)\n", ups * updated, updated);
   if (gflop > 0)
     std::printf("  update work: %.4f GFLOP (2 x multiply-adds of its network passes) -> %.1f GFLOP/s\n", gflop,
                 gflop * ups);
