@@ -121,8 +121,8 @@ void run_bench_train(const BenchTrainArgs& a) {
   rl::Maddpg m(spec.agents, mc, &pool, entity ? rl::make_entity_team(spec) : rl::EntityTeam{});
   const long long buffer = a.buffer != 0 ? a.buffer : std::max<long long>(a.batch, rl::auto_buffer_slots(spec.agents, true));
   size_t net_params = 0;
-  for (int i = 0; i < m.num_agents(); ++i)
-    if (!entity || m.type_group(i).front() == i) net_params += m.nets(i).actor->num_params() + m.nets(i).critic->num_params();
+  for (const auto& g : m.network_groups())
+    net_params += m.nets(g.front()).actor->num_params() + m.nets(g.front()).critic->num_params();
   rl::ReplayConfig rc;
   rc.capacity = size_t(buffer);
   rc.agents = spec.agents;
@@ -203,14 +203,8 @@ void run_bench_train(const BenchTrainArgs& a) {
               a.repeats, a.updates);
   // Agents whose gradients one update computes (entity networks: update_agents per type).
   int updated = 0;
-  for (int i = 0; i < m.num_agents(); ++i) {
-    if (!entity) {
-      ++updated;
-    } else if (m.type_group(i).front() == i) {
-      const int g = int(m.type_group(i).size());
-      updated += a.update_agents > 0 ? std::min(a.update_agents, g) : g;
-    }
-  }
+  for (const auto& g : m.network_groups())
+    updated += entity && a.update_agents > 0 ? std::min(a.update_agents, int(g.size())) : int(g.size());
   std::printf("  agent-updates/s:               %.1f  (%d agents per update)\n", ups * updated, updated);
   if (gflop > 0)
     std::printf("  update work: %.4f GFLOP (2 x multiply-adds of its network passes) -> %.1f GFLOP/s\n", gflop,

@@ -334,12 +334,7 @@ BcReport behaviour_clone(Maddpg& m, const Demonstrations& d, const BcOptions& op
   // The networks trained: one per unit (paper), or one per unit type on the
   // samples of all its units (entity networks share one actor per type; the
   // clone is copied to the type's other units at the end).
-  std::vector<std::vector<int>> groups;
-  for (int u = 0; u < N; ++u)
-    if (!m.entity())
-      groups.push_back({u});
-    else if (m.type_group(u).front() == u)
-      groups.push_back(m.type_group(u));
+  const std::vector<std::vector<int>>& groups = m.network_groups();
   // Per network: its own optimiser, and its samples as (unit, sample) pairs.
   std::vector<Adam> opts;
   std::vector<std::vector<std::pair<int, uint32_t>>> order(groups.size());

@@ -417,8 +417,8 @@ void fit_policy_to(LoadedPolicy& lp, const TeamSpec& env, const std::string& wha
   if (same) return;
   MaddpgConfig mc = old.config();
   auto nets = std::make_unique<Maddpg>(env.agents, mc, nullptr, make_entity_team(env));
-  for (int i = 0; i < nets->num_agents(); ++i) {
-    if (nets->type_group(i).front() != i) continue;  // one source per type
+  for (const auto& group : nets->network_groups()) {  // one source per type
+    const int i = group.front();
     const sim::UavType type = env.types[size_t(i)];
     const std::string kind = type_name(type);
     int from = -1;

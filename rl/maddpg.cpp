@@ -96,14 +96,17 @@ Maddpg::Maddpg(std::vector<AgentSpec> agents, const MaddpgConfig& cfg, WorkerPoo
       std::vector<int> g;
       for (int i = 0; i < num_agents(); ++i)
         if (team_.units[size_t(i)].recon == recon) g.push_back(i);
-      if (g.empty()) continue;
-      for (int i : g) group_of_.resize(agents_.size()), group_of_[size_t(i)] = int(groups_.size());
-      groups_.push_back(std::move(g));
+      if (!g.empty()) groups_.push_back(std::move(g));
     }
     chosen_.resize(groups_.size());
     for (auto& c : chosen_) c.reserve(agents_.size());
     chosen_all_.reserve(agents_.size());
   }
+  if (!entity())
+    for (int i = 0; i < num_agents(); ++i) groups_.push_back({i});  // the paper's: one agent per network
+  group_of_.resize(agents_.size());
+  for (size_t g = 0; g < groups_.size(); ++g)
+    for (int i : groups_[g]) group_of_[size_t(i)] = int(g);
   total_obs_ += cfg_.critic_obs;
   const int D = critic_input();
   const size_t B = size_t(cfg_.max_batch);

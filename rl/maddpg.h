@@ -158,7 +158,10 @@ class Maddpg {
   bool residual() const { return cfg_.residual_logit > 0.0f; }
   bool entity() const { return cfg_.arch == Architecture::Entity; }
   const EntityTeam& entity_team() const { return team_; }
-  // Entity networks: the agents sharing agent i's tensors (its type), agent order.
+  // The sets of agents that train one set of networks, in agent order: each agent
+  // alone (paper networks), or each unit type (entity networks).
+  const std::vector<std::vector<int>>& network_groups() const { return groups_; }
+  // The agents sharing agent i's networks (its network group).
   const std::vector<int>& type_group(int i) const { return groups_[size_t(group_of_[size_t(i)])]; }
   // Entity networks: after writing one agent's tensors (a checkpoint, a transfer),
   // copies agent `from`'s networks, optimiser state and rng to every agent of its type.
@@ -209,8 +212,8 @@ class Maddpg {
   std::vector<AgentSpec> agents_;
   MaddpgConfig cfg_;
   EntityTeam team_;
-  // Entity networks: agents by type (group), each agent's group, the agents of each
-  // group updated this round, and per group the averaged gradient.
+  // network_groups(), each agent's group; entity networks: the agents of each group
+  // updated this round, and per group the averaged gradient.
   std::vector<std::vector<int>> groups_;
   std::vector<int> group_of_;
   std::vector<std::vector<int>> chosen_;

@@ -223,8 +223,7 @@ struct NetSide {
   bool per = false;
   // Rollout buffers, [E][...].
   std::vector<float> obs, act, rew, final_obs;
-  std::vector<std::vector<float>> gather;  // per agent [E][obs_i]
-  std::vector<float> type_gather;           // entity networks: one type's rows, agent-major
+  std::vector<std::vector<float>> gather;  // per network group: its agents' rows, agent-major
   // Loss means over the current round's updates.
   double aloss = 0, closs = 0, q = 0;
   int64_t n_upd = 0;
@@ -254,9 +253,13 @@ struct NetSide {
     act.assign(size_t(E) * total_act, 0.0f);
     rew.assign(size_t(E) * spec.agents.size(), 0.0f);
     final_obs.assign(size_t(E) * total_obs, 0.0f);
-    gather.resize(spec.agents.size());
-    for (size_t i = 0; i < spec.agents.size(); ++i) gather[i].assign(size_t(E) * spec.agents[i].obs_dim, 0.0f);
-    type_gather.assign(size_t(E) * size_t(total_obs - opponent_obs), 0.0f);  // room for every agent's rows
+    // One gather buffer per network group: the rows of all its agents, at most a batch.
+    const auto& groups = nets->network_groups();
+    gather.resize(groups.size());
+    for (size_t k = 0; k < groups.size(); ++k) {
+      const size_t rows = std::min(groups[k].size() * size_t(E), size_t(nets->config().max_batch));
+      gather[k].assign(rows * size_t(spec.agents[size_t(groups[k].front())].obs_dim), 0.0f);
+    }
   }
 };
 
@@ -506,8 +509,8 @@ struct Trainer::Impl {
     if (s.opponent_obs > 0) observe_team(a, 1 - s.team, dst + (s.total_obs - s.opponent_obs));
   }
 
-  // Batched actor inference over the active envs: one task per agent, or, for
-  // entity networks, one pass per unit type over all its agents' rows (they share
+  // Batched actor inference over the active envs, one task per network group: an
+  // agent alone (paper networks), or a unit type (entity networks: its agents share
   // one actor, so 50 passes of batch E become one of batch 50 E).
   void act(NetSide& s, bool explore) {
     const int n = int(active_list.size());
@@ -539,29 +542,20 @@ struct Trainer::Impl {
     auto obs_row = [&](int i, int j) {
       return s.obs.data() + size_t(active_list[size_t(j)]) * s.total_obs + s.obs_off[size_t(i)];
     };
-    if (s.nets->entity()) {
-      const int max_b = s.nets->config().max_batch;
-      for (int rep = 0; rep < int(s.spec.agents.size()); ++rep) {
-        const std::vector<int>& g = s.nets->type_group(rep);
-        if (g.front() != rep) continue;
-        const int O = s.spec.agents[size_t(rep)].obs_dim, A = s.spec.agents[size_t(rep)].action_dim();
-        const int rows = int(g.size()) * n;
-        for (int r0 = 0; r0 < rows; r0 += max_b) {
-          const int b = std::min(max_b, rows - r0);
-          for (int r = 0; r < b; ++r)
-            std::copy_n(obs_row(g[size_t((r0 + r) / n)], (r0 + r) % n), O, s.type_gather.data() + size_t(r) * O);
-          const float* raw = s.nets->actor_forward(rep, s.type_gather.data(), b);
-          for (int r = 0; r < b; ++r) emit(g[size_t((r0 + r) / n)], (r0 + r) % n, raw + size_t(r) * A);
-        }
+    const auto& groups = s.nets->network_groups();
+    const int max_b = s.nets->config().max_batch;
+    for_tasks(int(groups.size()), [&](int k) {
+      const std::vector<int>& g = groups[size_t(k)];
+      const int rep = g.front();
+      const int O = s.spec.agents[size_t(rep)].obs_dim, A = s.spec.agents[size_t(rep)].action_dim();
+      float* buf = s.gather[size_t(k)].data();
+      const int rows = int(g.size()) * n;  // row r: agent g[r / n] in active env r % n
+      for (int r0 = 0; r0 < rows; r0 += max_b) {
+        const int b = std::min(max_b, rows - r0);
+        for (int r = 0; r < b; ++r) std::copy_n(obs_row(g[size_t((r0 + r) / n)], (r0 + r) % n), O, buf + size_t(r) * O);
+        const float* raw = s.nets->actor_forward(rep, buf, b);
+        for (int r = 0; r < b; ++r) emit(g[size_t((r0 + r) / n)], (r0 + r) % n, raw + size_t(r) * A);
       }
-      return;
-    }
-    for_tasks(int(s.spec.agents.size()), [&](int i) {
-      const int O = s.spec.agents[size_t(i)].obs_dim, A = s.spec.agents[size_t(i)].action_dim();
-      float* g = s.gather[size_t(i)].data();
-      for (int j = 0; j < n; ++j) std::copy_n(obs_row(i, j), O, g + size_t(j) * O);
-      const float* raw = s.nets->actor_forward(i, g, n);
-      for (int j = 0; j < n; ++j) emit(i, j, raw + size_t(j) * A);
     });
   }
 
