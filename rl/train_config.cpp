@@ -186,7 +186,7 @@ std::span<const EnumName<SilFilter>> enum_names<SilFilter>() {
 }
 template <>
 std::span<const EnumName<Residual>> enum_names<Residual>() {
-  static constexpr EnumName<Residual> n[] = {{Residual::None, "none"}, {Residual::Rule, "rule"}};
+  static constexpr EnumName<Residual> n[] = {{Residual::None, "none"}, {Residual::Rule, "rule"}, {Residual::RuleCapture, "rule-capture"}};
   return n;
 }
 template <>

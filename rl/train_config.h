@@ -28,7 +28,7 @@ enum class AllocationChoice : uint8_t { Auto, Scenario, Individual, Team, Dynami
 // Which episodes self-imitation keeps (docs/training.md).
 enum class SilFilter : uint8_t { Win, Capture };
 // The expert residual actors correct (docs/training.md "Residual on the expert").
-enum class Residual : uint8_t { None, Rule };
+enum class Residual : uint8_t { None, Rule, RuleCapture };
 // Whether checkpoints include the replay buffer (bit-exact resume needs it).
 enum class CheckpointBuffer : uint8_t { Auto, Always, Never };
 
@@ -177,6 +177,8 @@ struct TrainConfig {
   // whose action ends every observation; the policy starts as the expert (no
   // behaviour cloning needed). residual_logit: the logit the expert's discrete
   // choices get (4: about 85 % of Gumbel samples at temperature 1 keep them).
+  // rule-capture: the same on the rule expert with its capture doctrine
+  // (sim/policy_rule.h RuleParams::secure_objective).
   Residual residual = Residual::None;
   double residual_logit = 4.0;
   // --- reward allocation: auto = dynamic for rainbow (paper 2.1.3), the scenario's otherwise ---

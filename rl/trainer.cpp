@@ -425,7 +425,14 @@ struct Trainer::Impl {
   }
 
   // The expert red's residual actors correct ("" for plain actors).
-  std::string red_expert() const { return cfg.residual == Residual::Rule ? "rule" : ""; }
+  std::string red_expert() const {
+    switch (cfg.residual) {
+      case Residual::Rule: return "rule";
+      case Residual::RuleCapture: return "rule-capture";
+      case Residual::None: break;
+    }
+    return "";
+  }
 
   void setup_learner(NetSide& s, int team, Variant variant, uint64_t salt) {
     TrainConfig vc = cfg;

@@ -49,9 +49,14 @@ std::unique_ptr<Policy> make_policy(const std::string& name) {
   if (name == "idle") return std::make_unique<IdlePolicy>();
   if (name == "random") return std::make_unique<RandomPolicy>();
   if (name == "rule") return std::make_unique<RulePolicy>();
+  if (name == "rule-capture") {
+    RuleParams p;
+    p.secure_objective = true;
+    return std::make_unique<RulePolicy>(p);
+  }
   return nullptr;
 }
 
-const char* scripted_policy_names() { return "idle, random, rule"; }
+const char* scripted_policy_names() { return "idle, random, rule, rule-capture"; }
 
 }  // namespace skyisle::sim

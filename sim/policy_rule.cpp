@@ -55,6 +55,7 @@ void RulePolicy::reset(const Scenario& s, int team, uint64_t seed) {
     if (isl.solid) solids_.push_back(island_outline(isl));
   const int obj = s.objective_index();
   has_objective_ = obj >= 0;
+  objective_outline_ = has_objective_ ? island_outline(s.islands[size_t(obj)]) : Polygon{};
   hold_point_ = has_objective_ ? s.islands[size_t(obj)].center : s.map_size * 0.5;
   enemy_spawn_ = s.spawn_center(other_team(team));
   rally_offset_ = {0.0, p_.rally_spread * (2.0 * rng_.uniform_double() - 1.0)};
@@ -158,13 +159,20 @@ void RulePolicy::act(const Scenario& s, const WorldState& w, int team, std::span
     sh.active = u.alive && u.type == UavType::Fighter;
   }
   const auto& tracks = w.tracks[me];
+  const TeamTotals totals = team_totals(w);  // once per step, shared by every unit
+  // Capture doctrine (RuleParams::secure_objective): with no enemy fighter left
+  // the remaining recon are no target, so the fighters, free of tracks, hold;
+  // while we outnumber the enemy its last recon is spared already.
+  const bool doctrine = p_.secure_objective && has_objective_;
+  const bool securing = doctrine && totals.enemy_fighters == 0;
+  const bool spare_last_recon = doctrine && totals.enemy_recon == 1 && totals.enemy_alive < totals.own_alive;
   for (int e = 0; e < n_enemy_; ++e) {
     const EnemyMemory& m = enemies_[size_t(e)];
     AssignTarget& t = targets_[size_t(e)];
-    t.known = m.known;
     t.pos = projected_[size_t(e)];
+    t.known = m.known && !securing && !(spare_last_recon && m.recon);
     const bool in_picture = e < int(tracks.size()) && tracks[size_t(e)].seen;
-    t.attackable = m.known && in_picture;
+    t.attackable = t.known && in_picture;
     // Closer enemies threaten more; among equals, fighters (they shoot) first.
     double dmin = 1e300;
     for (int i = 0; i < n_own_; ++i)
@@ -184,7 +192,6 @@ void RulePolicy::act(const Scenario& s, const WorldState& w, int team, std::span
   assigner_.assign(shooters_, targets_, ap, assignment_);
 
   const int next_step = w.step + 1;  // the step these actions act in
-  const TeamTotals totals = team_totals(w);  // once per step, shared by every unit
   for (int i = 0; i < n; ++i) {
     UavAction& a = out[size_t(i)];
     a = UavAction{};
@@ -195,7 +202,9 @@ void RulePolicy::act(const Scenario& s, const WorldState& w, int team, std::span
     if (u.type == UavType::Fighter) {
       const int tgt = assignment_.attack[size_t(i)];
       a.attack = int16_t(tgt >= 0 ? tgt + 1 : 0);
-      if (s.ew.enabled) choose_jammer(s, w, i, a);
+      // Securing, the jammer stays off: a jammed recon goes blind, cannot see
+      // (and so cannot keep clear of) our fighters and blunders into the zone.
+      if (s.ew.enabled && !securing) choose_jammer(s, w, i, a);
     }
     double speed = u.speed;
     const Vec2 want = movement(s, w, totals, i, &speed);
@@ -284,6 +293,7 @@ RulePolicy::TeamTotals RulePolicy::team_totals(const WorldState& w) const {
     if (!m.dead) ++t.enemy_alive;
     if (m.known) ++t.enemy_known;
     t.enemy_fighters += !m.dead && !m.recon;
+    t.enemy_recon += !m.dead && m.recon;
   }
   return t;
 }

@@ -32,6 +32,17 @@ struct RuleParams {
   // Keep the frequency model between episodes (rule radars of an opponent keep
   // their pattern only within an episode here, so the default forgets).
   bool keep_frequency_model = false;
+  // Capture doctrine (the `rule-capture` policy). Capture needs capture_steps
+  // held steps with an enemy still alive, and a battle ends when one side is
+  // eliminated, so an expert that shoots every enemy it sees wins only by
+  // elimination. With the doctrine the island is the mission: while we
+  // outnumber the enemy its last recon is not attacked, and once no enemy
+  // fighter is left no recon is. The fighters, free of tracks, hold the
+  // island; the jammers go off (a jammed recon is blind to our fighters and
+  // blunders into the zone); a recon inside only freezes capture progress.
+  // Recon are not spared from the start: they are the enemy fighters' eyes
+  // (sparing both loses most battles). Off: the paper 3.3 expert.
+  bool secure_objective = false;
 };
 
 // What the team remembers of one enemy slot.
@@ -49,7 +60,7 @@ struct EnemyMemory {
 class RulePolicy : public Policy {
  public:
   explicit RulePolicy(RuleParams p = {});
-  const char* name() const override { return "rule"; }
+  const char* name() const override { return p_.secure_objective ? "rule-capture" : "rule"; }
   void reset(const Arena& arena, int team, uint64_t seed) override;
   void act(const Arena& arena, int team, std::span<UavAction> out) override;
 
@@ -77,6 +88,7 @@ class RulePolicy : public Policy {
   std::vector<EmitterHistory> history_;   // per enemy slot
   std::vector<EnemyMemory> enemies_;      // per enemy slot
   std::vector<Polygon> solids_;           // solid island outlines
+  Polygon objective_outline_;             // the capture zone (empty without objective)
   Vec2 hold_point_{};                     // objective centre (or map centre)
   Vec2 enemy_spawn_{};
   // Mixed strategy (drawn per episode from the policy's Rng): where the fighters
@@ -103,7 +115,7 @@ class RulePolicy : public Policy {
   struct TeamTotals {
     int own_alive = 0, own_recon_alive = 0, fighters = 0, armed = 0;
     Vec2 fighter_centroid{0, 0};   // of alive fighters (valid when fighters > 0)
-    int enemy_alive = 0, enemy_known = 0, enemy_fighters = 0;
+    int enemy_alive = 0, enemy_known = 0, enemy_fighters = 0, enemy_recon = 0;
   };
   TeamTotals team_totals(const WorldState& w) const;
   Vec2 movement(const Scenario& s, const WorldState& w, const TeamTotals& totals, int unit,

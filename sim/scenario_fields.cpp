@@ -132,7 +132,7 @@ const std::vector<Field<TeamParams>>& team_fields() {
       unit<TeamParams>({"spawn_clearance", &TeamParams::spawn_clearance, closed(0, 1000),
                         "Extra gap the spawn area must keep from every solid island (checked by validate)."},
                        "u"),
-      {"policy", &TeamParams::policy, none(), "Default policy for `simulate` (`rule`, `idle`, `random`)."},
+      {"policy", &TeamParams::policy, none(), "Default policy for `simulate` (`rule`, `rule-capture`, `idle`, `random`, or a checkpoint)."},
   };
   return f;
 }

@@ -741,5 +741,36 @@ TEST(TrainerRunFolder, ResidualActorsStartAsTheRuleExpert) {
   }
 }
 
+// residual=rule-capture records and flies the expert with the capture doctrine:
+// the untrained policy fights rule-capture's battles, captures included.
+TEST(TrainerRunFolder, ResidualOnTheCaptureDoctrineStartsAsThatExpert) {
+  sim::Scenario s = load("5v5_rectangle.json");
+  s.max_steps = 600;
+  TrainConfig c = tiny("rainbow");
+  c.residual = Residual::RuleCapture;
+  c.bc_episodes = 0;
+  c.episodes = 2;
+  c.critic_warmup_updates = 1000000;
+  fs::path dir = fresh_dir("residual_capture");
+  Trainer(s, c, dir).run(false);
+  LoadedPolicy lp = load_policy(dir.string());
+  EXPECT_EQ(lp.spec.expert, "rule-capture");
+  ActorPolicy residual(*lp.nets, lp.spec);
+  auto expert = sim::make_policy("rule-capture"), blue = sim::make_policy("rule");
+  sim::Arena arena(s);
+  int captures = 0;
+  for (int e = 0; e < 12; ++e) {
+    const sim::EpisodeSeeds seeds = sim::episode_seeds(91, uint64_t(e));
+    const sim::EpisodeResult a = sim::run_episode(arena, residual, *blue, seeds);
+    const bool captured = arena.state().end_reason == sim::EndReason::Capture;
+    const sim::EpisodeResult b = sim::run_episode(arena, *expert, *blue, seeds);
+    EXPECT_EQ(captured, arena.state().end_reason == sim::EndReason::Capture) << "episode " << e;
+    EXPECT_EQ(a.winner, b.winner) << "episode " << e;
+    EXPECT_EQ(a.metrics[0].length, b.metrics[0].length) << "episode " << e;
+    captures += captured;
+  }
+  EXPECT_GT(captures, 0) << "no capture in 12 battles: the comparison does not reach the doctrine";
+}
+
 }  // namespace
 }  // namespace skyisle::rl

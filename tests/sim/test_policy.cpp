@@ -84,12 +84,13 @@ BattleStats battle(const Scenario& s, const char* red, const char* blue, int epi
 
 constexpr int kEpisodes = 100;
 
-TEST(PolicyFactory, KnowsTheThreeScriptedPolicies) {
+TEST(PolicyFactory, KnowsTheScriptedPolicies) {
   EXPECT_STREQ(make_policy("idle")->name(), "idle");
   EXPECT_STREQ(make_policy("random")->name(), "random");
   EXPECT_STREQ(make_policy("rule")->name(), "rule");
+  EXPECT_STREQ(make_policy("rule-capture")->name(), "rule-capture");
   EXPECT_EQ(make_policy("nope"), nullptr);
-  EXPECT_STREQ(scripted_policy_names(), "idle, random, rule");
+  EXPECT_STREQ(scripted_policy_names(), "idle, random, rule, rule-capture");
 }
 
 TEST(IdlePolicy, AllHeadsZeroRadarOff) {
@@ -199,7 +200,7 @@ struct SmallWorld {
   Scenario s;
   WorldState w;
   RulePolicy rule;
-  SmallWorld() {
+  explicit SmallWorld(RuleParams p = {}) : rule(p) {
     s.red.size = s.blue.size = 2;
     s.red.recon = s.blue.recon = 1;
     Island isl;
@@ -263,6 +264,39 @@ TEST(RulePolicy, AttacksOnlyWhatTheTeamPictureHolds) {
   sw.w.step = 4;
   sw.see(0, 400, 250);
   EXPECT_EQ(sw.act()[0].attack, 0);
+}
+
+// The capture doctrine spares the last enemy recon (and leaves the jammer off)
+// only once no enemy fighter is left; the paper's expert shoots it.
+TEST(RulePolicy, CaptureDoctrineSparesRemainingReconOnceNoEnemyFighterIsLeft) {
+  RuleParams doctrine;
+  doctrine.secure_objective = true;
+  for (const bool secure : {false, true}) {
+    SmallWorld sw(secure ? doctrine : RuleParams{});
+    sw.red(0).x = 300;
+    sw.red(0).y = 250;
+    sw.red(1).x = 250;
+    sw.red(1).y = 250;
+    sw.blue(0).x = 700;
+    sw.blue(0).y = 400;
+    sw.blue(1).x = 400;  // recon, 100 u ahead: in weapon range and cone
+    sw.blue(1).y = 250;
+    sw.w.step = 1;
+    sw.see(1, 400, 250);
+    sw.w.tracks[0][1].radar = 3;  // its radar is sensed: worth jamming
+    // Blue's fighter still flies: both shoot the recon (the enemy's eyes).
+    EXPECT_EQ(sw.act()[0].attack, 2) << "secure=" << secure;
+    // Blue's fighter is destroyed.
+    sw.blue(0).alive = false;
+    sw.w.events.push_back(Event{EventType::Destroyed, 1, 0, -1, 0});
+    sw.w.step = 2;
+    sw.see(1, 400, 250);
+    const std::vector<UavAction> a = sw.act();
+    EXPECT_EQ(a[0].attack, secure ? 0 : 2) << "secure=" << secure;
+    if (secure) {
+      EXPECT_EQ(a[0].jammer, 0);
+    }
+  }
 }
 
 TEST(RulePolicy, HeadingFromTwoConsecutiveObservationsDrivesEvasion) {
@@ -383,6 +417,24 @@ TEST(RuleBattle, RuleVersusRuleIsRoughlyEven) {
   EXPECT_GE(red_share, 0.40);
   EXPECT_LE(red_share, 0.60);
   EXPECT_EQ(st.red_failed_attacks, 0);
+}
+
+// The doctrine changes how red's wins end, and barely whether red wins: until
+// red outnumbers blue both fight alike, and once blue's fighters are gone blue
+// cannot shoot. The paper's expert never captures; the doctrine mostly does.
+TEST(RuleBattle, CaptureDoctrineWinsAboutAsOftenMostlyByCapture) {
+  const ScenarioLoad load =
+      load_scenario_file(std::string(SKYISLE_SOURCE_DIR) + "/scenarios/5v5_rectangle.json");
+  ASSERT_TRUE(load.scenario) << "scenarios/5v5_rectangle.json does not load";
+  Scenario s = *load.scenario;
+  s.max_steps = 1000;
+  const BattleStats plain = battle(s, "rule", "rule", kEpisodes, 15);
+  const BattleStats capture = battle(s, "rule-capture", "rule", kEpisodes, 15);
+  ASSERT_GT(plain.red_wins, kEpisodes / 4);
+  EXPECT_EQ(plain.captures, 0);
+  EXPECT_GE(capture.red_wins, plain.red_wins - 8);
+  EXPECT_GT(capture.captures * 2, capture.red_wins);       // most wins are captures
+  EXPECT_GT(capture.mean_length, plain.mean_length + 20);  // holding takes capture_steps
 }
 
 }  // namespace
