@@ -65,12 +65,12 @@ def test_checkpoint_as_blue_side(checkpoint):
 def test_shipped_residual_policy_flies_with_its_expert():
     shipped = os.path.join(SOURCE_DIR, "assets", "policies", "5v5_rectangle.safetensors")
     policy = skyisle.Policy(shipped)
-    assert policy.expert == "rule"
+    assert policy.expert == "rule-capture"
     env = skyisle.parallel_env(scenario_path("5v5_rectangle.json"), blue=shipped, max_steps=40)
     obs, _ = env.reset(seed=1)
     # Each row is the unit's observation followed by the expert's action vector.
     assert policy.obs_dim(0) > len(obs["red_0"])
-    with pytest.raises(ValueError, match="rule expert"):
+    with pytest.raises(ValueError, match="rule-capture expert"):
         policy.actions(obs)
     while env.agents:  # as blue, it flies with its expert beside it
         obs, *_ = env.step({a: env.action_space(a).sample() for a in env.agents})
