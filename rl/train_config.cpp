@@ -186,6 +186,7 @@ std::span<const EnumName<SilFilter>> enum_names<SilFilter>() {
 }
 template <>
 std::span<const EnumName<Residual>> enum_names<Residual>() {
+  // Besides none, each name is the scripted policy (sim::make_policy) the actors fly on.
   static constexpr EnumName<Residual> n[] = {{Residual::None, "none"}, {Residual::Rule, "rule"}, {Residual::RuleCapture, "rule-capture"}};
   return n;
 }

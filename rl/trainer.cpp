@@ -425,14 +425,8 @@ struct Trainer::Impl {
   }
 
   // The expert red's residual actors correct ("" for plain actors).
-  std::string red_expert() const {
-    switch (cfg.residual) {
-      case Residual::Rule: return "rule";
-      case Residual::RuleCapture: return "rule-capture";
-      case Residual::None: break;
-    }
-    return "";
-  }
+  // The residual key's names are the experts' policy names (rl/train_config.cpp).
+  std::string red_expert() const { return cfg.residual == Residual::None ? "" : enum_name(cfg.residual); }
 
   void setup_learner(NetSide& s, int team, Variant variant, uint64_t salt) {
     TrainConfig vc = cfg;

@@ -55,7 +55,6 @@ void RulePolicy::reset(const Scenario& s, int team, uint64_t seed) {
     if (isl.solid) solids_.push_back(island_outline(isl));
   const int obj = s.objective_index();
   has_objective_ = obj >= 0;
-  objective_outline_ = has_objective_ ? island_outline(s.islands[size_t(obj)]) : Polygon{};
   hold_point_ = has_objective_ ? s.islands[size_t(obj)].center : s.map_size * 0.5;
   enemy_spawn_ = s.spawn_center(other_team(team));
   rally_offset_ = {0.0, p_.rally_spread * (2.0 * rng_.uniform_double() - 1.0)};

@@ -88,7 +88,6 @@ class RulePolicy : public Policy {
   std::vector<EmitterHistory> history_;   // per enemy slot
   std::vector<EnemyMemory> enemies_;      // per enemy slot
   std::vector<Polygon> solids_;           // solid island outlines
-  Polygon objective_outline_;             // the capture zone (empty without objective)
   Vec2 hold_point_{};                     // objective centre (or map centre)
   Vec2 enemy_spawn_{};
   // Mixed strategy (drawn per episode from the policy's Rng): where the fighters
