@@ -1,6 +1,6 @@
 // app/cmd_render.cpp — `skyisle render`:
 //   skyisle render REPLAY.skyrep --out DIR [--every K] [--from A --to B]
-//          [--size WxH] [--video OUT.mp4|OUT.gif] [--fps F] [--zoom X,Y,W,H]
+//          [--size WxH] [--video OUT.mp4|OUT.gif] [--fps F] [--zoom X,Y,W,H] [--labels]
 //   skyisle render SCENARIO.json --out FILE.png [--size WxH] [--seed S] [--zoom ...]
 // Every bad input (truncated/corrupted replay, bad --size, unwritable folder,
 // missing ffmpeg) is a CliError: one line naming the file or option, exit 1.
@@ -29,6 +29,7 @@ struct RenderCliOptions {
   int every = 1, from = 0, to = -1;
   double fps = 30;
   uint64_t seed = 1;
+  bool labels = false;
 };
 
 bool ends_with(const std::string& s, const std::string& suffix) {
@@ -93,6 +94,7 @@ void run_render(const RenderCliOptions& o) {
   ro.from = o.from;
   ro.to = o.to;
   ro.zoom = zoom;
+  ro.labels = o.labels;
   ro.frames_dir = o.out;
   ro.video_path = o.video;
   ro.fps = o.fps;
@@ -120,13 +122,14 @@ void add_render_command(CLI::App& app, CommandResult& result) {
             "         skyisle render scenarios/default.json --out default.png");
   c->add_option("input", o->input, "REPLAY.skyrep or SCENARIO.json")->required();
   c->add_option("--out", o->out, "Frames folder (replay: DIR/frame_000123.png) or FILE.png (scenario)");
-  c->add_option("--every", o->every, "Draw every K-th frame")->capture_default_str();
+  c->add_option("--every", o->every, "Draw every K-th frame (the last frame is always drawn)")->capture_default_str();
   c->add_option("--from", o->from, "First frame")->capture_default_str();
   c->add_option("--to", o->to, "Last frame, inclusive (-1: the last)")->capture_default_str();
   c->add_option("--size", o->size, "Output size WxH")->capture_default_str();
   c->add_option("--video", o->video, "Also write a video through ffmpeg: OUT.mp4 (H.264) or OUT.gif");
   c->add_option("--fps", o->fps, "Video frame rate")->capture_default_str();
   c->add_option("--zoom", o->zoom, "Map region X,Y,W,H (map units) instead of the whole map");
+  c->add_flag("--labels", o->labels, "Label each unit with its type letter and index (F3, R1)");
   c->add_option("--seed", o->seed, "Scenario still: Arena::reset seed")->capture_default_str();
   c->callback([o] { run_render(*o); });
 }

@@ -42,6 +42,7 @@ set(RENDER_SOURCES
   video_writer.cpp
   frame_pipeline.cpp
   replay_renderer.cpp
+  reward_tally.cpp
   chart.cpp
 )
 

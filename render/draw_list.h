@@ -21,7 +21,8 @@ static_assert(sizeof(Vertex) == 20, "GL attribute layout in gl_renderer.cpp assu
 struct DrawStats {
   int uav_glyphs = 0, hp_bars = 0, radar_circles = 0, jam_sectors = 0, detect_links = 0,
       shot_lines = 0, hit_flashes = 0, kill_markers = 0, trail_segments = 0, island_fills = 0,
-      capture_rings = 0, text_items = 0;
+      capture_rings = 0, text_items = 0, hatched_islands = 0, unit_labels = 0,
+      result_banners = 0;
 };
 
 struct DrawList {

@@ -13,7 +13,9 @@
 
 #include "render/frame_pipeline.h"
 #include "render/frame_renderer.h"
+#include "render/frame_selection.h"
 #include "render/png_writer.h"
+#include "render/reward_tally.h"
 #include "render/video_writer.h"
 #include "sim/arena.h"
 
@@ -21,12 +23,15 @@ namespace skyisle::render {
 
 namespace {
 // View of frame i; adds the rewards received arriving at it (sim/replay.h) to the
-// running per-side score. Frames must be visited in order from 0.
-FrameView replay_view(const sim::Replay& replay, int i, double score[2]) {
+// running per-side sums (render/reward_tally.h). Frames must be visited in order from 0.
+FrameView replay_view(const sim::Replay& replay, int i, RewardTally& tally) {
   const sim::ReplayFrame& f = replay.frames[size_t(i)];
-  for (size_t u = 0; u < f.rewards.size() && u < f.uavs.size(); ++u) score[f.uavs[u].team & 1] += f.rewards[u];
-  FrameView v = view_of(f, replay.header.team_size, score);
-  if (i == int(replay.frames.size()) - 1 && (replay.terminated || replay.truncated)) {
+  const double none[2] = {0, 0};
+  FrameView v = view_of(f, replay.header.team_size, none);
+  const bool last = i == int(replay.frames.size()) - 1;
+  tally.add(v, f.rewards, last && replay.terminated);
+  tally.fill(v);
+  if (last && (replay.terminated || replay.truncated)) {
     v.done = true;
     v.winner = replay.metrics[0].outcome == sim::Outcome::Win   ? 0
                : replay.metrics[1].outcome == sim::Outcome::Win ? 1
@@ -71,6 +76,7 @@ RenderReport render_replay_to_frames(const sim::Replay& replay, const RenderOpti
 
   FrameRenderer fr(replay.header.scenario, opt.palette ? *opt.palette : default_palette());
   SceneBuilder& scene = fr.scene();
+  scene.set_labels(opt.labels);
   Camera cam = opt.zoom ? scene.region_camera(*opt.zoom, opt.width, opt.height)
                         : scene.default_camera(opt.width, opt.height);
   std::unique_ptr<VideoWriter> video;
@@ -80,7 +86,8 @@ RenderReport render_replay_to_frames(const sim::Replay& replay, const RenderOpti
 
   RenderReport rep;
   rep.gl = "OSMesa";
-  const int total = (last - opt.from) / opt.every + 1;
+  const FrameSelection selection{opt.from, last, opt.every};
+  const int total = selection.count();
   const int trail = int(scene.palette().trail_length);
   int threads = opt.encode_threads;
   if (threads < 0) threads = std::clamp(int(std::thread::hardware_concurrency()), 1, 4);
@@ -93,7 +100,7 @@ RenderReport render_replay_to_frames(const sim::Replay& replay, const RenderOpti
     po.png_threads = threads;
     pipeline = std::make_unique<FramePipeline>(po);
   }
-  double score[2] = {0, 0};
+  RewardTally tally(replay.header.scenario);
   Image serial_img;
   std::vector<unsigned char> png;
   char name[64];
@@ -101,10 +108,10 @@ RenderReport render_replay_to_frames(const sim::Replay& replay, const RenderOpti
   auto seconds_since = [](clock::time_point t) { return std::chrono::duration<double>(clock::now() - t).count(); };
   for (int i = 0; i <= last; ++i) {
     const sim::ReplayFrame& f = replay.frames[size_t(i)];
-    FrameView v = replay_view(replay, i, score);
+    FrameView v = replay_view(replay, i, tally);
     if (i < opt.from - trail) continue;  // trails need only the last few frames before `from`
     scene.observe(v);
-    if (i < opt.from || (i - opt.from) % opt.every != 0) continue;
+    if (!selection.contains(i)) continue;
     ++rep.frames;
     if (pipeline) {
       fr.render(v, cam, pipeline->acquire(), rep.stages);
@@ -145,17 +152,18 @@ RenderReport render_replay_to_frames(const sim::Replay& replay, const RenderOpti
 }
 
 Image render_replay_frame(const sim::Replay& replay, int index, int width, int height,
-                          const std::optional<Region>& zoom, const Palette& palette) {
+                          const std::optional<Region>& zoom, const Palette& palette, bool labels) {
   if (index < 0 || index >= int(replay.frames.size()))
     throw std::runtime_error("frame " + std::to_string(index) + " outside the replay's 0.." +
                              std::to_string(int(replay.frames.size()) - 1));
   FrameRenderer fr(replay.header.scenario, palette);
   Camera cam = zoom ? fr.scene().region_camera(*zoom, width, height) : fr.scene().default_camera(width, height);
+  fr.scene().set_labels(labels);
   const int trail = int(fr.scene().palette().trail_length);
-  double score[2] = {0, 0};
+  RewardTally tally(replay.header.scenario);
   Image img;
   for (int i = 0; i <= index; ++i) {
-    FrameView v = replay_view(replay, i, score);
+    FrameView v = replay_view(replay, i, tally);
     if (i >= index - trail) fr.scene().observe(v);
     if (i == index) fr.render(v, cam, img);
   }

@@ -17,10 +17,11 @@ namespace skyisle::render {
 
 struct RenderOptions {
   int width = 1280, height = 720;
-  int every = 1;                 // draw every K-th frame (trails still follow every frame)
+  int every = 1;                 // draw every K-th frame, and the last (trails still follow every frame)
   int from = 0;                  // first frame index (0 = initial state)
   int to = -1;                   // last frame index, inclusive; -1 = last frame
   std::optional<Region> zoom;    // map region; default: the whole map
+  bool labels = false;           // unit labels ("F3", "R1") beside the glyphs
   std::string frames_dir;        // DIR/frame_000123.png (number = step); "" = no PNGs
   std::string video_path;        // .mp4 or .gif; "" = no video
   double fps = 30;
@@ -59,10 +60,10 @@ RenderReport render_replay_to_frames(const sim::Replay& replay, const RenderOpti
 void ensure_output_dir(const std::string& dir);
 
 // One frame of a replay as `render` draws it: trails from the preceding frames,
-// the score summed up to it, the outcome on the last frame.
+// the rewards summed up to it, the outcome on the last frame.
 Image render_replay_frame(const sim::Replay& replay, int index, int width, int height,
                           const std::optional<Region>& zoom = std::nullopt,
-                          const Palette& palette = default_palette());
+                          const Palette& palette = default_palette(), bool labels = false);
 
 // The scenario's initial state (Arena::reset(seed)) drawn at width x height.
 Image render_initial_state(const sim::Scenario& scenario, uint64_t seed, int width, int height,

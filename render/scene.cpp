@@ -181,6 +181,36 @@ struct Painter {
   void circle(PixelPoint c, float r, float w, Rgba col) { arc(c, r, w, 0, kTau, col); }
 };
 
+// Hatching of a captured island and the labels' size (a fraction of the HUD
+// font), in pixels of a 720-pixel-high frame.
+constexpr float kHatchSpacing = 9.0f, kHatchWidth = 2.0f, kLabelFont = 0.72f;
+
+// Diagonal stripes clipped to a simple polygon (concave too): each line
+// x + y = c is cut at the outline's crossings and drawn between pairs of them
+// (even-odd), in pixel space.
+void hatch(Painter& pt, const Camera& cam, const std::vector<Vec2>& outline, float spacing, float width, Rgba col) {
+  if (outline.size() < 3 || spacing < 1) return;
+  float lo = 1e30f, hi = -1e30f;
+  for (Vec2 v : outline) {
+    PixelPoint p = cam.to_pixel(v);
+    lo = std::min(lo, p.x + p.y);
+    hi = std::max(hi, p.x + p.y);
+  }
+  float xs[64];
+  for (float c = lo + spacing * 0.5f; c < hi; c += spacing) {
+    int n = 0;
+    for (size_t i = 0; i < outline.size() && n < 64; ++i) {
+      PixelPoint p = cam.to_pixel(outline[i]), q = cam.to_pixel(outline[(i + 1) % outline.size()]);
+      float a = p.x + p.y - c, b = q.x + q.y - c;
+      if ((a > 0) == (b > 0)) continue;
+      float t = a / (a - b);
+      xs[n++] = p.x + t * (q.x - p.x);
+    }
+    std::sort(xs, xs + n);
+    for (int j = 0; j + 1 < n; j += 2) pt.line({xs[j], c - xs[j]}, {xs[j + 1], c - xs[j + 1]}, width, col, false);
+  }
+}
+
 // Map heading (CCW from +x, y up) -> pixel-space angle (y down).
 float pixel_angle(float heading) { return -heading; }
 
@@ -202,6 +232,7 @@ SceneBuilder::SceneBuilder(const sim::Scenario& scenario, const Palette& palette
     m.outline = sim::island_outline(isl);
     m.triangles = tessellate_polygon(m.outline);
     m.objective = isl.objective;
+    if (isl.objective && objective_ < 0) objective_ = int(islands_.size());
     // Area centroid (for the capture ring); falls back to the vertex mean.
     double a2 = 0, cx = 0, cy = 0;
     for (size_t i = 0; i < m.outline.size(); ++i) {
@@ -302,47 +333,65 @@ void SceneBuilder::build(const FrameView& f, const Camera& cam, DrawList& out) c
   }
 
   // 2. Islands (filled, outlined) and the objective's capture ring (sim/capture.h).
+  //    A captured objective keeps its fill and gets the capturer's hatching and
+  //    outline, so that side's units (same colour) stay visible on it.
   for (const IslandMesh& m : islands_) {
-    Rgba fill = m.objective ? P.objective_fill : P.island_fill;
-    if (m.objective && f.captured_by >= 0) fill = P.team(f.captured_by);
-    uint32_t fc = fill.packed();
+    uint32_t fc = (m.objective ? P.objective_fill : P.island_fill).packed();
     for (size_t i = 0; i + 2 < m.triangles.size(); i += 3)
       pt.tri(cam.to_pixel(m.triangles[i]), cam.to_pixel(m.triangles[i + 1]),
              cam.to_pixel(m.triangles[i + 2]), fc);
     ++out.stats.island_fills;
-    Rgba oc = m.objective ? P.objective_outline : P.island_outline;
+    const bool captured = m.objective && f.captured_by >= 0;
+    if (captured) {
+      hatch(pt, cam, m.outline, kHatchSpacing * s, kHatchWidth * s, P.team(f.captured_by & 1).with_alpha(150));
+      ++out.stats.hatched_islands;
+    }
+    Rgba oc = captured ? P.team(f.captured_by & 1) : m.objective ? P.objective_outline : P.island_outline;
+    float ow = P.line_width * s * (captured ? 2.0f : 1.0f);
     for (size_t i = 0; i < m.outline.size(); ++i)
-      pt.line(cam.to_pixel(m.outline[i]), cam.to_pixel(m.outline[(i + 1) % m.outline.size()]),
-              P.line_width * s, oc);
+      pt.line(cam.to_pixel(m.outline[i]), cam.to_pixel(m.outline[(i + 1) % m.outline.size()]), ow, oc);
     if (m.objective) {
       PixelPoint c = cam.to_pixel(m.centroid);
       float r = float(m.radius * k) + P.capture_ring_margin * s, w = P.capture_ring_width * s;
       pt.circle(c, r, w, P.capture_track);
       float prog = std::clamp(f.captured_by >= 0 ? 1.0f : f.capture_progress, 0.0f, 1.0f);
       int holder = f.captured_by >= 0 ? f.captured_by : f.capture_holder;
-      // Progress sweeps clockwise from 12 o'clock (pixel angle -pi/2, positive = clockwise).
+      // Progress sweeps clockwise from 12 o'clock (pixel angle -pi/2, positive =
+      // clockwise); the tick there marks start and finish, like a gauge's zero.
       if (holder >= 0 && prog > 0) pt.arc(c, r, w, -kTau / 4, kTau * prog, P.team(holder));
+      pt.line({c.x, c.y - r - w}, {c.x, c.y - r + w}, 2.0f * s, P.objective_outline, false);
       if (f.contested) pt.circle(c, r + w, 1.5f * s, P.contested);
       ++out.stats.capture_rings;
     }
   }
 
-  // 3. Radar circles (faint) and jam sectors (MaCA EW: range and half-angle from the scenario).
+  // 3. Radar ranges (outlines only: overlapping fills would tint the island) and
+  //    jam sectors (README "The world": range and half-angle from the scenario),
+  //    filled in the jammer mode's colour and outlined so they read as sectors.
   for (const auto& u : f.uavs) {
     if (!u.alive) continue;
     PixelPoint c = px(u.x, u.y);
     if (u.radar > 0 && u.radar_range > 0) {
-      float r = float(u.radar_range * k);
       Rgba col = P.radar(u.team & 1);
-      pt.disc(c, r, col.with_alpha(uint8_t(col.a / 3)));
-      pt.circle(c, r, P.radar_outline * s, col);
+      pt.circle(c, float(u.radar_range * k), P.radar_outline * s, col.with_alpha(uint8_t(std::min(255, col.a * 3))));
       ++out.stats.radar_circles;
     }
     if (scenario_.ew.enabled && u.type == sim::UavType::Fighter && u.jammer > 0) {
       bool barrage = u.jammer > K;
-      float half = float(scenario_.ew.jam_sector);
-      pt.sector(c, float(scenario_.ew.jam_range * k), pixel_angle(u.heading) - half, 2 * half,
-                barrage ? P.jam_barrage : P.jam_spot);
+      float half = float(scenario_.ew.jam_sector), r = float(scenario_.ew.jam_range * k);
+      float a0 = pixel_angle(u.heading) - half;
+      Rgba col = barrage ? P.jam_barrage : P.jam_spot, edge = col.with_alpha(230);
+      pt.sector(c, r, a0, 2 * half, col);
+      // Edges drawn twice (dark under, mode colour over) read on water and sand alike.
+      const PixelPoint e0{c.x + r * std::cos(a0), c.y + r * std::sin(a0)};
+      const PixelPoint e1{c.x + r * std::cos(a0 + 2 * half), c.y + r * std::sin(a0 + 2 * half)};
+      for (int pass = 0; pass < 2; ++pass) {
+        const float ew = (pass == 0 ? 3.0f : 1.5f) * s;
+        const Rgba ec = pass == 0 ? P.glyph_outline.with_alpha(140) : edge;
+        pt.line(c, e0, ew, ec);
+        pt.line(c, e1, ew, ec);
+        pt.arc(c, r, ew, a0, 2 * half, ec);
+      }
       ++out.stats.jam_sectors;
     }
   }
@@ -399,11 +448,12 @@ void SceneBuilder::build(const FrameView& f, const Camera& cam, DrawList& out) c
     }
   }
 
-  // 7. Kill markers where destroyed units fell.
+  // 7. Kill markers where destroyed units fell: small and in the side's dark
+  //    colour, under the glyphs and labels, so piled-up wrecks stay quiet.
   for (const auto& u : f.uavs) {
     if (u.alive) continue;
     PixelPoint c = px(u.x, u.y);
-    float h = P.kill_marker_size * s * 0.5f, w = 2.0f * s;
+    float h = P.kill_marker_size * s * 0.4f, w = 1.5f * s;
     pt.line({c.x - h, c.y - h}, {c.x + h, c.y + h}, w + 2 * s, P.team_dark(u.team & 1));
     pt.line({c.x - h, c.y + h}, {c.x + h, c.y - h}, w + 2 * s, P.team_dark(u.team & 1));
     pt.line({c.x - h, c.y - h}, {c.x + h, c.y + h}, w, P.kill_marker);
@@ -445,54 +495,159 @@ void SceneBuilder::build(const FrameView& f, const Camera& cam, DrawList& out) c
     ++out.stats.hp_bars;
   }
 
-  // 9. HUD strip: step, alive per side, score (sum of episode rewards), capture.
-  {
-    float hh = hud_height(cam.height()), fs = P.hud_font * s;
-    pt.rect(0, 0, float(cam.width()), hh, P.background);
-    pt.rect(0, 0, float(cam.width()), hh, P.hud_back);
-    float base = hh * 0.5f + font_->ascent(fs) * 0.5f, x = 8.0f * s, gap = fs * 1.2f;
-    char buf[96];
-    if (scenario_.max_steps > 0)
-      std::snprintf(buf, sizeof buf, "step %d/%d", f.step, scenario_.max_steps);
-    else
-      std::snprintf(buf, sizeof buf, "step %d", f.step);
-    x += font_->append(out, x, base, buf, fs, P.hud_text) + gap;
-    const char* names[2] = {"RED", "BLUE"};
+  // 8b. Unit labels: type letter + unit index in its side (the index events and
+  //     CSV exports use), below right of the glyph on a dark plate; a fallen
+  //     unit's label is dimmed beside its cross.
+  if (labels_) {
+    const float ls = P.hud_font * s * kLabelFont, pad = 1.5f * s;
+    char lb[16];
     for (int t = 0; t < 2; ++t) {
-      int alive = 0;
       for (int i = 0; i < f.team_size[t]; ++i) {
         const sim::UavState* u = f.uav(t, i);
-        alive += (u && u->alive) ? 1 : 0;
+        if (!u) continue;
+        PixelPoint c = px(u->x, u->y);
+        std::snprintf(lb, sizeof lb, "%c%d", u->type == sim::UavType::Fighter ? 'F' : 'R', i);
+        float x0 = c.x + P.uav_glyph * s * 0.55f, top = c.y + P.uav_glyph * s * 0.15f;
+        float tw = font_->measure(lb, ls), th = font_->ascent(ls);
+        // Light text on the side's dark colour reads on water, sand and hatching alike.
+        Rgba plate = P.team_dark(t).with_alpha(u->alive ? 230 : 140);
+        Rgba col = u->alive ? P.hud_text : P.hud_text.with_alpha(150);
+        pt.rect(x0 - pad, top - pad, x0 + tw + pad, top + th + pad, plate);
+        font_->append(out, x0, top + th, lb, ls, col);
+        ++out.stats.unit_labels;
       }
-      std::snprintf(buf, sizeof buf, "%s %d/%d %+.1f", names[t], alive, f.team_size[t], f.score[t]);
-      x += font_->append(out, x, base, buf, fs, P.team(t)) + gap;
-    }
-    Rgba cc = P.hud_text;
-    if (f.captured_by >= 0) {
-      std::snprintf(buf, sizeof buf, "captured by %s", names[f.captured_by & 1]);
-      cc = P.team(f.captured_by & 1);
-    } else if (f.contested) {
-      std::snprintf(buf, sizeof buf, "contested %.0f%%", 100.0 * f.capture_progress);
-      cc = P.contested;
-    } else if (f.capture_holder >= 0 && f.capture_progress > 0) {
-      std::snprintf(buf, sizeof buf, "capture %s %.0f%%", names[f.capture_holder & 1],
-                    100.0 * f.capture_progress);
-      cc = P.team(f.capture_holder & 1);
-    } else {
-      std::snprintf(buf, sizeof buf, "capture -");
-    }
-    x += font_->append(out, x, base, buf, fs, cc) + gap;
-    if (f.done) {
-      const char* why = f.end_reason == sim::EndReason::Capture       ? "capture"
-                        : f.end_reason == sim::EndReason::Elimination ? "elimination"
-                                                                      : "time limit";
-      if (f.winner >= 0)
-        std::snprintf(buf, sizeof buf, "%s wins (%s)", names[f.winner & 1], why);
-      else
-        std::snprintf(buf, sizeof buf, "draw (%s)", why);
-      font_->append(out, x, base, buf, fs, f.winner >= 0 ? P.team(f.winner & 1) : P.hud_text);
     }
   }
+
+  // 9. HUD strip, two rows: step and each side (alive, rewards); the island
+  //    (units inside per side, holder, progress gauge). The result banner on
+  //    the last frame sits below it, over the map.
+  {
+    const HudText ht = hud_text(f);
+    const float W = float(cam.width()), hh = hud_height(cam.height());
+    pt.rect(0, 0, W, hh, P.background);
+    pt.rect(0, 0, W, hh, P.hud_back);
+    float fs = P.hud_font * s;
+    const float margin = 8.0f * s;
+    // Row 1 shrinks its font when the side texts would not fit the width.
+    float gap = fs * 1.2f;
+    float need = font_->measure(ht.step, fs) + font_->measure(ht.side[0], fs) + font_->measure(ht.side[1], fs) +
+                 2 * gap + 2 * margin;
+    float fs1 = need > W ? std::max(fs * 0.6f, fs * W / need) : fs;
+    float base1 = hh * 0.25f + font_->ascent(fs1) * 0.5f, base2 = hh * 0.72f + font_->ascent(fs) * 0.5f;
+    float x = margin, gap1 = fs1 * 1.2f;
+    x += font_->append(out, x, base1, ht.step, fs1, P.hud_text) + gap1;
+    for (int t = 0; t < 2; ++t) x += font_->append(out, x, base1, ht.side[t], fs1, P.team(t)) + gap1;
+    x = margin;
+    x += font_->append(out, x, base2, ht.island, fs, P.hud_text) + gap;
+    Rgba sc = ht.status_team >= 0 ? P.team(ht.status_team) : f.contested ? P.contested : P.hud_text;
+    x += font_->append(out, x, base2, ht.status, fs, sc) + fs * 0.5f;
+    if (ht.gauge >= 0) {
+      const float gw = 90.0f * s, gh = font_->ascent(fs) * 1.1f, gy = base2 - gh;
+      pt.rect(x - s, gy - s, x + gw + s, gy + gh + s, P.hud_text.with_alpha(160));
+      pt.rect(x, gy, x + gw, gy + gh, P.background);
+      pt.rect(x, gy, x + gw * std::clamp(ht.gauge, 0.0f, 1.0f), gy + gh, sc);
+      char pc[16];
+      std::snprintf(pc, sizeof pc, "%.0f%%", 100.0 * ht.gauge);
+      x += gw + fs * 0.4f;
+      x += font_->append(out, x, base2, pc, fs, sc) + gap;
+    }
+    if (ht.result[0]) {
+      const float bs = fs * 1.5f, tw = font_->measure(ht.result, bs), pad = bs * 0.5f;
+      const float bx = (W - tw) * 0.5f, by = hh + 6.0f * s;
+      Rgba rc = f.winner >= 0 ? P.team(f.winner & 1) : P.hud_text;
+      pt.rect(bx - pad - 2 * s, by - 2 * s, bx + tw + pad + 2 * s, by + bs * 1.4f + 2 * s, rc);
+      pt.rect(bx - pad, by, bx + tw + pad, by + bs * 1.4f, P.hud_back.with_alpha(235));
+      font_->append(out, bx, by + bs * 0.7f + font_->ascent(bs) * 0.5f, ht.result, bs, rc);
+      ++out.stats.result_banners;
+    }
+  }
+}
+
+IslandPresence SceneBuilder::presence(const FrameView& f) const {
+  IslandPresence p;
+  if (objective_ < 0) return p;
+  p.has_objective = true;
+  const IslandMesh& m = islands_[size_t(objective_)];
+  for (const auto& u : f.uavs)
+    if (u.alive && sim::point_in_polygon(m.outline, {u.x, u.y})) ++p.inside[u.team & 1];
+  return p;
+}
+
+bool SceneBuilder::shaping() const {
+  const sim::RewardParams& r = scenario_.rewards;
+  return r.profile == sim::RewardProfile::Mission && objective_ >= 0 && (r.approach != 0.0 || r.hold != 0.0);
+}
+
+HudText SceneBuilder::hud_text(const FrameView& f) const {
+  HudText h;
+  static constexpr const char* names[2] = {"RED", "BLUE"};
+  if (scenario_.max_steps > 0)
+    std::snprintf(h.step, sizeof h.step, "step %d/%d", f.step, scenario_.max_steps);
+  else
+    std::snprintf(h.step, sizeof h.step, "step %d", f.step);
+  for (int t = 0; t < 2; ++t) {
+    int alive = 0;
+    for (int i = 0; i < f.team_size[t]; ++i) {
+      const sim::UavState* u = f.uav(t, i);
+      alive += (u && u->alive) ? 1 : 0;
+    }
+    // Without shaping the recorded rewards are the reward table's; with it,
+    // "reward" is the table's part and "shaped" what the learner received.
+    if (!shaping())
+      std::snprintf(h.side[t], sizeof h.side[t], "%s %d/%d reward %+.1f", names[t], alive, f.team_size[t], f.score[t]);
+    else if (f.has_unshaped)
+      std::snprintf(h.side[t], sizeof h.side[t], "%s %d/%d reward %+.1f shaped %+.1f", names[t], alive,
+                    f.team_size[t], f.unshaped[t], f.score[t]);
+    else
+      std::snprintf(h.side[t], sizeof h.side[t], "%s %d/%d shaped %+.1f", names[t], alive, f.team_size[t], f.score[t]);
+  }
+  const IslandPresence p = presence(f);
+  if (!p.has_objective) {
+    std::snprintf(h.island, sizeof h.island, "no objective island");
+  } else {
+    std::snprintf(h.island, sizeof h.island, "island: RED %d inside, BLUE %d", p.inside[0], p.inside[1]);
+    const int prog = f.capture_holder >= 0 ? f.capture_holder & 1 : -1;
+    if (f.captured_by >= 0) {
+      std::snprintf(h.status, sizeof h.status, "captured by %s", names[f.captured_by & 1]);
+      h.status_team = f.captured_by & 1;
+      h.gauge = 1;
+    } else if (p.inside[0] > 0 && p.inside[1] > 0) {
+      // sim/capture.h: both inside freezes the stored progress.
+      if (prog >= 0 && f.capture_progress > 0)
+        std::snprintf(h.status, sizeof h.status, "contested, %s progress frozen", names[prog]);
+      else
+        std::snprintf(h.status, sizeof h.status, "contested");
+      h.gauge = prog >= 0 ? f.capture_progress : -1;
+    } else if (p.inside[0] > 0 || p.inside[1] > 0) {
+      const int holder = p.inside[0] > 0 ? 0 : 1;
+      h.status_team = holder;
+      if (prog >= 0 && prog != holder && f.capture_progress > 0) {
+        // A flip undoes the rival's stored progress first.
+        std::snprintf(h.status, sizeof h.status, "held by %s, undoing %s", names[holder], names[prog]);
+        h.status_team = prog;
+      } else {
+        std::snprintf(h.status, sizeof h.status, "held by %s", names[holder]);
+      }
+      h.gauge = f.capture_progress;
+    } else if (prog >= 0 && f.capture_progress > 0) {
+      std::snprintf(h.status, sizeof h.status, "nobody holds, %s progress decaying", names[prog]);
+      h.status_team = prog;
+      h.gauge = f.capture_progress;
+    } else {
+      std::snprintf(h.status, sizeof h.status, "nobody holds");
+    }
+  }
+  if (f.done) {
+    const char* why = f.end_reason == sim::EndReason::Capture       ? "capture"
+                      : f.end_reason == sim::EndReason::Elimination ? "elimination"
+                                                                    : "time limit";
+    if (f.winner >= 0)
+      std::snprintf(h.result, sizeof h.result, "%s wins (%s) at step %d", names[f.winner & 1], why, f.step);
+    else
+      std::snprintf(h.result, sizeof h.result, "draw (%s) at step %d", why, f.step);
+  }
+  return h;
 }
 
 }  // namespace skyisle::render

@@ -28,7 +28,13 @@ struct FrameView {
   float capture_progress = 0;
   bool contested = false;
   int captured_by = -1;
-  double score[2] = {0, 0};               // sum of each side's episode rewards so far
+  double score[2] = {0, 0};               // sum of each side's rewards so far, as recorded
+                                          // (with the `mission` profile's shaping when it is on)
+  // The same sums without the shaping term (render/reward_tally.h): the
+  // scenario's reward table alone. Known only when the frames were followed
+  // from the first one (a replay); a live world leaves it unknown.
+  double unshaped[2] = {0, 0};
+  bool has_unshaped = false;
   bool done = false;
   int winner = -1;                        // when done: -1 draw
   sim::EndReason end_reason = sim::EndReason::None;
@@ -44,6 +50,24 @@ FrameView view_of(const sim::WorldState& w);
 // `score` is the running sum of rewards up to this frame (the replay renderer keeps it).
 FrameView view_of(const sim::ReplayFrame& f, const int team_size[2], const double score[2]);
 
+// Alive units of each side whose centre is inside the objective island — the
+// counts the capture rule reads (sim/capture.h, the arena's inside test).
+struct IslandPresence {
+  bool has_objective = false;
+  int inside[2] = {0, 0};
+};
+
+// The two HUD rows as text (the builder draws them; tests read them).
+struct HudText {
+  char step[32] = "";
+  char side[2][96] = {"", ""};   // "RED 5/5  reward +12.0  shaped +3.1"
+  char island[64] = "";          // "island: RED 3 inside, BLUE 0"
+  char status[64] = "";          // "held by RED 45%", "captured by RED", "contested 40%"...
+  char result[64] = "";          // "RED wins (capture)" on the last frame, else ""
+  int status_team = -1;          // colour of the status text and gauge (-1: neutral)
+  float gauge = -1;              // capture progress drawn as a bar, 0..1; < 0: no gauge
+};
+
 class SceneBuilder {
  public:
   // Tessellates every island once (concave outlines through the GLU tessellator).
@@ -57,6 +81,16 @@ class SceneBuilder {
 
   // Builds the whole frame into `out` (cleared first, capacity kept).
   void build(const FrameView& frame, const Camera& camera, DrawList& out) const;
+
+  // Unit labels ("F3", "R1": type letter + unit index in the side), off by default.
+  void set_labels(bool on) { labels_ = on; }
+  bool labels() const { return labels_; }
+
+  IslandPresence presence(const FrameView& frame) const;
+  HudText hud_text(const FrameView& frame) const;
+  // The scenario's rewards carry potential-based shaping (profile `mission`,
+  // sim/rewards.h), so recorded rewards differ from the reward table's.
+  bool shaping() const;
 
   // Cameras that leave room for the HUD strip at the top.
   Camera default_camera(int width, int height) const;
@@ -82,6 +116,8 @@ class SceneBuilder {
   Palette palette_;
   const FontAtlas* font_;
   std::vector<IslandMesh> islands_;
+  int objective_ = -1;              // index into islands_, -1 when none
+  bool labels_ = false;
   int trail_len_ = 0;
   int last_step_ = -1;
   size_t trail_uavs_ = 0;
