@@ -45,6 +45,9 @@ FrameView view_of(const sim::WorldState& w) {
   FrameView v = common_view(w, w.team_size);
   for (size_t i = 0; i < w.uavs.size() && i < w.episode_reward.size(); ++i)
     v.score[w.uavs[i].team & 1] += w.episode_reward[i];
+  // A live world's shaping cannot be taken out afterwards (render/reward_tally.h
+  // follows a recording from its first frame); before any step there is none.
+  v.has_unshaped = w.step == 0;
   v.done = w.done();
   v.winner = w.winner;
   v.end_reason = w.end_reason;

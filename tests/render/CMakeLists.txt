@@ -7,6 +7,7 @@ set(RENDER_TESTS
   test_image_compare.cpp
   test_video_writer.cpp
   test_replay_renderer.cpp
+  test_reward_tally.cpp
   test_snapshots.cpp
 )
 add_executable(render_tests ${RENDER_TESTS})

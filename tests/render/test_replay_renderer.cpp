@@ -7,6 +7,7 @@
 #include <iterator>
 
 #include "render/frame_renderer.h"
+#include "render/frame_selection.h"
 #include "render/video_writer.h"
 #include "render/png_writer.h"
 #include "render/replay_renderer.h"
@@ -43,6 +44,31 @@ std::string fresh_dir(const std::string& name) {
   return d;
 }
 
+TEST(FrameSelection, EveryKthFromTheFirstAndAlwaysTheLast) {
+  // A won battle of 284 frames (steps 0..283) drawn with --every 5.
+  FrameSelection s{0, 283, 5};
+  EXPECT_TRUE(s.contains(0));
+  EXPECT_TRUE(s.contains(280));
+  EXPECT_FALSE(s.contains(281));
+  EXPECT_TRUE(s.contains(283));   // the final frame, with its result banner
+  EXPECT_FALSE(s.contains(284));
+  EXPECT_EQ(s.count(), 58);       // 0, 5, ..., 280, and 283
+  int n = 0;
+  for (int i = 0; i <= 283; ++i) n += s.contains(i) ? 1 : 0;
+  EXPECT_EQ(n, s.count());
+  // A length on the stride adds nothing.
+  EXPECT_EQ((FrameSelection{0, 280, 5}.count()), 57);
+  // --from/--to: the last frame of the range, not of the battle.
+  FrameSelection r{3, 20, 4};
+  EXPECT_TRUE(r.contains(3));
+  EXPECT_FALSE(r.contains(2));
+  EXPECT_TRUE(r.contains(19));
+  EXPECT_TRUE(r.contains(20));
+  EXPECT_FALSE(r.contains(21));
+  EXPECT_EQ(r.count(), 6);        // 3, 7, 11, 15, 19, 20
+  EXPECT_EQ((FrameSelection{5, 5, 7}.count()), 1);
+}
+
 TEST(ReplayRenderer, WritesEveryKthFrameNamedByStep) {
   RenderOptions o;
   o.width = 320, o.height = 200, o.every = 2;
@@ -53,16 +79,33 @@ TEST(ReplayRenderer, WritesEveryKthFrameNamedByStep) {
     last_total = total;
     EXPECT_EQ(done, calls);
   });
-  EXPECT_EQ(rep.frames, 3);
-  EXPECT_EQ(rep.pngs, 3);
-  EXPECT_EQ(calls, 3);
-  EXPECT_EQ(last_total, 3);
-  for (const char* f : {"frame_000000.png", "frame_000002.png", "frame_000004.png"}) {
+  // 0, 2, 4 and the last frame, 5.
+  EXPECT_EQ(rep.frames, 4);
+  EXPECT_EQ(rep.pngs, 4);
+  EXPECT_EQ(calls, 4);
+  EXPECT_EQ(last_total, 4);
+  for (const char* f : {"frame_000000.png", "frame_000002.png", "frame_000004.png", "frame_000005.png"}) {
     Image img = read_png(o.frames_dir + "/" + f);
     EXPECT_EQ(img.width, 320);
     EXPECT_EQ(img.height, 200);
   }
   EXPECT_FALSE(fs::exists(o.frames_dir + "/frame_000001.png"));
+}
+
+// The won battle's last frame (step 283, not on the stride of 5) is written,
+// and it is the frame render_replay_frame draws, with the result banner.
+TEST(ReplayRenderer, TheBattlesLastFrameIsDrawnWhateverTheStride) {
+  const sim::Replay r = sim::read_replay(std::string(SKYISLE_TEST_DATA) + "/render/capture_5v5.skyrep");
+  ASSERT_EQ(r.frames.back().step, 283);
+  ASSERT_TRUE(r.terminated);
+  RenderOptions o;
+  o.width = 320, o.height = 200, o.every = 5, o.from = 260;
+  o.frames_dir = fresh_dir("last_frame_every5");
+  RenderReport rep = render_replay_to_frames(r, o);
+  EXPECT_EQ(rep.frames, 6);  // 260, 265, ..., 280, 283
+  EXPECT_FALSE(fs::exists(o.frames_dir + "/frame_000285.png"));
+  ASSERT_TRUE(fs::exists(o.frames_dir + "/frame_000283.png"));
+  EXPECT_EQ(read_png(o.frames_dir + "/frame_000283.png").rgba, render_replay_frame(r, 283, 320, 200).rgba);
 }
 
 TEST(ReplayRenderer, FromToSelectsARange) {

@@ -152,9 +152,10 @@ TEST_F(SceneTest, GlyphsLandWhereTheCameraPutsTheUav) {
   EXPECT_NEAR(nose_y, c.y, 1e-3);
 }
 
-TEST_F(SceneTest, HudShowsTheCaptureInTheHoldersColour) {
+TEST_F(SceneTest, HudShowsTheHolderInItsColour) {
   sim::Scenario s = one_island_scenario();
   sim::WorldState w = battle_state();
+  w.uavs[7 + 2].x = 400, w.uavs[7 + 2].y = 250;  // one blue fighter inside the objective
   w.capture_holder = 1;
   w.capture_progress = 0.5f;
   SceneBuilder b(s, palette, font);
@@ -162,8 +163,145 @@ TEST_F(SceneTest, HudShowsTheCaptureInTheHoldersColour) {
   b.build(view_of(w), b.default_camera(640, 400), list);
   size_t blue_textured = 0;
   for (const Vertex& v : list.vertices) blue_textured += (v.u >= 0 && v.rgba == palette.blue.packed());
-  // "BLUE 7/7 +7.0" and "capture BLUE 50%": two text runs in blue, 6 vertices per glyph.
-  EXPECT_EQ(blue_textured, 6u * (std::string("BLUE7/7+7.0").size() + std::string("captureBLUE50%").size()));
+  // "BLUE 7/7 shaped +7.0" (a live world: the shaping cannot be taken out),
+  // "held by BLUE" and the gauge's "50%": three text runs in blue, 6 vertices per glyph.
+  EXPECT_EQ(blue_textured, 6u * (std::string("BLUE7/7shaped+7.0").size() + std::string("heldbyBLUE").size() +
+                                 std::string("50%").size()));
+}
+
+// The header's island line counts what the capture rule counts (sim/capture.h):
+// alive units whose centre is inside the objective's outline.
+TEST_F(SceneTest, PresenceCountsAliveUnitsInsideTheObjective) {
+  sim::Scenario s = one_island_scenario();  // ellipse 160 x 100 at (400, 250)
+  sim::WorldState w = battle_state();
+  SceneBuilder b(s, palette, font);
+  IslandPresence p = b.presence(view_of(w));
+  EXPECT_TRUE(p.has_objective);
+  EXPECT_EQ(p.inside[0], 0);
+  EXPECT_EQ(p.inside[1], 0);
+  w.uavs[0].x = 400, w.uavs[0].y = 250;
+  w.uavs[1].x = 470, w.uavs[1].y = 255;      // inside near the east tip
+  w.uavs[2].x = 470, w.uavs[2].y = 280;      // inside the box, outside the ellipse
+  w.uavs[3].x = 390, w.uavs[3].y = 240;
+  w.uavs[3].alive = false;                   // fallen inside: not counted
+  w.uavs[7 + 4].x = 350, w.uavs[7 + 4].y = 270;
+  p = b.presence(view_of(w));
+  EXPECT_EQ(p.inside[0], 2);
+  EXPECT_EQ(p.inside[1], 1);
+  EXPECT_STREQ(b.hud_text(view_of(w)).island, "island: RED 2 inside, BLUE 1");
+
+  sim::Scenario none = s;
+  none.islands[0].objective = false;
+  SceneBuilder nb(none, palette, font);
+  EXPECT_FALSE(nb.presence(view_of(w)).has_objective);
+  EXPECT_STREQ(nb.hud_text(view_of(w)).island, "no objective island");
+}
+
+TEST_F(SceneTest, HudStatusNamesWhoHoldsTheIsland) {
+  sim::Scenario s = one_island_scenario();
+  sim::WorldState w = battle_state();
+  SceneBuilder b(s, palette, font);
+  // Nobody inside, blue's progress left over: decaying, not "capture BLUE".
+  w.capture_holder = 1;
+  w.capture_progress = 0.01f;
+  HudText h = b.hud_text(view_of(w));
+  EXPECT_STREQ(h.status, "nobody holds, BLUE progress decaying");
+  EXPECT_EQ(h.status_team, 1);
+  // Red alone inside, red's progress rising.
+  w.uavs[0].x = 400, w.uavs[0].y = 250;
+  w.uavs[1].x = 410, w.uavs[1].y = 250;
+  w.capture_holder = 0;
+  w.capture_progress = 0.45f;
+  h = b.hud_text(view_of(w));
+  EXPECT_STREQ(h.island, "island: RED 2 inside, BLUE 0");
+  EXPECT_STREQ(h.status, "held by RED");
+  EXPECT_EQ(h.status_team, 0);
+  EXPECT_FLOAT_EQ(h.gauge, 0.45f);
+  // Red inside while blue's stored progress is undone first.
+  w.capture_holder = 1;
+  w.capture_progress = 0.3f;
+  EXPECT_STREQ(b.hud_text(view_of(w)).status, "held by RED, undoing BLUE");
+  // Both inside: frozen.
+  w.uavs[7].x = 390, w.uavs[7].y = 250;
+  w.contested = true;
+  EXPECT_STREQ(b.hud_text(view_of(w)).status, "contested, BLUE progress frozen");
+  // Captured, and the result on the last frame.
+  w.contested = false;
+  w.captured_by = 0;
+  w.terminated = true;
+  w.winner = 0;
+  w.end_reason = sim::EndReason::Capture;
+  h = b.hud_text(view_of(w));
+  EXPECT_STREQ(h.status, "captured by RED");
+  EXPECT_FLOAT_EQ(h.gauge, 1.0f);
+  EXPECT_STREQ(h.result, "RED wins (capture) at step 42");
+  DrawList list;
+  b.build(view_of(w), b.default_camera(640, 400), list);
+  EXPECT_EQ(list.stats.result_banners, 1);
+}
+
+TEST_F(SceneTest, HudNamesTheRewardItShows) {
+  sim::Scenario s = one_island_scenario();
+  sim::WorldState w = battle_state();
+  SceneBuilder shaped(s, palette, font);
+  ASSERT_TRUE(shaped.shaping());  // profile `mission` with approach/hold weights
+  FrameView v = view_of(w);
+  EXPECT_STREQ(shaped.hud_text(v).side[0], "RED 7/7 shaped +7.0");
+  v.has_unshaped = true;
+  v.unshaped[0] = 12.5;
+  EXPECT_STREQ(shaped.hud_text(v).side[0], "RED 7/7 reward +12.5 shaped +7.0");
+  s.rewards.profile = sim::RewardProfile::Default;  // no shaping: the recorded reward is the table's
+  SceneBuilder plain(s, palette, font);
+  EXPECT_FALSE(plain.shaping());
+  EXPECT_STREQ(plain.hud_text(v).side[1], "BLUE 7/7 reward +7.0");
+}
+
+// A captured island keeps its fill under the capturer's hatching, and that
+// side's glyphs are drawn after it (on top), so they stay visible.
+TEST_F(SceneTest, CapturedIslandIsHatchedUnderTheUnits) {
+  sim::Scenario s = one_island_scenario();
+  sim::WorldState w = battle_state();
+  w.uavs[0].x = 400, w.uavs[0].y = 250;
+  w.captured_by = 0;
+  SceneBuilder b(s, palette, font);
+  DrawList list;
+  b.build(view_of(w), b.default_camera(640, 400), list);
+  EXPECT_EQ(list.stats.hatched_islands, 1);
+  const uint32_t fill = palette.objective_fill.packed(), red = palette.red.packed();
+  const uint32_t stripe = palette.red.with_alpha(150).packed();
+  const Camera cam = b.default_camera(640, 400);
+  const PixelPoint c = cam.to_pixel({400, 250});
+  size_t fills = 0, last_stripe = 0, last_red_body = 0;
+  for (size_t i = 0; i < list.vertices.size(); ++i) {
+    const Vertex& v = list.vertices[i];
+    if (v.u >= 0) continue;
+    fills += v.rgba == fill;
+    if (v.rgba == stripe) last_stripe = i;
+    // The red unit's glyph, around its pixel position (the island outline is far away).
+    if (v.rgba == red && std::fabs(v.x - c.x) < 12 && std::fabs(v.y - c.y) < 12) last_red_body = i;
+  }
+  EXPECT_EQ(fills, b.island_triangles(0).size());  // the fill is the island's, not red
+  EXPECT_GT(last_stripe, 0u);
+  EXPECT_GT(last_red_body, last_stripe);
+  w.captured_by = -1;
+  b.build(view_of(w), b.default_camera(640, 400), list);
+  EXPECT_EQ(list.stats.hatched_islands, 0);
+}
+
+TEST_F(SceneTest, UnitLabelsOnlyWhenAsked) {
+  sim::Scenario s = one_island_scenario();
+  sim::WorldState w = battle_state();
+  w.uavs[4].alive = false;  // a fallen unit keeps a (dimmed) label beside its cross
+  SceneBuilder b(s, palette, font);
+  DrawList list;
+  b.build(view_of(w), b.default_camera(640, 400), list);
+  EXPECT_EQ(list.stats.unit_labels, 0);
+  const size_t plain = list.vertices.size();
+  b.set_labels(true);
+  b.build(view_of(w), b.default_camera(640, 400), list);
+  EXPECT_EQ(list.stats.unit_labels, 14);
+  // "R0".."F6" per side: 2 glyphs of 6 vertices and a plate of 6 per label.
+  EXPECT_EQ(list.vertices.size(), plain + 14u * (2 * 6 + 6));
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 // Regenerate: SKYISLE_UPDATE_GOLDENS=1 ctest -R Snapshot (or run render_tests).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -99,6 +100,66 @@ TEST(Snapshot, CaptureInProgress) {
   ASSERT_GT(last.capture_progress, 0.2f);
   ASSERT_LT(last.capture_progress, 1.0f);
   check_golden("capture_in_progress", render_replay_frame(r, int(r.frames.size()) - 1, kW, kH));
+}
+
+const sim::Replay& won_capture() {
+  static const sim::Replay r = sim::read_replay(std::string(SKYISLE_TEST_DATA) + "/render/capture_5v5.skyrep");
+  return r;
+}
+const Region kIsland5v5{300, 170, 240, 170};  // the objective of 5v5_rectangle and around it
+
+// The capture's last frame, zoomed: the island hatched in red, red's five
+// units visible on it, the result banner.
+TEST(Snapshot, CapturedIslandKeepsTheCapturersUnitsVisible) {
+  const sim::Replay& r = won_capture();
+  ASSERT_EQ(r.frames.back().captured_by, 0);
+  check_golden("captured_island_units", render_replay_frame(r, int(r.frames.size()) - 1, kW, kH, kIsland5v5));
+}
+
+// `render --every 5` on a battle of 283 steps: the last PNG is the final frame
+// with the result banner, not step 280.
+TEST(Snapshot, FinalFrameWithItsBannerUnderEvery) {
+  const sim::Replay& r = won_capture();
+  RenderOptions o;
+  o.width = kW, o.height = kH, o.every = 5, o.from = 250;
+  o.frames_dir = std::string(SKYISLE_TEST_OUTPUT) + "/final_every5";
+  fs::remove_all(o.frames_dir);
+  render_replay_to_frames(r, o);
+  const Image last = read_png(o.frames_dir + "/frame_000283.png");
+  check_golden("final_frame_every5", last);
+  if (updating()) return;
+  // The frame before differs (no banner, progress short of full).
+  EXPECT_FALSE(compare_with("final_frame_every5", read_png(o.frames_dir + "/frame_000280.png")).match);
+}
+
+// The header strip alone (so the tolerance is a fraction of the text): red
+// holding the island mid-capture, units inside per side, gauge, named rewards.
+Image hud_strip(const Image& frame) {
+  const int h = int(default_palette().hud_height * std::max(default_palette().min_ui_scale, float(frame.height) / 720.0f));
+  Image out(frame.width, h);
+  std::copy(frame.rgba.begin(), frame.rgba.begin() + ptrdiff_t(size_t(frame.width) * size_t(h) * 4), out.rgba.begin());
+  return out;
+}
+
+TEST(Snapshot, HeaderNamesTheHolder) {
+  const sim::Replay& r = won_capture();
+  const sim::ReplayFrame& f = r.frames[150];
+  ASSERT_EQ(f.capture_holder, 0);
+  ASSERT_GT(f.capture_progress, 0.3f);
+  check_golden("header_holder_line", hud_strip(render_replay_frame(r, 150, kW, kH)));
+  if (updating()) return;
+  // One more step of progress or a unit more inside changes it.
+  EXPECT_FALSE(compare_with("header_holder_line", hud_strip(render_replay_frame(r, 160, kW, kH))).match);
+}
+
+TEST(Snapshot, UnitLabels) {
+  int i = shot_and_jam_frame(battle());
+  ASSERT_GE(i, 0);
+  const Region fight{250, 120, 300, 260};
+  check_golden("unit_labels", render_replay_frame(battle(), i, kW, kH, fight, default_palette(), true));
+  if (updating()) return;
+  EXPECT_FALSE(compare_with("unit_labels", render_replay_frame(battle(), i, kW, kH, fight)).match)
+      << "labels off must not match the labelled golden";
 }
 
 // The goldens are sensitive: changing a palette colour makes the snapshots fail.
