@@ -15,7 +15,6 @@
 #include "render/frame_renderer.h"
 #include "render/frame_selection.h"
 #include "render/png_writer.h"
-#include "render/reward_tally.h"
 #include "render/video_writer.h"
 #include "sim/arena.h"
 
@@ -23,14 +22,13 @@ namespace skyisle::render {
 
 namespace {
 // View of frame i; adds the rewards received arriving at it (sim/replay.h) to the
-// running per-side sums (render/reward_tally.h). Frames must be visited in order from 0.
-FrameView replay_view(const sim::Replay& replay, int i, RewardTally& tally) {
+// running per-side score. Frames must be visited in order from 0.
+FrameView replay_view(const sim::Replay& replay, int i, double score[2]) {
   const sim::ReplayFrame& f = replay.frames[size_t(i)];
-  const double none[2] = {0, 0};
-  FrameView v = view_of(f, replay.header.team_size, none);
+  for (size_t u = 0; u < f.rewards.size() && u < f.uavs.size(); ++u) score[f.uavs[u].team & 1] += f.rewards[u];
+  FrameView v = view_of(f, replay.header.team_size, score);
   const bool last = i == int(replay.frames.size()) - 1;
-  tally.add(v, f.rewards, last && replay.terminated);
-  tally.fill(v);
+  v.terminal = last && replay.terminated;
   if (last && (replay.terminated || replay.truncated)) {
     v.done = true;
     v.winner = replay.metrics[0].outcome == sim::Outcome::Win   ? 0
@@ -88,7 +86,6 @@ RenderReport render_replay_to_frames(const sim::Replay& replay, const RenderOpti
   rep.gl = "OSMesa";
   const FrameSelection selection{opt.from, last, opt.every};
   const int total = selection.count();
-  const int trail = int(scene.palette().trail_length);
   int threads = opt.encode_threads;
   if (threads < 0) threads = std::clamp(int(std::thread::hardware_concurrency()), 1, 4);
   std::unique_ptr<FramePipeline> pipeline;
@@ -100,7 +97,7 @@ RenderReport render_replay_to_frames(const sim::Replay& replay, const RenderOpti
     po.png_threads = threads;
     pipeline = std::make_unique<FramePipeline>(po);
   }
-  RewardTally tally(replay.header.scenario);
+  double score[2] = {0, 0};
   Image serial_img;
   std::vector<unsigned char> png;
   char name[64];
@@ -108,9 +105,8 @@ RenderReport render_replay_to_frames(const sim::Replay& replay, const RenderOpti
   auto seconds_since = [](clock::time_point t) { return std::chrono::duration<double>(clock::now() - t).count(); };
   for (int i = 0; i <= last; ++i) {
     const sim::ReplayFrame& f = replay.frames[size_t(i)];
-    FrameView v = replay_view(replay, i, tally);
-    if (i < opt.from - trail) continue;  // trails need only the last few frames before `from`
-    scene.observe(v);
+    FrameView v = replay_view(replay, i, score);
+    scene.observe(v);  // every frame from 0: the HUD's reward sums follow them (render/reward_tally.h)
     if (!selection.contains(i)) continue;
     ++rep.frames;
     if (pipeline) {
@@ -159,12 +155,11 @@ Image render_replay_frame(const sim::Replay& replay, int index, int width, int h
   FrameRenderer fr(replay.header.scenario, palette);
   Camera cam = zoom ? fr.scene().region_camera(*zoom, width, height) : fr.scene().default_camera(width, height);
   fr.scene().set_labels(labels);
-  const int trail = int(fr.scene().palette().trail_length);
-  RewardTally tally(replay.header.scenario);
+  double score[2] = {0, 0};
   Image img;
   for (int i = 0; i <= index; ++i) {
-    FrameView v = replay_view(replay, i, tally);
-    if (i >= index - trail) fr.scene().observe(v);
+    FrameView v = replay_view(replay, i, score);
+    fr.scene().observe(v);
     if (i == index) fr.render(v, cam, img);
   }
   return img;
@@ -177,6 +172,7 @@ Image render_initial_state(const sim::Scenario& scenario, uint64_t seed, int wid
   FrameRenderer fr(scenario, palette);
   Camera cam = zoom ? fr.scene().region_camera(*zoom, width, height) : fr.scene().default_camera(width, height);
   FrameView v = view_of(arena.state());
+  fr.scene().observe(v);  // step 0: the HUD's reward sums start here
   Image img;
   fr.render(v, cam, img);
   return img;

@@ -16,40 +16,37 @@ RewardTally::RewardTally(const sim::Scenario& scenario) : params_(scenario.rewar
   inputs_.diagonal = std::max(1.0, std::hypot(scenario.map_size.x, scenario.map_size.y));
 }
 
-void RewardTally::potential_of(const FrameView& f, bool terminal, std::vector<float>& out) {
-  out.assign(f.uavs.size(), 0.0f);
+void RewardTally::potential_of(std::span<const sim::UavState> uavs, int capture_holder, float capture_progress,
+                               bool terminal, std::vector<float>& out) {
+  out.assign(uavs.size(), 0.0f);
   if (terminal) return;
-  state_.uavs.assign(f.uavs.begin(), f.uavs.end());
-  state_.capture_holder = f.capture_holder;
-  state_.capture_progress = f.capture_progress;
+  state_.uavs.assign(uavs.begin(), uavs.end());
+  state_.capture_holder = capture_holder;
+  state_.capture_progress = capture_progress;
   inputs_.potential = std::span<float>(out);
   sim::reset_potential(params_, state_, inputs_, std::span<float>(out));  // 0 when shaping is off
 }
 
-void RewardTally::add(const FrameView& f, std::span<const float> rewards, bool terminal) {
-  if (first_ || f.step == 0) {
-    first_ = false;
+void RewardTally::add(int step, std::span<const sim::UavState> uavs, int capture_holder, float capture_progress,
+                      std::span<const float> rewards, bool terminal) {
+  if (step == 0) {
+    valid_ = true;
     recorded_[0] = recorded_[1] = unshaped_[0] = unshaped_[1] = 0;
-    potential_of(f, terminal, phi_);
-  } else {
-    potential_of(f, terminal, next_);
+    potential_of(uavs, capture_holder, capture_progress, terminal, phi_);
+  } else if (valid_ && step == step_ + 1) {
+    potential_of(uavs, capture_holder, capture_progress, terminal, next_);
     const float gamma = float(params_.shaping_gamma);
-    for (size_t u = 0; u < rewards.size() && u < f.uavs.size(); ++u) {
-      const int t = f.uavs[u].team & 1;
+    for (size_t u = 0; u < rewards.size() && u < uavs.size(); ++u) {
+      const int t = uavs[u].team & 1;
       const float before = u < phi_.size() ? phi_[u] : 0.0f;
       recorded_[t] += rewards[u];
       unshaped_[t] += rewards[u] - (gamma * next_[u] - before);
     }
     phi_.swap(next_);
+  } else if (step != step_) {
+    valid_ = false;
   }
-}
-
-void RewardTally::fill(FrameView& f) const {
-  for (int t = 0; t < 2; ++t) {
-    f.score[t] = recorded_[t];
-    f.unshaped[t] = unshaped_[t];
-  }
-  f.has_unshaped = true;
+  step_ = step;
 }
 
 }  // namespace skyisle::render

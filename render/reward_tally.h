@@ -1,15 +1,14 @@
-// render/reward_tally.h — each side's reward so far, as recorded and without
-// the potential-based shaping, for the HUD. A recording stores the rewards the
-// learner received (sim/rewards.h: with profile `mission` they include
-// F_i = shaping_gamma * Phi_i(s') - Phi_i(s)); Phi_i depends only on what a
-// frame records (positions, alive, capture holder and progress), so the
+// render/reward_tally.h — each side's reward so far without the
+// potential-based shaping, for the HUD. A recording (and a live world) holds
+// the rewards the learner received (sim/rewards.h: with profile `mission` they
+// include F_i = shaping_gamma * Phi_i(s') - Phi_i(s)); Phi_i depends only on
+// what a frame records (positions, alive, capture holder and progress), so the
 // shaping of every step can be recomputed and taken out, leaving the reward
 // table's part (kills, detections, losses, capture, win/loss, survival).
 #pragma once
 #include <span>
 #include <vector>
 
-#include "render/scene.h"
 #include "sim/rewards.h"
 #include "sim/scenario.h"
 #include "sim/world.h"
@@ -20,26 +19,30 @@ class RewardTally {
  public:
   explicit RewardTally(const sim::Scenario& scenario);
 
-  // Frames in order from the first (step 0, which resets the sums). `rewards`:
-  // per unit, received arriving at this frame; `terminal`: the battle ended
-  // here by elimination or capture (Phi is 0 in a terminal state), not by the
-  // time limit.
-  void add(const FrameView& frame, std::span<const float> rewards, bool terminal);
-  // Copies the sums into the view (score = as recorded; unshaped = without shaping).
-  void fill(FrameView& frame) const;
+  // One state after another from step 0 (which restarts the sums); a state that
+  // does not follow the last one (a seek, a first state past 0) stops the
+  // tally until the next step 0. `rewards`: per unit, received arriving at this
+  // state; `terminal`: the battle ended here by elimination or capture (Phi is
+  // 0 in a terminal state), not by the time limit.
+  void add(int step, std::span<const sim::UavState> uavs, int capture_holder, float capture_progress,
+           std::span<const float> rewards, bool terminal);
 
+  // The sums are those of the state at `step`, followed from step 0.
+  bool covers(int step) const { return valid_ && step == step_; }
   double recorded(int team) const { return recorded_[team & 1]; }
   double unshaped(int team) const { return unshaped_[team & 1]; }
 
  private:
-  void potential_of(const FrameView& frame, bool terminal, std::vector<float>& out);
+  void potential_of(std::span<const sim::UavState> uavs, int capture_holder, float capture_progress,
+                    bool terminal, std::vector<float>& out);
 
   sim::RewardParams params_;
   sim::RewardInputs inputs_;
-  bool first_ = true;
+  bool valid_ = false;
+  int step_ = -1;
   double recorded_[2] = {0, 0}, unshaped_[2] = {0, 0};
-  sim::WorldState state_;          // the fields Phi reads, copied from the frame
-  std::vector<float> phi_, next_;  // Phi per unit of the previous / this frame
+  sim::WorldState state_;          // the fields Phi reads, copied from the state
+  std::vector<float> phi_, next_;  // Phi per unit of the previous / this state
 };
 
 }  // namespace skyisle::render

@@ -45,9 +45,8 @@ FrameView view_of(const sim::WorldState& w) {
   FrameView v = common_view(w, w.team_size);
   for (size_t i = 0; i < w.uavs.size() && i < w.episode_reward.size(); ++i)
     v.score[w.uavs[i].team & 1] += w.episode_reward[i];
-  // A live world's shaping cannot be taken out afterwards (render/reward_tally.h
-  // follows a recording from its first frame); before any step there is none.
-  v.has_unshaped = w.step == 0;
+  v.rewards = w.reward;
+  v.terminal = w.terminated;
   v.done = w.done();
   v.winner = w.winner;
   v.end_reason = w.end_reason;
@@ -58,6 +57,7 @@ FrameView view_of(const sim::ReplayFrame& f, const int team_size[2], const doubl
   FrameView v = common_view(f, team_size);
   v.score[0] = score[0];
   v.score[1] = score[1];
+  v.rewards = f.rewards;
   return v;
 }
 
@@ -228,7 +228,7 @@ PixelPoint local(PixelPoint c, float ang, float fwd, float side, float s) {
 
 // ---------------------------------------------------------------- builder
 SceneBuilder::SceneBuilder(const sim::Scenario& scenario, const Palette& palette, const FontAtlas& font)
-    : scenario_(scenario), palette_(palette), font_(&font) {
+    : scenario_(scenario), palette_(palette), font_(&font), tally_(scenario) {
   islands_.reserve(scenario.islands.size());
   for (const auto& isl : scenario.islands) {
     IslandMesh m;
@@ -278,6 +278,7 @@ void SceneBuilder::clear_trails() {
 }
 
 void SceneBuilder::observe(const FrameView& f) {
+  tally_.add(f.step, f.uavs, f.capture_holder, f.capture_progress, f.rewards, f.terminal);
   if (trail_len_ == 0) return;
   if (trail_uavs_ != f.uavs.size()) {
     trail_uavs_ = f.uavs.size();
@@ -599,9 +600,9 @@ HudText SceneBuilder::hud_text(const FrameView& f) const {
     // "reward" is the table's part and "shaped" what the learner received.
     if (!shaping())
       std::snprintf(h.side[t], sizeof h.side[t], "%s %d/%d reward %+.1f", names[t], alive, f.team_size[t], f.score[t]);
-    else if (f.has_unshaped)
+    else if (tally_.covers(f.step))
       std::snprintf(h.side[t], sizeof h.side[t], "%s %d/%d reward %+.1f shaped %+.1f", names[t], alive,
-                    f.team_size[t], f.unshaped[t], f.score[t]);
+                    f.team_size[t], tally_.unshaped(t), f.score[t]);
     else
       std::snprintf(h.side[t], sizeof h.side[t], "%s %d/%d shaped %+.1f", names[t], alive, f.team_size[t], f.score[t]);
   }

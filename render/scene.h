@@ -10,6 +10,7 @@
 #include "render/camera.h"
 #include "render/draw_list.h"
 #include "render/palette.h"
+#include "render/reward_tally.h"
 #include "render/text.h"
 #include "sim/replay.h"
 #include "sim/scenario.h"
@@ -30,11 +31,8 @@ struct FrameView {
   int captured_by = -1;
   double score[2] = {0, 0};               // sum of each side's rewards so far, as recorded
                                           // (with the `mission` profile's shaping when it is on)
-  // The same sums without the shaping term (render/reward_tally.h): the
-  // scenario's reward table alone. Known only when the frames were followed
-  // from the first one (a replay); a live world leaves it unknown.
-  double unshaped[2] = {0, 0};
-  bool has_unshaped = false;
+  std::span<const float> rewards;         // per uav, received arriving at this state
+  bool terminal = false;                  // ended here by elimination or capture (not the time limit)
   bool done = false;
   int winner = -1;                        // when done: -1 draw
   sim::EndReason end_reason = sim::EndReason::None;
@@ -74,8 +72,11 @@ class SceneBuilder {
   // `font` must outlive the builder.
   SceneBuilder(const sim::Scenario& scenario, const Palette& palette, const FontAtlas& font);
 
-  // Feeds the trail history. Consecutive steps extend the trails; any jump
-  // (seek, new episode) restarts them at the current positions.
+  // Feeds the trail history and the HUD's reward sums. Consecutive steps extend
+  // the trails; any jump (seek, new episode) restarts them at the current
+  // positions. The sums without shaping (render/reward_tally.h) are known for
+  // states followed one by one from step 0; after a seek the HUD shows the
+  // recorded ("shaped") sums only.
   void observe(const FrameView& frame);
   void clear_trails();
 
@@ -116,6 +117,7 @@ class SceneBuilder {
   Palette palette_;
   const FontAtlas* font_;
   std::vector<IslandMesh> islands_;
+  RewardTally tally_;
   int objective_ = -1;              // index into islands_, -1 when none
   bool labels_ = false;
   int trail_len_ = 0;

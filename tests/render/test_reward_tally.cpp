@@ -38,10 +38,10 @@ sim::Replay record(const sim::Scenario& s, const std::string& path) {
 void tally(const sim::Replay& r, RewardTally& t, int upto) {
   for (int i = 0; i <= upto; ++i) {
     const auto& f = r.frames[size_t(i)];
-    const double none[2] = {0, 0};
-    t.add(view_of(f, r.header.team_size, none), f.rewards,
+    t.add(f.step, f.uavs, f.capture_holder, f.capture_progress, f.rewards,
           i + 1 == int(r.frames.size()) && r.terminated);
   }
+  ASSERT_TRUE(t.covers(r.frames[size_t(upto)].step));
 }
 
 TEST(RewardTally, UnshapedIsTheRewardOfTheSameBattleWithoutShaping) {
@@ -72,6 +72,31 @@ TEST(RewardTally, UnshapedIsTheRewardOfTheSameBattleWithoutShaping) {
     }
   }
   EXPECT_GT(shaping_seen, 1.0) << "the shaped run's rewards carry shaping";
+}
+
+// A state that does not follow the last one (a seek) stops the tally until step 0.
+TEST(RewardTally, ASeekStopsTheTallyUntilStepZero) {
+  sim::Scenario s = sim::one_island_scenario("tally", 1);
+  std::vector<sim::UavState> uavs(2);
+  uavs[1].team = 1;
+  uavs[0].alive = uavs[1].alive = true;
+  const float r[2] = {1.0f, 2.0f};
+  RewardTally t(s);
+  EXPECT_FALSE(t.covers(0));
+  t.add(0, uavs, -1, 0, {}, false);
+  t.add(1, uavs, -1, 0, r, false);
+  EXPECT_TRUE(t.covers(1));
+  EXPECT_DOUBLE_EQ(t.recorded(0), 1.0);
+  EXPECT_DOUBLE_EQ(t.recorded(1), 2.0);
+  t.add(1, uavs, -1, 0, r, false);  // the same state again: nothing added
+  EXPECT_DOUBLE_EQ(t.recorded(0), 1.0);
+  t.add(7, uavs, -1, 0, r, false);  // a jump
+  EXPECT_FALSE(t.covers(7));
+  t.add(8, uavs, -1, 0, r, false);
+  EXPECT_FALSE(t.covers(8));
+  t.add(0, uavs, -1, 0, {}, false);
+  EXPECT_TRUE(t.covers(0));
+  EXPECT_DOUBLE_EQ(t.recorded(0), 0.0);
 }
 
 }  // namespace

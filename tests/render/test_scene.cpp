@@ -245,15 +245,28 @@ TEST_F(SceneTest, HudNamesTheRewardItShows) {
   sim::WorldState w = battle_state();
   SceneBuilder shaped(s, palette, font);
   ASSERT_TRUE(shaped.shaping());  // profile `mission` with approach/hold weights
+  // Not followed from step 0 (a seek, a live world met mid-battle): the
+  // recorded sums only, named as shaped.
   FrameView v = view_of(w);
   EXPECT_STREQ(shaped.hud_text(v).side[0], "RED 7/7 shaped +7.0");
-  v.has_unshaped = true;
-  v.unshaped[0] = 12.5;
-  EXPECT_STREQ(shaped.hud_text(v).side[0], "RED 7/7 reward +12.5 shaped +7.0");
+  // Followed from step 0: the shaping is taken out. Nobody moves and nobody
+  // holds, so each unit's shaping is (gamma - 1) * Phi and the table's part of
+  // the 0.5 received per unit is 0.5 - (gamma - 1) * Phi.
+  w.step = 0;
+  shaped.observe(view_of(w));
+  w.step = 1;
+  w.reward.assign(w.uavs.size(), 0.5f);
+  v = view_of(w);
+  v.score[0] = v.score[1] = 3.5;
+  shaped.observe(v);
+  const HudText h = shaped.hud_text(v);
+  EXPECT_NE(std::string(h.side[0]).find("RED 7/7 reward +"), std::string::npos) << h.side[0];
+  EXPECT_NE(std::string(h.side[0]).find(" shaped +3.5"), std::string::npos) << h.side[0];
+  EXPECT_EQ(std::string(h.side[0]).find("reward +3.5"), std::string::npos) << "shaping taken out: " << h.side[0];
   s.rewards.profile = sim::RewardProfile::Default;  // no shaping: the recorded reward is the table's
   SceneBuilder plain(s, palette, font);
   EXPECT_FALSE(plain.shaping());
-  EXPECT_STREQ(plain.hud_text(v).side[1], "BLUE 7/7 reward +7.0");
+  EXPECT_STREQ(plain.hud_text(v).side[1], "BLUE 7/7 reward +3.5");
 }
 
 // A captured island keeps its fill under the capturer's hatching, and that
