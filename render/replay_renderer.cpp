@@ -27,9 +27,7 @@ FrameView replay_view(const sim::Replay& replay, int i, double score[2]) {
   const sim::ReplayFrame& f = replay.frames[size_t(i)];
   for (size_t u = 0; u < f.rewards.size() && u < f.uavs.size(); ++u) score[f.uavs[u].team & 1] += f.rewards[u];
   FrameView v = view_of(f, replay.header.team_size, score);
-  const bool last = i == int(replay.frames.size()) - 1;
-  v.terminal = last && replay.terminated;
-  if (last && (replay.terminated || replay.truncated)) {
+  if (i == int(replay.frames.size()) - 1 && (replay.terminated || replay.truncated)) {
     v.done = true;
     v.winner = replay.metrics[0].outcome == sim::Outcome::Win   ? 0
                : replay.metrics[1].outcome == sim::Outcome::Win ? 1

@@ -46,7 +46,6 @@ FrameView view_of(const sim::WorldState& w) {
   for (size_t i = 0; i < w.uavs.size() && i < w.episode_reward.size(); ++i)
     v.score[w.uavs[i].team & 1] += w.episode_reward[i];
   v.rewards = w.reward;
-  v.terminal = w.terminated;
   v.done = w.done();
   v.winner = w.winner;
   v.end_reason = w.end_reason;
@@ -278,7 +277,10 @@ void SceneBuilder::clear_trails() {
 }
 
 void SceneBuilder::observe(const FrameView& f) {
-  tally_.add(f.step, f.uavs, f.capture_holder, f.capture_progress, f.rewards, f.terminal);
+  // Elimination and capture end the battle in a terminal state (Phi = 0); the
+  // time limit does not (sim/rewards.h).
+  const bool terminal = f.done && (f.end_reason == sim::EndReason::Elimination || f.end_reason == sim::EndReason::Capture);
+  tally_.add(f.step, f.uavs, f.capture_holder, f.capture_progress, f.rewards, terminal);
   if (trail_len_ == 0) return;
   if (trail_uavs_ != f.uavs.size()) {
     trail_uavs_ = f.uavs.size();

@@ -32,7 +32,6 @@ struct FrameView {
   double score[2] = {0, 0};               // sum of each side's rewards so far, as recorded
                                           // (with the `mission` profile's shaping when it is on)
   std::span<const float> rewards;         // per uav, received arriving at this state
-  bool terminal = false;                  // ended here by elimination or capture (not the time limit)
   bool done = false;
   int winner = -1;                        // when done: -1 draw
   sim::EndReason end_reason = sim::EndReason::None;
