@@ -64,8 +64,57 @@ EntitySlots check_entity_unit(const EntityUnit& u, const AgentSpec& a, int i) {
 
 }  // namespace
 
+EntityCriticShape entity_critic_shape(const std::vector<AgentSpec>& agents, const EntityTeam& team, int i,
+                                      int critic_obs, int hidden, int width) {
+  int total_obs = critic_obs, total_act = 0;
+  std::vector<int> obs_off, act_off;
+  for (const auto& a : agents) {
+    obs_off.push_back(total_obs - critic_obs);
+    act_off.push_back(total_act);
+    total_obs += a.obs_dim;
+    total_act += a.action_dim();
+  }
+  EntityCriticShape c;
+  c.row = total_obs + total_act;
+  c.obs_offset = obs_off[size_t(i)];
+  c.obs = check_entity_unit(team.units[size_t(i)], agents[size_t(i)], i);
+  c.act_offset = total_obs + act_off[size_t(i)];
+  c.heads = team.units[size_t(i)].heads;
+  for (int j = 0; j < int(agents.size()); ++j) {
+    if (j == i) continue;
+    const EntityUnit& u = team.units[size_t(j)];
+    c.allies.push_back({obs_off[size_t(j)], u.slots.own_size, u.recon, total_obs + act_off[size_t(j)], u.heads});
+  }
+  c.radar_choices = team.radar_choices;
+  c.jammer_choices = team.jammer_choices;
+  c.hidden = hidden;
+  c.width = width;
+  return c;
+}
+
 Maddpg::Maddpg(std::vector<AgentSpec> agents, const MaddpgConfig& cfg, WorkerPool* pool, EntityTeam team)
     : agents_(std::move(agents)), cfg_(cfg), team_(std::move(team)), pool_(pool) {
+  check_and_lay_out();
+  build_groups();
+  total_obs_ += cfg_.critic_obs;
+  for (int i = 0; i < num_agents(); ++i) build_agent(i);
+  if (entity()) {
+    // One set of tensors per type: the type's first agent's initialisation.
+    for (const auto& g : groups_) {
+      share_from(g.front());
+      mean_grad_.emplace_back(std::max(nets_[size_t(g.front())]->actor->num_params(),
+                                       nets_[size_t(g.front())]->critic->num_params()),
+                              0.0f);
+    }
+  }
+  for (int i = 0; i < num_agents(); ++i) all_agents_.push_back(i);
+  const size_t B = size_t(cfg_.max_batch), D = size_t(critic_input());
+  crit_in_.assign(B * D, 0.0f);
+  crit_next_in_.assign(B * D, 0.0f);
+}
+
+// The configuration's checks and the agents' offsets in a replay row.
+void Maddpg::check_and_lay_out() {
   if (agents_.empty()) throw std::invalid_argument("Maddpg: no agents");
   if (cfg_.max_batch < 1) throw std::invalid_argument("Maddpg: max_batch must be >= 1");
   for (const auto& a : agents_) {
@@ -91,7 +140,13 @@ Maddpg::Maddpg(std::vector<AgentSpec> agents, const MaddpgConfig& cfg, WorkerPoo
                                   std::to_string(team_.units.size()) + " for " + std::to_string(agents_.size()) +
                                   " agents)");
     if (cfg_.update_agents < 0) throw std::invalid_argument("Maddpg: update_agents must be >= 0");
-    // Groups by unit type, in agent order (fighters before recon when both are present).
+  }
+}
+
+// network_groups(): each agent alone (the paper's), or one group per unit type
+// (entity networks), in agent order: fighters before recon when both are present.
+void Maddpg::build_groups() {
+  if (entity()) {
     for (bool recon : {false, true}) {
       std::vector<int> g;
       for (int i = 0; i < num_agents(); ++i)
@@ -101,101 +156,73 @@ Maddpg::Maddpg(std::vector<AgentSpec> agents, const MaddpgConfig& cfg, WorkerPoo
     chosen_.resize(groups_.size());
     for (auto& c : chosen_) c.reserve(agents_.size());
     chosen_all_.reserve(agents_.size());
+  } else {
+    for (int i = 0; i < num_agents(); ++i) groups_.push_back({i});
   }
-  if (!entity())
-    for (int i = 0; i < num_agents(); ++i) groups_.push_back({i});  // the paper's: one agent per network
   group_of_.resize(agents_.size());
   for (size_t g = 0; g < groups_.size(); ++g)
     for (int i : groups_[g]) group_of_[size_t(i)] = int(g);
-  total_obs_ += cfg_.critic_obs;
+}
+
+// Agent i's four networks (initialised from its own seed), optimisers, rng and
+// update workspace at max_batch.
+void Maddpg::build_agent(int i) {
+  const AgentSpec& a = agents_[size_t(i)];
   const int D = critic_input();
   const size_t B = size_t(cfg_.max_batch);
-  const std::vector<int> hidden = {cfg_.hidden, cfg_.hidden};
-  // Critics read crit_in_ in place and need input gradients only for one
-  // agent's actions (dQ/da_i): lean networks, whose workspace does not grow with D.
-  int widest_action = 0;
-  for (const auto& a : agents_) widest_action = std::max(widest_action, a.action_dim());
-  // Entity networks: agent i's critic shape (its row offsets and its allies').
-  auto critic_shape = [&](int i) {
-    EntityCriticShape c;
-    c.row = D;
-    c.obs_offset = obs_off_[size_t(i)];
-    c.obs = check_entity_unit(team_.units[size_t(i)], agents_[size_t(i)], i);
-    c.act_offset = total_obs_ + act_off_[size_t(i)];
-    c.heads = team_.units[size_t(i)].heads;
-    for (int j = 0; j < num_agents(); ++j) {
-      if (j == i) continue;
-      const EntityUnit& u = team_.units[size_t(j)];
-      c.allies.push_back({obs_off_[size_t(j)], u.slots.own_size, u.recon, total_obs_ + act_off_[size_t(j)], u.heads});
-    }
-    c.radar_choices = team_.radar_choices;
-    c.jammer_choices = team_.jammer_choices;
-    c.hidden = cfg_.hidden;
-    c.width = cfg_.entity_width;
-    return c;
-  };
-  for (int i = 0; i < num_agents(); ++i) {
-    const AgentSpec& a = agents_[size_t(i)];
-    auto n = std::make_unique<AgentNets>();
-    if (entity()) {
-      const EntityActorShape as{check_entity_unit(team_.units[size_t(i)], a, i), team_.units[size_t(i)].heads,
-                                cfg_.hidden, cfg_.entity_width};
-      n->actor = std::make_unique<EntityActor>(as, cfg_.max_batch);
-      n->target_actor = std::make_unique<EntityActor>(as, cfg_.max_batch, true);
-      const EntityCriticShape cs = critic_shape(i);
-      n->critic = std::make_unique<EntityCritic>(cs, cfg_.max_batch);
-      n->target_critic = std::make_unique<EntityCritic>(cs, cfg_.max_batch, true);
-    } else {
-      n->actor = std::make_unique<Mlp>(MlpShape{a.obs_dim, hidden, a.action_dim()}, cfg_.max_batch);
-      n->critic = std::make_unique<Mlp>(MlpShape{D, hidden, 1}, cfg_.max_batch, widest_action);
-      n->target_actor = std::make_unique<Mlp>(MlpShape{a.obs_dim, hidden, a.action_dim()}, cfg_.max_batch);
-      n->target_critic = std::make_unique<Mlp>(MlpShape{D, hidden, 1}, cfg_.max_batch, 0);
-    }
-    // Independent streams per agent and network, all derived from one seed.
-    sim::Rng init_rng(sim::mix_seed(cfg_.seed, uint64_t(3 * i)));
-    n->actor->init(init_rng);
-    n->critic->init(init_rng);
-    if (residual()) zero_last_layer(*n->actor);  // the policy starts as the expert
-    n->target_actor->copy_params_from(*n->actor);
-    n->target_critic->copy_params_from(*n->critic);
-    n->actor_opt = Adam(n->actor->num_params(), adam_config(cfg_.actor_lr, cfg_.grad_clip, cfg_.clip_mode));
-    n->critic_opt = Adam(n->critic->num_params(), adam_config(cfg_.critic_lr, cfg_.grad_clip, cfg_.clip_mode));
-    if (cfg_.clip_mode == ClipMode::PerTensor) {
-      n->actor_opt.set_segments(tensor_sizes(*n->actor));
-      n->critic_opt.set_segments(tensor_sizes(*n->critic));
-    }
-    n->rng = sim::Rng(sim::mix_seed(cfg_.seed, uint64_t(3 * i + 1)));
-    nets_.push_back(std::move(n));
-
-    AgentWork w;
-    const size_t A = size_t(a.action_dim());
-    w.obs.assign(B * size_t(a.obs_dim), 0.0f);
-    w.next_obs.assign(B * size_t(a.obs_dim), 0.0f);
-    if (entity())
-      w.own_act.assign(B * A, 0.0f);
-    else
-      w.act_in.assign(B * size_t(D), 0.0f);
-    w.raw.assign(B * A, 0.0f);
-    if (residual()) w.total.assign(B * A, 0.0f);
-    w.soft.assign(B * A, 0.0f);
-    w.d_raw.assign(B * A, 0.0f);
-    w.dq.assign(B, 0.0f);
-    w.td.assign(B, 0.0f);
-    work_.push_back(std::move(w));
-    if (residual()) forward_out_.emplace_back(B * A, 0.0f);
-  }
+  auto n = std::make_unique<AgentNets>();
   if (entity()) {
-    // One set of tensors per type: the type's first agent's initialisation.
-    for (const auto& g : groups_) {
-      share_from(g.front());
-      mean_grad_.emplace_back(std::max(nets_[size_t(g.front())]->actor->num_params(),
-                                       nets_[size_t(g.front())]->critic->num_params()),
-                              0.0f);
-    }
+    const EntityActorShape as{check_entity_unit(team_.units[size_t(i)], a, i), team_.units[size_t(i)].heads,
+                              cfg_.hidden, cfg_.entity_width};
+    n->actor = std::make_unique<EntityActor>(as, cfg_.max_batch);
+    n->target_actor = std::make_unique<EntityActor>(as, cfg_.max_batch, true);
+    const EntityCriticShape cs =
+        entity_critic_shape(agents_, team_, i, cfg_.critic_obs, cfg_.hidden, cfg_.entity_width);
+    n->critic = std::make_unique<EntityCritic>(cs, cfg_.max_batch);
+    n->target_critic = std::make_unique<EntityCritic>(cs, cfg_.max_batch, true);
+  } else {
+    // Critics read crit_in_ in place and need input gradients only for one
+    // agent's actions (dQ/da_i): lean networks, whose workspace does not grow with D.
+    int widest_action = 0;
+    for (const auto& b : agents_) widest_action = std::max(widest_action, b.action_dim());
+    const std::vector<int> hidden = {cfg_.hidden, cfg_.hidden};
+    n->actor = std::make_unique<Mlp>(MlpShape{a.obs_dim, hidden, a.action_dim()}, cfg_.max_batch);
+    n->critic = std::make_unique<Mlp>(MlpShape{D, hidden, 1}, cfg_.max_batch, widest_action);
+    n->target_actor = std::make_unique<Mlp>(MlpShape{a.obs_dim, hidden, a.action_dim()}, cfg_.max_batch);
+    n->target_critic = std::make_unique<Mlp>(MlpShape{D, hidden, 1}, cfg_.max_batch, 0);
   }
-  for (int i = 0; i < num_agents(); ++i) all_agents_.push_back(i);
-  crit_in_.assign(B * size_t(D), 0.0f);
-  crit_next_in_.assign(B * size_t(D), 0.0f);
+  // Independent streams per agent and network, all derived from one seed.
+  sim::Rng init_rng(sim::mix_seed(cfg_.seed, uint64_t(3 * i)));
+  n->actor->init(init_rng);
+  n->critic->init(init_rng);
+  if (residual()) zero_last_layer(*n->actor);  // the policy starts as the expert
+  n->target_actor->copy_params_from(*n->actor);
+  n->target_critic->copy_params_from(*n->critic);
+  n->actor_opt = Adam(n->actor->num_params(), adam_config(cfg_.actor_lr, cfg_.grad_clip, cfg_.clip_mode));
+  n->critic_opt = Adam(n->critic->num_params(), adam_config(cfg_.critic_lr, cfg_.grad_clip, cfg_.clip_mode));
+  if (cfg_.clip_mode == ClipMode::PerTensor) {
+    n->actor_opt.set_segments(tensor_sizes(*n->actor));
+    n->critic_opt.set_segments(tensor_sizes(*n->critic));
+  }
+  n->rng = sim::Rng(sim::mix_seed(cfg_.seed, uint64_t(3 * i + 1)));
+  nets_.push_back(std::move(n));
+
+  AgentWork w;
+  const size_t A = size_t(a.action_dim());
+  w.obs.assign(B * size_t(a.obs_dim), 0.0f);
+  w.next_obs.assign(B * size_t(a.obs_dim), 0.0f);
+  if (entity())
+    w.own_act.assign(B * A, 0.0f);
+  else
+    w.act_in.assign(B * size_t(D), 0.0f);
+  w.raw.assign(B * A, 0.0f);
+  if (residual()) w.total.assign(B * A, 0.0f);
+  w.soft.assign(B * A, 0.0f);
+  w.d_raw.assign(B * A, 0.0f);
+  w.dq.assign(B, 0.0f);
+  w.td.assign(B, 0.0f);
+  work_.push_back(std::move(w));
+  if (residual()) forward_out_.emplace_back(B * A, 0.0f);
 }
 
 void Maddpg::share_from(int from) {

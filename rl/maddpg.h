@@ -79,6 +79,12 @@ struct EntityTeam {
   int radar_choices = 0;
   int jammer_choices = 0;
 };
+// Agent i's entity critic (rl/entity_net.h): where its own observation and action
+// and each ally's lie in a replay row of `agents` (every agent's observation, then
+// critic_obs floats, then every agent's action). Throws std::invalid_argument when
+// a unit's slots do not match its agent.
+EntityCriticShape entity_critic_shape(const std::vector<AgentSpec>& agents, const EntityTeam& team, int i,
+                                      int critic_obs, int hidden, int width);
 
 struct MaddpgConfig {
   Architecture arch = Architecture::Paper;
@@ -199,6 +205,10 @@ class Maddpg {
   void set_updates(int64_t u) { updates_ = u; }
 
  private:
+  // Construction steps, in order (maddpg.cpp).
+  void check_and_lay_out();
+  void build_groups();
+  void build_agent(int i);
   void target_pass(int j, const MaddpgBatch& b);
   void update_agent(int i, const MaddpgBatch& b);
   // Loss means and the new priorities over the agents an update trained.
