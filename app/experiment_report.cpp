@@ -261,13 +261,11 @@ std::vector<GroupResult> aggregate(const ExperimentPlan& plan, const ExperimentS
   return groups;
 }
 
-std::vector<std::string> write_report(const ExperimentPlan& plan, const ExperimentSetting& setting,
-                                      const std::string& out_dir, const std::string& budget,
-                                      const std::string& command) {
-  const std::vector<RunResult> runs = collect_results(plan, setting, out_dir);
-  const std::vector<GroupResult> groups = aggregate(plan, setting, runs);
-  const bool paper_is_pres = plan.paper_metric == "preservation";
-  std::ostringstream md;
+namespace {
+
+// REPORT.md's opening: what was run, by which command, at which budget.
+void report_header(std::ostringstream& md, const ExperimentPlan& plan, const ExperimentSetting& setting,
+                   const std::string& budget, const std::string& command, const std::vector<RunResult>& runs) {
   md << "# Experiment `" << plan.name << "` — setting `" << setting.name << "`, budget `" << budget << "`\n\n"
      << plan.description << "\n\n";
   md << "Setting `" << setting.name << "`: " << setting.description << " Blue while red trains: `" << setting.blue
@@ -290,6 +288,12 @@ std::vector<std::string> write_report(const ExperimentPlan& plan, const Experime
         "capture rates pool the missions of all seeds: rate [95 % Wilson interval]. "
         "\"to 90 %\" = training episodes until the 5-episode moving average of the average reward "
         "first covers 90 % of the way from its start to its final level.\n\n";
+}
+
+// One table per evaluation opponent, a row per group.
+void report_evaluations(std::ostringstream& md, const ExperimentPlan& plan, const ExperimentSetting& setting,
+                        const std::vector<GroupResult>& groups) {
+  const bool paper_is_pres = plan.paper_metric == "preservation";
   for (size_t b = 0; b < setting.eval_blue.size(); ++b) {
     md << "## Evaluation against " << blue_label(setting.eval_blue[b]) << (b == 0 ? " (headline)" : "") << "\n\n";
     md << "| group | variant | seeds | average reward | preservation | win rate | capture rate | paper ("
@@ -306,8 +310,11 @@ std::vector<std::string> write_report(const ExperimentPlan& plan, const Experime
   if (setting.eval_blue.size() > 1)
     md << "The comparisons below use the headline opponent (" << blue_label(setting.eval_blue[0]) << ").\n\n";
 
-  // Improvement factors (paper Table 5) wherever a group has both maddpg and rainbow.
-  // In the plan's order; only groups where both variants have evaluated runs.
+}
+
+// Improvement factors (paper Table 5) wherever a group has both maddpg and rainbow.
+// In the plan's order; only groups where both variants have evaluated runs.
+void report_factors(std::ostringstream& md, const std::vector<GroupResult>& groups) {
   std::vector<std::pair<std::string, std::pair<const GroupResult*, const GroupResult*>>> pairs;
   for (const auto& g : groups) {
     auto it = std::find_if(pairs.begin(), pairs.end(), [&](const auto& p) { return p.first == g.group; });
@@ -333,7 +340,11 @@ std::vector<std::string> write_report(const ExperimentPlan& plan, const Experime
     }
     md << "\n";
   }
-  if (paper_is_pres && groups.size() >= 2) {
+}
+
+// The paper's ordering of preservation rates across the plan's groups.
+void report_ordering(std::ostringstream& md, const std::vector<GroupResult>& groups) {
+  {
     md << "## Ordering of preservation rates\n\n";
     bool ordered = true, all_sep = true;
     for (size_t i = 1; i < groups.size(); ++i) {
@@ -350,7 +361,12 @@ std::vector<std::string> write_report(const ExperimentPlan& plan, const Experime
        << ".\n\n";
   }
 
-  // Plots.
+}
+
+// The reward curves and the bar chart as PNGs in out_dir; returns their file names.
+std::vector<std::string> report_plots(const ExperimentPlan& plan, const std::vector<GroupResult>& groups,
+                                      const std::vector<RunResult>& runs, const std::string& out_dir) {
+  const bool paper_is_pres = plan.paper_metric == "preservation";
   std::vector<std::string> plots;
   render::GlRenderer gl(960, 540);
   render::DrawList list;
@@ -411,6 +427,12 @@ std::vector<std::string> write_report(const ExperimentPlan& plan, const Experime
     draw_png(gl, list, fs::path(out_dir) / file);
     plots.push_back(file);
   }
+  return plots;
+}
+
+// The plots, then a row per run with its training and evaluation figures.
+void report_runs(std::ostringstream& md, const ExperimentSetting& setting, const std::vector<RunResult>& runs,
+                 const std::vector<std::string>& plots) {
   md << "## Plots\n\n";
   for (const auto& p : plots) md << "![" << p << "](" << p << ")\n\n";
   md << "## Runs\n\n| run | trained episodes | training wall s |";
@@ -425,6 +447,22 @@ std::vector<std::string> write_report(const ExperimentPlan& plan, const Experime
          << (f.ok ? fmt(f.preservation) : "missing") << " |";
     md << "\n";
   }
+}
+
+}  // namespace
+
+std::vector<std::string> write_report(const ExperimentPlan& plan, const ExperimentSetting& setting,
+                                      const std::string& out_dir, const std::string& budget,
+                                      const std::string& command) {
+  const std::vector<RunResult> runs = collect_results(plan, setting, out_dir);
+  const std::vector<GroupResult> groups = aggregate(plan, setting, runs);
+  std::ostringstream md;
+  report_header(md, plan, setting, budget, command, runs);
+  report_evaluations(md, plan, setting, groups);
+  report_factors(md, groups);
+  if (plan.paper_metric == "preservation" && groups.size() >= 2) report_ordering(md, groups);
+  const std::vector<std::string> plots = report_plots(plan, groups, runs, out_dir);
+  report_runs(md, setting, runs, plots);
   sim::write_file_atomic(fs::path(out_dir) / "REPORT.md", md.str());
   return plots;
 }

@@ -100,25 +100,18 @@ void draw_arena(ImDrawList* dl, const MapView& view, const sim::Scenario& s, int
   dl->AddRect(a, b, im_colour(P.map_border), 0.0f, 0, 2.0f);
 }
 
-void draw_editor_viewport(EditorState& ed, ViewportDrag& drag, const Layout& layout) {
-  place_window(layout.viewport);
-  ImGui::Begin("Viewport", nullptr, kPanelFlags | ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse);
-  sim::Scenario& s = ed.scenario;
-  const ImVec2 avail = ImGui::GetContentRegionAvail();
-  const MapView view = MapView::fit(ImGui::GetCursorScreenPos(), ImVec2(avail.x, avail.y - 22.0f), s.map_size);
-  ImGui::SetCursorScreenPos(view.origin);
-  const ImVec2 canvas(float(s.map_size.x) * view.scale, float(s.map_size.y) * view.scale);
-  ImGui::InvisibleButton("Arena canvas", canvas);
-  track_item("Arena canvas", WidgetKind::Canvas);
-  const bool hovered = ImGui::IsItemHovered();
-  const ImVec2 mouse = ImGui::GetIO().MousePos;
-  const sim::Vec2 m = view.to_map(mouse);
-  ImDrawList* dl = ImGui::GetWindowDrawList();
-  dl->PushClipRect(view.origin, ImVec2(view.origin.x + canvas.x, view.origin.y + canvas.y), true);
-  draw_arena(dl, view, s, ed.selected);
+namespace {
 
+// The mouse on the canvas this frame: in screen pixels and in map units.
+struct CanvasMouse {
+  ImVec2 screen;
+  sim::Vec2 map;
+};
+
+// Handles of the selected island.
+void draw_selection_handles(const EditorState& ed, const MapView& view, ImDrawList* dl) {
+  const sim::Scenario& s = ed.scenario;
   const bool sel_ok = ed.selected >= 0 && ed.selected < int(s.islands.size());
-  // Handles of the selected island.
   if (sel_ok && !ed.placing_polygon) {
     const sim::Island& is = s.islands[size_t(ed.selected)];
     if (is.shape == sim::IslandShape::Polygon)
@@ -132,9 +125,15 @@ void draw_editor_viewport(EditorState& ed, ViewportDrag& drag, const Layout& lay
       dl->AddCircleFilled(h, kHandleRadiusPx, IM_COL32(255, 200, 60, 255));
     }
   }
+}
 
-  // Mouse press on the canvas: place a polygon vertex, grab a handle, or select.
-  if (ImGui::IsItemActivated()) {
+// Mouse press on the canvas: place a polygon vertex, grab a handle, or select.
+void on_canvas_press(EditorState& ed, ViewportDrag& drag, const MapView& view, const CanvasMouse& cm) {
+  sim::Scenario& s = ed.scenario;
+  const ImVec2 mouse = cm.screen;
+  const sim::Vec2 m = cm.map;
+  const bool sel_ok = ed.selected >= 0 && ed.selected < int(s.islands.size());
+  {
     if (ed.placing_polygon) {
       if (ed.polygon_draft.size() >= 3 && dist_px(mouse, view.to_screen(ed.polygon_draft.front())) <= 8.0f)
         ed.finish_polygon();
@@ -170,9 +169,15 @@ void draw_editor_viewport(EditorState& ed, ViewportDrag& drag, const Layout& lay
     }
   }
 
-  // Dragging: the island follows the mouse from its state at the press.
-  const bool drag_live = drag.kind != ViewportDrag::Kind::None && drag.island >= 0 && drag.island < int(s.islands.size());
-  if (drag_live && ImGui::IsItemActive()) {
+}
+
+// Dragging: the island follows the mouse from its state at the press.
+void on_canvas_drag(EditorState& ed, const ViewportDrag& drag, const MapView& view, ImDrawList* dl,
+                    const CanvasMouse& cm) {
+  sim::Scenario& s = ed.scenario;
+  const ImVec2 mouse = cm.screen;
+  const sim::Vec2 m = cm.map;
+  {
     sim::Island& is = s.islands[size_t(drag.island)];
     const sim::Vec2 d = snap(m - drag.start_map);
     switch (drag.kind) {
@@ -198,8 +203,12 @@ void draw_editor_viewport(EditorState& ed, ViewportDrag& drag, const Layout& lay
       }
     }
   }
-  // Release: accept the edit as one undo step, or reject an impossible polygon.
-  if (drag_live && ImGui::IsItemDeactivated()) {
+}
+
+// Release: accept the edit as one undo step, or reject an impossible polygon.
+void on_canvas_release(EditorState& ed, ViewportDrag& drag) {
+  sim::Scenario& s = ed.scenario;
+  {
     sim::Island& is = s.islands[size_t(drag.island)];
     if (drag.kind == ViewportDrag::Kind::Vertex) {
       const std::string why = sim::polygon_problem(is.vertices);
@@ -215,8 +224,13 @@ void draw_editor_viewport(EditorState& ed, ViewportDrag& drag, const Layout& lay
     drag = ViewportDrag{};
   }
 
-  // The polygon being placed.
-  if (ed.placing_polygon && !ed.polygon_draft.empty()) {
+}
+
+// The polygon being placed.
+void draw_polygon_draft(const EditorState& ed, const MapView& view, ImDrawList* dl, const CanvasMouse& cm,
+                        bool hovered) {
+  const ImVec2 mouse = cm.screen;
+  {
     for (size_t i = 0; i < ed.polygon_draft.size(); ++i) {
       const ImVec2 p = view.to_screen(ed.polygon_draft[i]);
       dl->AddCircleFilled(p, 4.0f, kSelected);
@@ -224,8 +238,12 @@ void draw_editor_viewport(EditorState& ed, ViewportDrag& drag, const Layout& lay
     }
     if (hovered) dl->AddLine(view.to_screen(ed.polygon_draft.back()), mouse, IM_COL32(255, 255, 255, 120), 1.0f);
   }
-  dl->PopClipRect();
+}
 
+// Below the canvas: the mouse's map position and the scale, and the placement hint.
+void draw_viewport_status(const EditorState& ed, const MapView& view, const ImVec2& canvas, const CanvasMouse& cm,
+                          bool hovered) {
+  const sim::Vec2 m = cm.map;
   ImGui::SetCursorScreenPos(ImVec2(view.origin.x, view.origin.y + canvas.y + 4));
   char buf[160];
   if (hovered)
@@ -237,6 +255,33 @@ void draw_editor_viewport(EditorState& ed, ViewportDrag& drag, const Layout& lay
     ImGui::SameLine();
     ui_text("Placement hint", "  placing polygon: click to add vertices, click the first one or Finish to close");
   }
+}
+
+}  // namespace
+
+void draw_editor_viewport(EditorState& ed, ViewportDrag& drag, const Layout& layout) {
+  place_window(layout.viewport);
+  ImGui::Begin("Viewport", nullptr, kPanelFlags | ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse);
+  sim::Scenario& s = ed.scenario;
+  const ImVec2 avail = ImGui::GetContentRegionAvail();
+  const MapView view = MapView::fit(ImGui::GetCursorScreenPos(), ImVec2(avail.x, avail.y - 22.0f), s.map_size);
+  ImGui::SetCursorScreenPos(view.origin);
+  const ImVec2 canvas(float(s.map_size.x) * view.scale, float(s.map_size.y) * view.scale);
+  ImGui::InvisibleButton("Arena canvas", canvas);
+  track_item("Arena canvas", WidgetKind::Canvas);
+  const bool hovered = ImGui::IsItemHovered();
+  const CanvasMouse cm{ImGui::GetIO().MousePos, view.to_map(ImGui::GetIO().MousePos)};
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  dl->PushClipRect(view.origin, ImVec2(view.origin.x + canvas.x, view.origin.y + canvas.y), true);
+  draw_arena(dl, view, s, ed.selected);
+  draw_selection_handles(ed, view, dl);
+  if (ImGui::IsItemActivated()) on_canvas_press(ed, drag, view, cm);
+  const bool drag_live = drag.kind != ViewportDrag::Kind::None && drag.island >= 0 && drag.island < int(s.islands.size());
+  if (drag_live && ImGui::IsItemActive()) on_canvas_drag(ed, drag, view, dl, cm);
+  if (drag_live && ImGui::IsItemDeactivated()) on_canvas_release(ed, drag);
+  if (ed.placing_polygon && !ed.polygon_draft.empty()) draw_polygon_draft(ed, view, dl, cm, hovered);
+  dl->PopClipRect();
+  draw_viewport_status(ed, view, canvas, cm, hovered);
   ImGui::End();
 }
 
