@@ -14,13 +14,47 @@
 namespace skyisle::rl {
 
 namespace {
+
 constexpr int kMaxNStep = 16;
+
+// Element type of the vector a column member points to.
+template <class M>
+struct ColumnElement;
+template <class V, class R>
+struct ColumnElement<V R::*> {
+  using type = typename V::value_type;
+};
+
+template <class V>
+void assign_column(V& v, size_t n, uint64_t fill) {
+  v.assign(n, typename V::value_type(fill));
 }
+
+template <class V>
+void fill_column(V& v, uint64_t fill) {
+  std::fill(v.begin(), v.end(), typename V::value_type(fill));
+}
+
+}  // namespace
 
 int AgentSpec::action_dim() const {
   int d = continuous;
   for (int h : discrete_heads) d += h;
   return d;
+}
+
+ReplayRowSizes replay_row_sizes(const std::vector<AgentSpec>& agents, size_t critic_obs, bool soft_actions) {
+  ReplayRowSizes s;
+  s.obs = critic_obs;
+  for (const AgentSpec& a : agents) {
+    s.obs += size_t(a.obs_dim);
+    s.act += size_t(a.action_dim());
+    s.cont += size_t(a.continuous);
+    s.heads += a.discrete_heads.size();
+  }
+  s.agents = agents.size();
+  s.soft_actions = soft_actions;
+  return s;
 }
 
 ReplayBatchStorage::ReplayBatchStorage(int B, size_t total_obs, size_t total_act, int num_agents)
@@ -49,6 +83,7 @@ PrioritizedReplay::PrioritizedReplay(const ReplayConfig& cfg) : cfg_(cfg) {
   if (!(cfg.gamma >= 0.0f && cfg.gamma <= 1.0f)) fail("gamma must be in [0, 1]");
   if (!(cfg.alpha >= 0.0)) fail("alpha must be >= 0");
   if (!(cfg.priority_eps > 0.0)) fail("priority_eps must be > 0");
+  size_t obs_off = 0, act_off = 0;
   for (size_t a = 0; a < cfg.agents.size(); ++a) {
     const AgentSpec& s = cfg.agents[a];
     const std::string where = "agents[" + std::to_string(a) + "]";
@@ -56,29 +91,19 @@ PrioritizedReplay::PrioritizedReplay(const ReplayConfig& cfg) : cfg_(cfg) {
     if (s.continuous < 0) fail(where + ".continuous must be >= 0");
     for (int h : s.discrete_heads)
       if (h < 1 || h > 256) fail(where + ".discrete_heads: each head needs 1..256 choices");
-    obs_off_.push_back(total_obs_);
-    act_off_.push_back(total_act_);
-    total_obs_ += size_t(s.obs_dim);
-    total_act_ += size_t(s.action_dim());
-    total_cont_ += size_t(s.continuous);
-    total_heads_ += s.discrete_heads.size();
+    obs_off_.push_back(obs_off);
+    act_off_.push_back(act_off);
+    obs_off += size_t(s.obs_dim);
+    act_off += size_t(s.action_dim());
   }
-  if (total_act_ == 0) fail("agents have no action outputs");
+  if (act_off == 0) fail("agents have no action outputs");
   if (cfg.critic_obs < 0 || cfg.critic_obs > (1 << 20)) fail("critic_obs must be in 0..1048576");
-  total_obs_ += size_t(cfg.critic_obs);
+  sizes_ = replay_row_sizes(cfg.agents, size_t(cfg.critic_obs), cfg.store_soft_actions);
   const size_t C = cfg.capacity;
-  const size_t half_w = cfg.store_soft_actions ? total_act_ : total_cont_;
-  const size_t idx_w = cfg.store_soft_actions ? 0 : total_heads_;
   // assign() zero-fills, touching every page now, so the peak RSS is reached at
   // construction and stays flat during training.
-  obs_.assign(C * total_obs_, 0);
-  act_half_.assign(C * half_w, 0);
-  act_idx_.assign(C * idx_w, 0);
-  rew_.assign(C * cfg.agents.size(), 0.0f);
-  next_.assign(C, kNone);
-  flags_.assign(C, 0);
-  stream_.assign(C, 0);
-  seq_.assign(C, 0);
+  for (const Column& c : columns())
+    visit_column(*this, c, [&](auto& v) { assign_column(v, C * c.width(sizes_), c.fill); });
   tree_ = SumTree(C);
   streams_.resize(cfg.num_streams);
   for (Stream& s : streams_) {
@@ -87,16 +112,46 @@ PrioritizedReplay::PrioritizedReplay(const ReplayConfig& cfg) : cfg_(cfg) {
   }
 }
 
+const std::vector<PrioritizedReplay::Column>& PrioritizedReplay::columns() {
+  using R = PrioritizedReplay;
+  using S = ReplayRowSizes;
+  auto one = [](const S&) { return size_t(1); };
+  static const std::vector<Column> c = {
+      {"obs", DType::F16, &R::obs_, [](const S& s) { return s.obs; }, false, 0, false,
+       "the joint observation s_t, float16 (an episode's final observation fills an obs-only slot)"},
+      {"act_half", DType::F16, &R::act_half_, [](const S& s) { return s.soft_actions ? s.act : s.cont; }, false, 0,
+       false, "the continuous action floats, or all action floats with store_soft_actions, float16"},
+      {"act_idx", DType::U8, &R::act_idx_, [](const S& s) { return s.soft_actions ? size_t(0) : s.heads; }, false, 0,
+       false, "the argmax index of each discrete head (none with store_soft_actions)"},
+      {"rew", DType::F32, &R::rew_, [](const S& s) { return s.agents; }, false, 0, false, "per-agent rewards r_t"},
+      {"next", DType::U32, &R::next_, one, true, kNone, true, "the slot of the stream's next observation"},
+      {"flags", DType::U8, &R::flags_, one, true, 0, true, "Flags: transition, terminated, truncated"},
+      {"stream", DType::U16, &R::stream_, one, true, 0, false, "the env stream that wrote the slot"},
+      {"seq", DType::U64, &R::seq_, one, true, 0, true, "global write counter (a slot overwritten since is skipped)"},
+  };
+  return c;
+}
+
+size_t PrioritizedReplay::Column::element_bytes() const {
+  return std::visit([](auto m) { return sizeof(typename ColumnElement<decltype(m)>::type); }, member);
+}
+
 size_t PrioritizedReplay::memory_bytes() const {
-  return obs_.size() * 2 + act_half_.size() * 2 + act_idx_.size() + rew_.size() * 4 +
-         next_.size() * 4 + flags_.size() + stream_.size() * 2 + seq_.size() * 8 +
-         tree_.memory_bytes();
+  size_t bytes = tree_.memory_bytes();
+  for (const Column& c : columns()) visit_column(*this, c, [&](const auto& v) { bytes += v.size() * c.element_bytes(); });
+  return bytes;
+}
+
+double PrioritizedReplay::slot_bytes(const std::vector<AgentSpec>& agents, bool prioritized, double critic_obs) {
+  const ReplayRowSizes s = replay_row_sizes(agents, size_t(critic_obs), false);
+  double bytes = 0;
+  for (const Column& c : columns()) bytes += double(c.width(s) * c.element_bytes());
+  return bytes + (prioritized ? 16.0 : 0.0);
 }
 
 void PrioritizedReplay::clear() {
-  std::fill(next_.begin(), next_.end(), kNone);
-  std::fill(flags_.begin(), flags_.end(), 0);
-  std::fill(seq_.begin(), seq_.end(), 0);
+  for (const Column& c : columns())
+    if (c.reset) visit_column(*this, c, [&](auto& v) { fill_column(v, c.fill); });
   tree_.clear();
   for (Stream& s : streams_) {
     s.last = kNone;
@@ -137,12 +192,12 @@ void PrioritizedReplay::add(int stream, const float* obs, const float* action, c
   const int A = num_agents();
 
   const uint32_t s = alloc_slot();
-  floats_to_halves(obs, total_obs_, obs_.data() + size_t(s) * total_obs_);
+  floats_to_halves(obs, sizes_.obs, obs_.data() + size_t(s) * sizes_.obs);
   if (cfg_.store_soft_actions) {
-    floats_to_halves(action, total_act_, act_half_.data() + size_t(s) * total_act_);
+    floats_to_halves(action, sizes_.act, act_half_.data() + size_t(s) * sizes_.act);
   } else {
-    uint16_t* h = act_half_.data() + size_t(s) * total_cont_;
-    uint8_t* idx = act_idx_.data() + size_t(s) * total_heads_;
+    uint16_t* h = act_half_.data() + size_t(s) * sizes_.cont;
+    uint8_t* idx = act_idx_.data() + size_t(s) * sizes_.heads;
     for (int a = 0; a < A; ++a) {
       const AgentSpec& spec = cfg_.agents[a];
       const float* row = action + act_off_[a];
@@ -185,7 +240,7 @@ void PrioritizedReplay::add(int stream, const float* obs, const float* action, c
   if (terminated || truncated) {
     if (final_obs != nullptr) {
       const uint32_t f = alloc_slot();  // obs-only slot: flags 0, never sampled
-      floats_to_halves(final_obs, total_obs_, obs_.data() + size_t(f) * total_obs_);
+      floats_to_halves(final_obs, sizes_.obs, obs_.data() + size_t(f) * sizes_.obs);
       stream_[f] = uint16_t(stream);
       if (seq_[s] == st.last_seq) next_[s] = f;
     }
@@ -202,14 +257,14 @@ void PrioritizedReplay::gather(uint32_t slot, int row, const ReplayBatch& out) c
                                 " holds no transition");
   const int A = num_agents();
   const int n = cfg_.n_step;
-  if (out.obs) halves_to_floats(obs_.data() + size_t(slot) * total_obs_, total_obs_, out.obs + size_t(row) * total_obs_);
+  if (out.obs) halves_to_floats(obs_.data() + size_t(slot) * sizes_.obs, sizes_.obs, out.obs + size_t(row) * sizes_.obs);
   if (out.actions) {
-    float* dst = out.actions + size_t(row) * total_act_;
+    float* dst = out.actions + size_t(row) * sizes_.act;
     if (cfg_.store_soft_actions) {
-      halves_to_floats(act_half_.data() + size_t(slot) * total_act_, total_act_, dst);
+      halves_to_floats(act_half_.data() + size_t(slot) * sizes_.act, sizes_.act, dst);
     } else {
-      const uint16_t* h = act_half_.data() + size_t(slot) * total_cont_;
-      const uint8_t* idx = act_idx_.data() + size_t(slot) * total_heads_;
+      const uint16_t* h = act_half_.data() + size_t(slot) * sizes_.cont;
+      const uint8_t* idx = act_idx_.data() + size_t(slot) * sizes_.heads;
       for (int a = 0; a < A; ++a) {
         const AgentSpec& spec = cfg_.agents[a];
         float* d = dst + act_off_[a];
@@ -244,11 +299,11 @@ void PrioritizedReplay::gather(uint32_t slot, int row, const ReplayBatch& out) c
   if (out.discount) out.discount[row] = r.discount;
   if (out.steps) out.steps[row] = r.steps;
   if (out.next_obs) {
-    float* d = out.next_obs + size_t(row) * total_obs_;
+    float* d = out.next_obs + size_t(row) * sizes_.obs;
     if (boot != kNone)
-      halves_to_floats(obs_.data() + size_t(boot) * total_obs_, total_obs_, d);
+      halves_to_floats(obs_.data() + size_t(boot) * sizes_.obs, sizes_.obs, d);
     else
-      std::fill_n(d, total_obs_, 0.0f);  // terminated without a stored final obs: discount is 0
+      std::fill_n(d, sizes_.obs, 0.0f);  // terminated without a stored final obs: discount is 0
   }
 }
 

@@ -31,14 +31,21 @@
 //   w = (N P(i))^-beta / max w with beta passed by the caller (annealed 0.4 -> 1).
 // Uniform mode (prioritized = false): every sampleable slot has tree value 1, so
 //   stratified sampling is uniform; IS weights are all 1; update_priorities is a no-op.
+// Columns: each per-slot array is one row of columns() (the sim/scenario_fields.h
+//   habit): its checkpoint name and dtype, its member and its elements per slot.
+//   Allocation, clear(), memory_bytes(), slot_bytes() and the checkpoint tensors
+//   (rl/replay_state_io.cpp) all walk that table, so a new column is one member,
+//   one row, and the lines of add()/gather() that use it.
 // Not thread-safe; one writer/sampler at a time.
 #pragma once
 #include <cstddef>
 #include <cstdint>
+#include <variant>
 #include <vector>
 
 #include "sim/random.h"
 #include "rl/aligned_allocator.h"
+#include "rl/safetensors.h"
 #include "rl/sum_tree.h"
 
 namespace skyisle::rl {
@@ -67,6 +74,17 @@ struct ReplayConfig {
   double priority_eps = 1e-6;
   bool store_soft_actions = false;
 };
+
+// Elements of one slot's row that a ReplayConfig implies (the column widths).
+struct ReplayRowSizes {
+  size_t obs = 0;      // joint observation floats, critic_obs included (total_obs)
+  size_t act = 0;      // joint action floats (total_act)
+  size_t cont = 0;     // continuous action floats of all agents
+  size_t heads = 0;    // discrete heads of all agents
+  size_t agents = 0;
+  bool soft_actions = false;  // ReplayConfig::store_soft_actions
+};
+ReplayRowSizes replay_row_sizes(const std::vector<AgentSpec>& agents, size_t critic_obs, bool soft_actions);
 
 // Caller-owned output buffers for one batch of B rows (row-major). Any pointer
 // may be nullptr to skip that output.
@@ -100,8 +118,8 @@ class PrioritizedReplay {
 
   const ReplayConfig& config() const { return cfg_; }
   int num_agents() const { return int(cfg_.agents.size()); }
-  size_t total_obs() const { return total_obs_; }
-  size_t total_act() const { return total_act_; }
+  size_t total_obs() const { return sizes_.obs; }
+  size_t total_act() const { return sizes_.act; }
   // Offsets of agent a's block inside a joint obs / action row.
   size_t obs_offset(int a) const { return obs_off_[a]; }
   size_t act_offset(int a) const { return act_off_[a]; }
@@ -137,6 +155,13 @@ class PrioritizedReplay {
   double priority(uint32_t slot) const { return tree_.get(slot); }  // p^alpha in tree
   // Bytes allocated for the storage arrays (for the memory report).
   size_t memory_bytes() const;
+  // Bytes one slot costs, for the trainer's memory plan and automatic buffer size
+  // (rl/trainer.cpp; docs/training.md): every column at store_soft_actions = false,
+  // plus, when prioritized, 16 bytes of the sum tree (one double of the sum tree
+  // and one of the min tree per leaf; the inner nodes are not counted, which keeps
+  // the documented automatic sizes, 500,000 slots up to 10 v 10 and 27,868 at 50 v 50).
+  // critic_obs: floats of the critic-only block (a whole number).
+  static double slot_bytes(const std::vector<AgentSpec>& agents, bool prioritized, double critic_obs = 0);
   void clear();
 
  private:
@@ -146,19 +171,40 @@ class PrioritizedReplay {
   uint32_t alloc_slot();
   void mark_ready(uint32_t slot);
 
+  // Storage, indexed by slot; columns() lists every array.
+  using HugeHalves = std::vector<uint16_t, Aligned64Allocator<uint16_t>>;
+  using ColumnMember = std::variant<HugeHalves PrioritizedReplay::*, std::vector<uint8_t> PrioritizedReplay::*,
+                                    std::vector<uint16_t> PrioritizedReplay::*, std::vector<uint32_t> PrioritizedReplay::*,
+                                    std::vector<uint64_t> PrioritizedReplay::*, std::vector<float> PrioritizedReplay::*>;
+  struct Column {
+    const char* name;                         // checkpoint tensor "{prefix}.{name}"
+    DType dtype;                              // as stored in checkpoints
+    ColumnMember member;
+    size_t (*width)(const ReplayRowSizes&);   // elements per slot
+    bool scalar;                              // one element per slot: tensor [n], else [n][width]
+    uint64_t fill;                            // every element's value at construction
+    bool reset;                               // clear() refills it (links and bookkeeping; the
+                                              // payload of a slot is written before it is read)
+    const char* doc;
+    size_t element_bytes() const;
+  };
+  static const std::vector<Column>& columns();
+  // f(the column's vector) for column c of r (const or not).
+  template <class R, class F>
+  static void visit_column(R& r, const Column& c, F&& f) {
+    std::visit([&](auto m) { f(r.*m); }, c.member);
+  }
+
   ReplayConfig cfg_;
-  size_t total_obs_ = 0, total_act_ = 0, total_cont_ = 0, total_heads_ = 0;
+  ReplayRowSizes sizes_;
   std::vector<size_t> obs_off_, act_off_;
-  // Storage, indexed by slot.
   // The two stores that grow with the team (gigabytes at 50 v 50): huge pages (rl/aligned_allocator.h).
-  std::vector<uint16_t, Aligned64Allocator<uint16_t>> obs_;       // [capacity][total_obs] float16
-  std::vector<uint16_t, Aligned64Allocator<uint16_t>> act_half_;  // [capacity][total_cont or total_act] float16
-  std::vector<uint8_t> act_idx_;     // [capacity][total_heads] argmax indices
-  std::vector<float> rew_;           // [capacity][num_agents]
-  std::vector<uint32_t> next_;       // [capacity]
-  std::vector<uint8_t> flags_;       // [capacity]
-  std::vector<uint16_t> stream_;     // [capacity]
-  std::vector<uint64_t> seq_;        // [capacity] global write counter (overwrite check)
+  HugeHalves obs_, act_half_;
+  std::vector<uint8_t> act_idx_, flags_;
+  std::vector<float> rew_;
+  std::vector<uint32_t> next_;
+  std::vector<uint16_t> stream_;
+  std::vector<uint64_t> seq_;
   SumTree tree_;
   // Per stream: last slot of the current episode and the pending (not yet
   // sampleable) transitions, as (slot, seq) in a ring of n entries.

@@ -7,36 +7,31 @@
 namespace skyisle::rl {
 namespace {
 
-template <typename T, typename Alloc>
-size_t bytes_of(const std::vector<T, Alloc>& v, size_t rows, size_t capacity) {
-  return capacity ? v.size() / capacity * rows * sizeof(T) : 0;
+// The tensor shape of n slots of a column: [n] (scalar) or [n][width].
+std::vector<int64_t> column_shape(bool scalar, size_t n, size_t width) {
+  if (scalar) return {int64_t(n)};
+  return {int64_t(n), int64_t(width)};
 }
 
 }  // namespace
 
 size_t ReplayStateIO::state_bytes(const PrioritizedReplay& r) {
-  const size_t n = r.size_, C = r.cfg_.capacity;
-  return bytes_of(r.obs_, n, C) + bytes_of(r.act_half_, n, C) + bytes_of(r.act_idx_, n, C) +
-         bytes_of(r.rew_, n, C) + n * (4 + 1 + 2 + 8 + 8);
+  size_t slot = sizeof(double);  // the sum tree's leaf ("{prefix}.leaves")
+  for (const auto& c : PrioritizedReplay::columns()) slot += c.width(r.sizes_) * c.element_bytes();
+  return r.size_ * slot;
 }
 
 void ReplayStateIO::save(const PrioritizedReplay& r, const std::string& p, SafetensorsWriter& w) {
-  const size_t n = r.size_, C = r.cfg_.capacity;
-  auto rows = [&](const auto& v) { return int64_t(C ? v.size() / C : 0); };
-  // obs and act_half hold IEEE float16 (rl/float16.h): tagged F16 so other
-  // safetensors readers decode them as numbers (files before this read as U16).
-  // The buffer's arrays are views (SafetensorsWriter::add_view): the checkpoint
-  // streams them from the buffer instead of holding a copy of it.
-  w.add_view(p + ".obs", DType::F16, {int64_t(n), rows(r.obs_)}, r.obs_.data(), n * size_t(rows(r.obs_)) * 2);
-  w.add_view(p + ".act_half", DType::F16, {int64_t(n), rows(r.act_half_)}, r.act_half_.data(),
-             n * size_t(rows(r.act_half_)) * 2);
-  w.add_view(p + ".act_idx", DType::U8, {int64_t(n), rows(r.act_idx_)}, r.act_idx_.data(),
-             n * size_t(rows(r.act_idx_)));
-  w.add_view(p + ".rew", DType::F32, {int64_t(n), rows(r.rew_)}, r.rew_.data(), n * size_t(rows(r.rew_)) * 4);
-  w.add_view(p + ".next", DType::U32, {int64_t(n)}, r.next_.data(), n * 4);
-  w.add_view(p + ".flags", DType::U8, {int64_t(n)}, r.flags_.data(), n);
-  w.add_view(p + ".stream", DType::U16, {int64_t(n)}, r.stream_.data(), n * 2);
-  w.add_view(p + ".seq", DType::U64, {int64_t(n)}, r.seq_.data(), n * 8);
+  const size_t n = r.size_;
+  // The columns are views (SafetensorsWriter::add_view): the checkpoint streams
+  // them from the buffer instead of holding a copy of it. The float16 columns are
+  // tagged F16 (rl/float16.h) so other safetensors readers decode them as numbers.
+  for (const auto& c : PrioritizedReplay::columns()) {
+    const size_t width = c.width(r.sizes_);
+    PrioritizedReplay::visit_column(r, c, [&](const auto& v) {
+      w.add_view(p + "." + c.name, c.dtype, column_shape(c.scalar, n, width), v.data(), n * width * c.element_bytes());
+    });
+  }
   std::vector<double> leaves(n);
   for (size_t i = 0; i < n; ++i) leaves[i] = r.tree_.get(i);
   w.add_f64(p + ".leaves", {int64_t(n)}, leaves.data());
@@ -61,27 +56,24 @@ void ReplayStateIO::save(const PrioritizedReplay& r, const std::string& p, Safet
 
 void ReplayStateIO::load(PrioritizedReplay& r, const std::string& p, const SafetensorsFile& f) {
   const size_t C = r.cfg_.capacity;
-  const TensorInfo& oi = f.info(p + ".next");
-  if (oi.shape.size() != 1 || oi.shape[0] < 0 || size_t(oi.shape[0]) > C)
-    throw SafetensorsError(f.source() + ": tensor '" + p + ".next': " + std::to_string(oi.shape.empty() ? -1 : oi.shape[0]) +
+  // The slot count is the length of the first column.
+  const auto& columns = PrioritizedReplay::columns();
+  const std::string first = p + "." + columns.front().name;
+  const TensorInfo& oi = f.info(first);
+  if (oi.shape.size() != (columns.front().scalar ? 1u : 2u) || oi.shape[0] < 0 || size_t(oi.shape[0]) > C)
+    throw SafetensorsError(f.source() + ": tensor '" + first + "': " + std::to_string(oi.shape.empty() ? -1 : oi.shape[0]) +
                            " slots do not fit the replay capacity " + std::to_string(C));
   const size_t n = size_t(oi.shape[0]);
-  auto rows = [&](const auto& v) { return int64_t(C ? v.size() / C : 0); };
   r.clear();
-  // float16 tensors: F16, or U16 as older checkpoints tagged them (same bits).
-  auto half = [&](const std::string& name) {
-    return f.contains(name) && f.info(name).dtype == DType::U16 ? DType::U16 : DType::F16;
-  };
-  f.read_into(p + ".obs", half(p + ".obs"), {int64_t(n), rows(r.obs_)}, r.obs_.data(), n * size_t(rows(r.obs_)) * 2);
-  f.read_into(p + ".act_half", half(p + ".act_half"), {int64_t(n), rows(r.act_half_)}, r.act_half_.data(),
-              n * size_t(rows(r.act_half_)) * 2);
-  f.read_into(p + ".act_idx", DType::U8, {int64_t(n), rows(r.act_idx_)}, r.act_idx_.data(),
-              n * size_t(rows(r.act_idx_)));
-  f.read_into(p + ".rew", DType::F32, {int64_t(n), rows(r.rew_)}, r.rew_.data(), n * size_t(rows(r.rew_)) * 4);
-  f.read_into(p + ".next", DType::U32, {int64_t(n)}, r.next_.data(), n * 4);
-  f.read_into(p + ".flags", DType::U8, {int64_t(n)}, r.flags_.data(), n);
-  f.read_into(p + ".stream", DType::U16, {int64_t(n)}, r.stream_.data(), n * 2);
-  f.read_into(p + ".seq", DType::U64, {int64_t(n)}, r.seq_.data(), n * 8);
+  for (const auto& c : columns) {
+    const std::string name = p + "." + c.name;
+    const size_t width = c.width(r.sizes_);
+    // float16 columns: F16, or U16 as older checkpoints tagged them (same bits).
+    const DType dtype = c.dtype == DType::F16 && f.contains(name) && f.info(name).dtype == DType::U16 ? DType::U16 : c.dtype;
+    PrioritizedReplay::visit_column(r, c, [&](auto& v) {
+      f.read_into(name, dtype, column_shape(c.scalar, n, width), v.data(), n * width * c.element_bytes());
+    });
+  }
   std::vector<double> leaves(n);
   f.read_f64(p + ".leaves", {int64_t(n)}, leaves.data());
   for (size_t i = 0; i < n; ++i)

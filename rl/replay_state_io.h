@@ -1,10 +1,12 @@
 // rl/replay_state_io.h — the whole replay buffer in a checkpoint, so a resumed
-// run continues bit for bit where it stopped. Only the
-// occupied part of each array is written (tensors "{prefix}.obs" ... plus the
-// per-stream n-step bookkeeping), and the sum tree is rebuilt from its leaves
-// (the tree is a pure function of its leaves, rl/sum_tree.cpp). The float16
-// arrays (observations, continuous actions) are tagged F16; files that tagged
-// them U16 still load.
+// run continues bit for bit where it stopped. Tensors, in this order: the
+// occupied slots of every column of the buffer's table (rl/prioritized_replay.cpp
+// columns(): "{prefix}.obs", ".act_half", ".act_idx", ".rew", ".next", ".flags",
+// ".stream", ".seq", each [n][width] or [n]), then ".leaves" (the sum tree is
+// rebuilt from them: it is a pure function of its leaves, rl/sum_tree.cpp),
+// ".counters", ".max_priority" and ".streams" (the per-stream n-step
+// bookkeeping). The float16 columns are tagged F16; files that tagged them U16
+// still load.
 #pragma once
 #include <cstddef>
 #include <string>

@@ -352,5 +352,23 @@ TEST(PrioritizedReplay, MemoryFootprintOfTenVersusTen) {
   EXPECT_GT(per_slot, 2.0 * 2000);  // at least the observation halves
 }
 
+TEST(PrioritizedReplay, SlotBytesIsTheColumnsAndWithPerTheTreeLeaves) {
+  // 10 agents x (200 obs floats, 2 continuous, 3 heads), 7 critic-only floats:
+  // obs 2 x 2007, act_half 2 x 20, act_idx 30, rew 4 x 10, next 4, flags 1,
+  // stream 2, seq 8 = 4139 bytes; + 16 for the sum and min tree leaves with PER.
+  std::vector<AgentSpec> agents(10, AgentSpec{200, 2, {11, 12, 11}});
+  EXPECT_EQ(PrioritizedReplay::slot_bytes(agents, false, 7), 4139.0);
+  EXPECT_EQ(PrioritizedReplay::slot_bytes(agents, true, 7), 4155.0);
+  EXPECT_EQ(PrioritizedReplay::slot_bytes(agents, true), 4141.0);
+  // The allocated columns are exactly capacity slots of slot_bytes (the tree apart).
+  ReplayConfig c;
+  c.capacity = 1000;
+  c.critic_obs = 7;
+  c.agents = agents;
+  PrioritizedReplay rb(c);
+  EXPECT_EQ(double(rb.memory_bytes() - SumTree(1000).memory_bytes()),
+            1000.0 * PrioritizedReplay::slot_bytes(agents, false, 7));
+}
+
 }  // namespace
 }  // namespace skyisle::rl
