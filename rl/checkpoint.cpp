@@ -6,6 +6,8 @@
 #include <charconv>
 #include <filesystem>
 #include <fstream>
+#include <type_traits>
+#include <variant>
 
 #include "sim/policy.h"
 
@@ -21,33 +23,67 @@ constexpr double kMaxInferenceBytes = 8.0 * 1024 * 1024 * 1024;
 
 const char* type_name(sim::UavType t) { return t == sim::UavType::Fighter ? "fighter" : "recon"; }
 
-void add_mlp(SafetensorsWriter& w, const std::string& prefix, const Network& m) {
-  for (const auto& t : m.tensors()) {
-    std::vector<int64_t> shape(t.shape.begin(), t.shape.end());
-    w.add_f32(prefix + "." + t.name, shape, m.params() + t.offset);
+// The parts of one agent in a checkpoint, in file order; every tensor is named
+// "{side}.agent{i}.{part}..." (rl/checkpoint.h). A network part stands for its
+// tensors() ("{part}.layer0.weight", "{part}.self.bias", ...), an optimiser part
+// for ".m" and ".v" (F32 [n]) and ".t" (I64 [1]), the rng for U64 [2] (state,
+// increment). `needs`: the least TeamContents that hold the part.
+struct AgentPart {
+  const char* name;
+  TeamContents needs;
+  std::variant<std::unique_ptr<Network> AgentNets::*, Adam AgentNets::*, sim::Rng AgentNets::*> member;
+};
+const AgentPart kAgentParts[] = {
+    {"actor", TeamContents::Actors, &AgentNets::actor},
+    {"critic", TeamContents::Networks, &AgentNets::critic},
+    {"target_actor", TeamContents::TrainingState, &AgentNets::target_actor},
+    {"target_critic", TeamContents::TrainingState, &AgentNets::target_critic},
+    {"actor_opt", TeamContents::TrainingState, &AgentNets::actor_opt},
+    {"critic_opt", TeamContents::TrainingState, &AgentNets::critic_opt},
+    {"rng", TeamContents::TrainingState, &AgentNets::rng},
+};
+
+// Calls io(name, dtype, shape, data, nbytes) for every tensor of the team that
+// `what` holds, in file order: each agent's parts, then "{side}.updates" (I64 [1],
+// with the critics). Saving passes a const Maddpg; loading a mutable one, and the
+// values that live outside a buffer (Adam step, rng, update count) are staged in
+// a local that io() fills and then stored back.
+template <class M, class IO>
+void for_each_team_tensor(M& m, const std::string& side, TeamContents what, IO&& io) {
+  constexpr bool loading = !std::is_const_v<M>;
+  for (int i = 0; i < m.num_agents(); ++i) {
+    auto& nets = m.nets(i);
+    for (const AgentPart& part : kAgentParts) {
+      if (what < part.needs) continue;
+      const std::string p = side + ".agent" + std::to_string(i) + "." + part.name;
+      std::visit(
+          [&](auto member) {
+            auto& x = nets.*member;
+            using X = std::decay_t<decltype(x)>;
+            if constexpr (std::is_same_v<X, std::unique_ptr<Network>>) {
+              for (const MlpTensor& t : x->tensors())
+                io(p + "." + t.name, DType::F32, std::vector<int64_t>(t.shape.begin(), t.shape.end()),
+                   x->params() + t.offset, t.size * sizeof(float));
+            } else if constexpr (std::is_same_v<X, Adam>) {
+              io(p + ".m", DType::F32, std::vector<int64_t>{int64_t(x.size())}, x.m(), x.size() * sizeof(float));
+              io(p + ".v", DType::F32, std::vector<int64_t>{int64_t(x.size())}, x.v(), x.size() * sizeof(float));
+              int64_t t = x.t();
+              io(p + ".t", DType::I64, std::vector<int64_t>{1}, &t, sizeof t);
+              if constexpr (loading) x.set_t(t);
+            } else {
+              uint64_t raw[2] = {x.state(), x.increment()};
+              io(p, DType::U64, std::vector<int64_t>{2}, raw, sizeof raw);
+              if constexpr (loading) x.set_raw(raw[0], raw[1]);
+            }
+          },
+          part.member);
+    }
   }
-}
-
-void read_mlp(const SafetensorsFile& f, const std::string& prefix, Network& m) {
-  for (const auto& t : m.tensors()) {
-    std::vector<int64_t> shape(t.shape.begin(), t.shape.end());
-    f.read_f32(prefix + "." + t.name, shape, m.params() + t.offset);
+  if (what >= TeamContents::Networks) {
+    int64_t u = m.updates();
+    io(side + ".updates", DType::I64, std::vector<int64_t>{1}, &u, sizeof u);
+    if constexpr (loading) m.set_updates(u);
   }
-}
-
-void add_adam(SafetensorsWriter& w, const std::string& prefix, const Adam& a) {
-  w.add_f32(prefix + ".m", {int64_t(a.size())}, a.m());
-  w.add_f32(prefix + ".v", {int64_t(a.size())}, a.v());
-  int64_t t = a.t();
-  w.add_i64(prefix + ".t", {1}, &t);
-}
-
-void read_adam(const SafetensorsFile& f, const std::string& prefix, Adam& a) {
-  f.read_f32(prefix + ".m", {int64_t(a.size())}, a.m());
-  f.read_f32(prefix + ".v", {int64_t(a.size())}, a.v());
-  int64_t t = 0;
-  f.read_i64(prefix + ".t", {1}, &t);
-  a.set_t(t);
 }
 
 // Refuses, before anything is allocated, metadata whose sizes exceed the limits
@@ -208,54 +244,24 @@ void check_team_compatible(const TeamSpec& c, const TeamSpec& e, const std::stri
   }
 }
 
-void add_team_tensors(SafetensorsWriter& w, const std::string& side, const Maddpg& m,
-                      bool training_state) {
-  for (int i = 0; i < m.num_agents(); ++i) {
-    const std::string p = side + ".agent" + std::to_string(i);
-    const AgentNets& n = m.nets(i);
-    add_mlp(w, p + ".actor", *n.actor);
-    add_mlp(w, p + ".critic", *n.critic);
-    if (!training_state) continue;
-    add_mlp(w, p + ".target_actor", *n.target_actor);
-    add_mlp(w, p + ".target_critic", *n.target_critic);
-    add_adam(w, p + ".actor_opt", n.actor_opt);
-    add_adam(w, p + ".critic_opt", n.critic_opt);
-    uint64_t rng[2] = {n.rng.state(), n.rng.increment()};
-    w.add_u64(p + ".rng", {2}, rng);
-  }
-  int64_t u = m.updates();
-  w.add_i64(side + ".updates", {1}, &u);
+void add_team_tensors(SafetensorsWriter& w, const std::string& side, const Maddpg& m, TeamContents what) {
+  for_each_team_tensor(m, side, what,
+                       [&](const std::string& name, DType dtype, const std::vector<int64_t>& shape, const void* data,
+                           size_t nbytes) { w.add(name, dtype, shape, data, nbytes); });
 }
 
-void read_team_tensors(const SafetensorsFile& f, const std::string& side, Maddpg& m,
-                       bool training_state) {
-  for (int i = 0; i < m.num_agents(); ++i) {
-    const std::string p = side + ".agent" + std::to_string(i);
-    AgentNets& n = m.nets(i);
-    read_mlp(f, p + ".actor", *n.actor);
-    read_mlp(f, p + ".critic", *n.critic);
-    if (!training_state) continue;
-    read_mlp(f, p + ".target_actor", *n.target_actor);
-    read_mlp(f, p + ".target_critic", *n.target_critic);
-    read_adam(f, p + ".actor_opt", n.actor_opt);
-    read_adam(f, p + ".critic_opt", n.critic_opt);
-    uint64_t rng[2];
-    f.read_u64(p + ".rng", {2}, rng);
-    n.rng.set_raw(rng[0], rng[1]);
-  }
-  int64_t u = 0;
-  f.read_i64(side + ".updates", {1}, &u);
-  m.set_updates(u);
+void read_team_tensors(const SafetensorsFile& f, const std::string& side, Maddpg& m, TeamContents what) {
+  for_each_team_tensor(m, side, what,
+                       [&](const std::string& name, DType dtype, const std::vector<int64_t>& shape, void* data,
+                           size_t nbytes) { f.read_into(name, dtype, shape, data, nbytes); });
 }
 
-void add_team_actors(SafetensorsWriter& w, const std::string& side, const Maddpg& m) {
-  for (int i = 0; i < m.num_agents(); ++i)
-    add_mlp(w, side + ".agent" + std::to_string(i) + ".actor", *m.nets(i).actor);
+void add_team_tensors(SafetensorsWriter& w, const std::string& side, const Maddpg& m, bool training_state) {
+  add_team_tensors(w, side, m, training_state ? TeamContents::TrainingState : TeamContents::Networks);
 }
 
-void read_team_actors(const SafetensorsFile& f, const std::string& side, Maddpg& m) {
-  for (int i = 0; i < m.num_agents(); ++i)
-    read_mlp(f, side + ".agent" + std::to_string(i) + ".actor", *m.nets(i).actor);
+void read_team_tensors(const SafetensorsFile& f, const std::string& side, Maddpg& m, bool training_state) {
+  read_team_tensors(f, side, m, training_state ? TeamContents::TrainingState : TeamContents::Networks);
 }
 
 void export_policy(const std::string& checkpoint, const std::string& out) {
@@ -267,13 +273,13 @@ void export_policy(const std::string& checkpoint, const std::string& out) {
     throw CheckpointError(e.what());
   }
   SafetensorsWriter w;
-  w.set_metadata("format", "skyisle.checkpoint");
-  w.set_metadata("version", "1");
+  w.set_metadata("format", kCheckpointFormat);
+  w.set_metadata("version", kCheckpointVersion);
   w.set_metadata("contents", "actors");
   w.set_metadata("source", lp.path);
   for (const char* k : {"config", "scenario", "episode", "env_steps", "variant", "red.spec"})
     if (f.metadata().count(k)) w.set_metadata(k, f.metadata().at(k));
-  add_team_actors(w, "red", *lp.nets);
+  add_team_tensors(w, "red", *lp.nets, TeamContents::Actors);
   try {
     w.write(out);
   } catch (const SafetensorsError& e) {
@@ -314,10 +320,9 @@ LoadedPolicy load_policy(const std::string& path_in, const std::string& side, in
       throw CheckpointError(std::string(e.what()) + " (not a skyisle checkpoint?)");
     }
   };
-  if (meta("format") != "skyisle.checkpoint")
-    throw CheckpointError(lp.path + ": metadata format is '" + meta("format") +
-                          "', expected skyisle.checkpoint");
-  if (meta("version") != "1")
+  if (meta("format") != kCheckpointFormat)
+    throw CheckpointError(lp.path + ": metadata format is '" + meta("format") + "', expected " + kCheckpointFormat);
+  if (meta("version") != kCheckpointVersion)
     throw CheckpointError(lp.path + ": unsupported checkpoint version " + meta("version"));
   if (!f.metadata().count(side + ".spec")) {
     std::string trained_blue;
@@ -392,10 +397,7 @@ LoadedPolicy load_policy(const std::string& path_in, const std::string& side, in
                           e.what());
   }
   try {
-    if (actors_only)
-      read_team_actors(f, side, *lp.nets);
-    else
-      read_team_tensors(f, side, *lp.nets, false);
+    read_team_tensors(f, side, *lp.nets, actors_only ? TeamContents::Actors : TeamContents::Networks);
   } catch (const SafetensorsError& e) {
     throw CheckpointError(e.what());
   }

@@ -43,8 +43,8 @@ std::string make_checkpoint(const fs::path& dir) {
   mc.max_batch = 4;
   Maddpg m(spec.agents, mc, nullptr);
   SafetensorsWriter w;
-  w.set_metadata("format", "skyisle.checkpoint");
-  w.set_metadata("version", "1");
+  w.set_metadata("format", kCheckpointFormat);
+  w.set_metadata("version", kCheckpointVersion);
   w.set_metadata("config", config_to_json(cfg));
   w.set_metadata("scenario", sim::scenario_to_json(*l.scenario));
   w.set_metadata("episode", "40");
