@@ -5,6 +5,7 @@
 # Numerical core: MLP, Adam, Gumbel-softmax heads, sum tree, PER, n-step, safetensors.
 set(RL_CORE_SOURCES
   network.cpp
+  flat_params_network.cpp
   mlp.cpp
   adam.cpp
   gumbel_softmax.cpp

@@ -113,26 +113,6 @@ int fixed_size(const HeadLayout& h) {
   return h.continuous + h.radar.size + h.jammer.size + (h.attack.size > 0 ? 1 : 0);
 }
 
-size_t add_linear(std::vector<MlpTensor>& t, size_t off, const std::string& name, int out, int in) {
-  t.push_back({name + ".weight", off, {out, in}, size_t(out) * size_t(in)});
-  off += size_t(out) * size_t(in);
-  t.push_back({name + ".bias", off, {out}, size_t(out)});
-  return off + size_t(out);
-}
-
-// rl/mlp.h's init per tensor in order: Glorot uniform weights, zero biases.
-void glorot_init(const std::vector<MlpTensor>& ts, float* p, sim::Rng& rng) {
-  for (const MlpTensor& t : ts) {
-    float* w = p + t.offset;
-    if (t.shape.size() == 2) {
-      const float a = std::sqrt(6.0f / float(t.shape[0] + t.shape[1]));
-      for (size_t i = 0; i < t.size; ++i) w[i] = rng.uniform(-a, a);
-    } else {
-      std::fill_n(w, t.size, 0.0f);
-    }
-  }
-}
-
 // Element-wise kernels over every slot encoding (B*slots columns of W floats), in
 // Eigen's packet primitives (AVX2 or SSE2 alike): Eigen 3.4 vectorises neither the
 // broadcast (m.colwise() + b).cwiseMax(0) nor select(), and per-column Eigen maps
@@ -240,57 +220,64 @@ void dense_param_grad(float* dw, float* db, const float* x, int in, int out, int
 }
 
 // Tensor indices (rl/entity_net.h order; weight 2k, bias 2k+1).
-enum ActorTensor : int { kASelf, kAFriend, kAEnemy, kATrunk0, kATrunk1, kAHead, kAQuery, kAPointer };
-enum CriticTensor : int { kCSelf, kCAlly, kCEnemy, kCTrunk0, kCTrunk1, kCOut };
+// Both networks start with the same five: the self encoder, the encoder of the
+// first pool (friends | allies), the enemy encoder and the two trunk layers.
+enum SharedTensor : int { kSelf, kPool, kEnemy, kTrunk0, kTrunk1 };
+enum ActorTensor : int { kASelf = kSelf, kAFriend = kPool, kAEnemy = kEnemy, kATrunk0 = kTrunk0,
+                         kATrunk1 = kTrunk1, kAHead, kAQuery, kAPointer };
+enum CriticTensor : int { kCSelf = kSelf, kCAlly = kPool, kCEnemy = kEnemy, kCTrunk0 = kTrunk0,
+                          kCTrunk1 = kTrunk1, kCOut };
 
-// Workspace buffers (ws_ index). Forward activations first, backward buffers after.
-enum ActorWs : size_t {
-  kAwS,      // [B][own + objective]
-  kAwXF,     // [B*F][friend_stride]
-  kAwXE,     // [B*E][enemy_stride]
-  kAwMF,     // [B*F] friend shares m_f / max(1, sum m)
-  kAwME,     // [B*E] enemy shares
-  kAwInvF,   // [B] 1 / max(1, friends present)
-  kAwInvE,   // [B]
-  kAwUF,     // [B*F][W] friend encodings
-  kAwUE,     // [B*E][W] enemy encodings v_e
-  kAwZ0,     // [B][H + 2W]
-  kAwA1,     // [B][H]
-  kAwZ,      // [B][H]
-  kAwG,      // [B][W] pointer query
-  kAwRE,     // [E][W] ReLU(v_e + g) of one row (recomputed in backward)
-  kAwOut,    // [B][out]
-  kAwDOut,   // [B][out] aligned copy of dout
-  kAwDG,     // [B][W]
-  kAwDZ,     // [B][H]
-  kAwDA1,    // [B][H]
-  kAwDZ0,    // [B][H + 2W]
-  kAwDSlot,  // [B*max(E,F)][W] encoder deltas, enemies then friends
-  kActorWsCount
+// One kind of slot of a batch, gathered: B*K slots of `in` floats, their 0/1
+// masks (turned into shares m_k / max(1, sum m) in place), the rows' 1 / max(1,
+// sum m), and the encodings [B*K][W].
+struct PooledSlots {
+  const float* x;
+  int in, K;
+  float* share;
+  float* inv;
+  float* u;
 };
-enum CriticWs : size_t {
-  kCwSC,     // [B][own + objective + a_fix]
-  kCwY,      // [B*J][ally input]
-  kCwMJ,     // [B*J] ally shares m_j / max(1, sum m)
-  kCwInvJ,   // [B]
-  kCwXE,     // [B*E][enemy_stride]
-  kCwME,     // [B*E] enemy shares
-  kCwInvE,   // [B]
-  kCwAtt,    // [B][E] a_i's per-enemy attack entries
-  kCwUJ,     // [B*J][W]
-  kCwUE,     // [B*E][W]
-  kCwZ0,     // [B][H + 3W]
-  kCwA1,     // [B][H]
-  kCwA2,     // [B][H]
-  kCwQ,      // [B]
-  kCwDQ,     // [B]
-  kCwDA2,    // [B][H]
-  kCwDA1,    // [B][H]
-  kCwDZ0,    // [B][H + 3W]
-  kCwDSlot,  // [B*max(J,E)][W]
-  kCwGOut,   // [B][heads.size] dQ/d(a_i)
-  kCriticWsCount
-};
+
+// z0 rows [0, H) = h = ReLU(W_self s + b_self), rows [H, H + W) the masked mean of
+// the first pool's encodings, rows [H + W, H + 2W) that of the enemies' (whose
+// masks are computed here: present = any non-zero float). z0 is [B][Z0w].
+void encode_and_pool(const FlatParamsNetwork& net, int B, int H, int W, const float* s, int S,
+                     const PooledSlots& pool, const PooledSlots& enemies, float* z0, int Z0w) {
+  masks_to_shares(pool.share, pool.inv, pool.K, B);
+  enemy_masks(enemies.x, enemies.in, enemies.K, B, enemies.share);
+  masks_to_shares(enemies.share, enemies.inv, enemies.K, B);
+  dense_relu(net.weight(kSelf), net.bias(kSelf), s, S, H, B, z0, Z0w);
+  dense_relu(net.weight(kPool), net.bias(kPool), pool.x, pool.in, W, B * pool.K, pool.u, W);
+  dense_relu(net.weight(kEnemy), net.bias(kEnemy), enemies.x, enemies.in, W, B * enemies.K, enemies.u, W);
+  masked_mean(pool.u, pool.share, pool.inv, W, pool.K, B, z0 + H, Z0w);
+  masked_mean(enemies.u, enemies.share, enemies.inv, W, enemies.K, B, z0 + H + W, Z0w);
+}
+
+// The first pool's encoder gradients from dz0 [Z0w x B]: through the mean
+// (rows [H, H + W)) and the encodings' ReLU; dslot [B*K][W] is scratch.
+void pool_param_grad(FlatParamsNetwork& net, int B, int H, int W, const PooledSlots& pool, const float* dz0,
+                     int Z0w, float* dslot) {
+  if (pool.K == 0) return;
+  CMatMap d(dz0, Z0w, B);
+  for (int b = 0; b < B; ++b)
+    MatMap(dslot + size_t(b) * pool.K * W, W, pool.K).noalias() =
+        d.col(b).segment(H, W) * CVecMap(pool.share + size_t(b) * pool.K, pool.K).transpose();
+  relu_grad(pool.u, dslot, dslot, size_t(B) * pool.K * W);
+  dense_param_grad(net.weight_grad(kPool), net.bias_grad(kPool), pool.x, pool.in, W, B * pool.K,
+                   CMatMap(dslot, W, B * pool.K));
+}
+
+// What the actor and the critic check alike: agent i's observation slots and
+// heads, positive widths and batch.
+void validate_network(const std::string& who, const EntitySlots& o, const HeadLayout& heads, int hidden, int width,
+                      int max_batch) {
+  validate_slots(who, o);
+  validate_heads(who, heads, o.enemy_count + 1);
+  if (hidden <= 0 || width <= 0)
+    fail(who, "hidden " + str(hidden) + " and width " + str(width) + " must be positive");
+  if (max_batch <= 0) fail(who, "max_batch must be positive, got " + str(max_batch));
+}
 
 int ally_input_width(const EntityCriticShape& s) {
   return s.ally_own + 1 + s.heads.continuous + s.radar_choices + s.jammer_choices + 1;
@@ -302,62 +289,48 @@ int ally_input_width(const EntityCriticShape& s) {
 // EntityActor
 
 EntityActor::EntityActor(const EntityActorShape& shape, int max_batch, bool forward_only)
-    : shape_(shape), max_batch_(max_batch), forward_only_(forward_only) {
-  const std::string who = "EntityActor";
-  validate_slots(who, shape.obs);
-  validate_heads(who, shape.heads, shape.obs.enemy_count + 1);
-  if (shape.hidden <= 0 || shape.width <= 0)
-    fail(who, "hidden " + str(shape.hidden) + " and width " + str(shape.width) + " must be positive");
-  if (max_batch <= 0) fail(who, "max_batch must be positive, got " + str(max_batch));
+    : FlatParamsNetwork(max_batch), shape_(shape), forward_only_(forward_only) {
+  validate_network("EntityActor", shape.obs, shape.heads, shape.hidden, shape.width, max_batch);
   const EntitySlots& o = shape.obs;
   const int H = shape.hidden, W = shape.width, F = o.friend_count, E = o.enemy_count;
   const int S = o.own_size + o.objective_size, P = fixed_size(shape.heads);
   const bool attack = shape.heads.attack.size > 0;
-  size_t off = 0;
-  off = add_linear(tensors_, off, "self", H, S);
-  off = add_linear(tensors_, off, "friend", W, o.friend_stride);
-  off = add_linear(tensors_, off, "enemy", W, o.enemy_stride);
-  off = add_linear(tensors_, off, "trunk0", H, H + 2 * W);
-  off = add_linear(tensors_, off, "trunk1", H, H);
-  off = add_linear(tensors_, off, "head", P, H);
+  add_linear("self", H, S);
+  add_linear("friend", W, o.friend_stride);
+  add_linear("enemy", W, o.enemy_stride);
+  add_linear("trunk0", H, H + 2 * W);
+  add_linear("trunk1", H, H);
+  add_linear("head", P, H);
   if (attack) {
-    off = add_linear(tensors_, off, "query", W, H);
-    off = add_linear(tensors_, off, "pointer", 1, W);
+    add_linear("query", W, H);
+    add_linear("pointer", 1, W);
   }
-  params_.assign(off, 0.0f);
-  grads_.assign(off, 0.0f);
+  allocate_params();
   const size_t MB = size_t(max_batch);
-  const size_t sizes[kActorWsCount] = {
-      MB * S,
-      MB * F * o.friend_stride,
-      MB * E * o.enemy_stride,
-      MB * F,
-      MB * E,
-      MB,
-      MB,
-      MB * F * W,
-      MB * E * W,
-      MB * (H + 2 * W),
-      MB * H,
-      MB * H,
-      attack ? MB * W : 0,
-      attack ? size_t(E) * W : 0,
-      MB * out(),
-      MB * out(),
-      attack ? MB * W : 0,
-      MB * H,
-      MB * H,
-      MB * (H + 2 * W),
-      MB * size_t(std::max(E, F)) * W,
-  };
-  ws_.resize(kActorWsCount);
   // A target network only runs forward: no backward buffers.
-  for (size_t k = 0; k < kActorWsCount; ++k) ws_[k].assign(forward_only && k >= kAwDOut ? 0 : sizes[k], 0.0f);
+  allocate_workspace({{&ws_.s, MB * S, false},
+                      {&ws_.xf, MB * F * o.friend_stride, false},
+                      {&ws_.xe, MB * E * o.enemy_stride, false},
+                      {&ws_.mf, MB * F, false},
+                      {&ws_.me, MB * E, false},
+                      {&ws_.invf, MB, false},
+                      {&ws_.inve, MB, false},
+                      {&ws_.uf, MB * F * W, false},
+                      {&ws_.ue, MB * E * W, false},
+                      {&ws_.z0, MB * (H + 2 * W), false},
+                      {&ws_.a1, MB * H, false},
+                      {&ws_.z, MB * H, false},
+                      {&ws_.g, attack ? MB * W : 0, false},
+                      {&ws_.re, attack ? size_t(E) * W : 0, false},
+                      {&ws_.out, MB * out(), false},
+                      {&ws_.dout, MB * out(), true},
+                      {&ws_.dg, attack ? MB * W : 0, true},
+                      {&ws_.dz, MB * H, true},
+                      {&ws_.da1, MB * H, true},
+                      {&ws_.dz0, MB * (H + 2 * W), true},
+                      {&ws_.dslot, MB * size_t(std::max(E, F)) * W, true}},
+                     forward_only);
 }
-
-size_t EntityActor::workspace_floats() const { return total_floats(ws_); }
-
-void EntityActor::init(sim::Rng& rng) { glorot_init(tensors_, params_.data(), rng); }
 
 // The actor gathers every slot it reads into its workspace (see the file comment),
 // so forward and forward_in_place are the same and neither keeps the caller's x.
@@ -370,13 +343,11 @@ const float* EntityActor::forward_in_place(const float* x, int batch) {
   const int fs = o.friend_stride, es = o.enemy_stride, S = o.own_size + o.objective_size;
   const int P = fixed_size(shape_.heads), Z0w = H + 2 * W, OUT = out();
   const bool attack = shape_.heads.attack.size > 0;
-  auto w = [&](int t) { return params_.data() + tensors_[size_t(2 * t)].offset; };
-  auto bias = [&](int t) { return params_.data() + tensors_[size_t(2 * t + 1)].offset; };
-  float* s = ws_[kAwS].data();
-  float* xf = ws_[kAwXF].data();
-  float* xe = ws_[kAwXE].data();
-  float* mf = ws_[kAwMF].data();
-  float* invf = ws_[kAwInvF].data();
+  float* s = ws_.s.data();
+  float* xf = ws_.xf.data();
+  float* xe = ws_.xe.data();
+  float* mf = ws_.mf.data();
+  float* invf = ws_.invf.data();
 
   for (int b = 0; b < B; ++b) {
     const float* r = x + size_t(b) * o.size;
@@ -387,47 +358,38 @@ const float* EntityActor::forward_in_place(const float* x, int batch) {
     for (int f = 0; f < F; ++f)  // friend +0 alive
       mf[size_t(b) * F + f] = xf[(size_t(b) * F + f) * fs] != 0.0f ? 1.0f : 0.0f;
   }
-  masks_to_shares(mf, invf, F, B);
-  enemy_masks(xe, es, E, B, ws_[kAwME].data());
-  masks_to_shares(ws_[kAwME].data(), ws_[kAwInvE].data(), E, B);
+  MatMap z0(ws_.z0.data(), Z0w, B);
+  const float* ue = ws_.ue.data();
+  encode_and_pool(*this, B, H, W, s, S, {xf, fs, F, mf, invf, ws_.uf.data()},
+                  {xe, es, E, ws_.me.data(), ws_.inve.data(), ws_.ue.data()}, z0.data(), Z0w);
 
-  MatMap z0(ws_[kAwZ0].data(), Z0w, B);
-  dense_relu(w(kASelf), bias(kASelf), s, S, H, B, z0.data(), Z0w);
-  float* uf = ws_[kAwUF].data();
-  float* ue = ws_[kAwUE].data();
-  dense_relu(w(kAFriend), bias(kAFriend), xf, fs, W, B * F, uf, W);
-  dense_relu(w(kAEnemy), bias(kAEnemy), xe, es, W, B * E, ue, W);
-  masked_mean(uf, mf, invf, W, F, B, z0.data() + H, Z0w);
-  masked_mean(ue, ws_[kAwME].data(), ws_[kAwInvE].data(), W, E, B, z0.data() + H + W, Z0w);
-
-  MatMap a1(ws_[kAwA1].data(), H, B), z(ws_[kAwZ].data(), H, B);
-  dense_relu(w(kATrunk0), bias(kATrunk0), z0.data(), Z0w, H, B, a1.data(), H);
-  dense_relu(w(kATrunk1), bias(kATrunk1), a1.data(), H, H, B, z.data(), H);
+  MatMap a1(ws_.a1.data(), H, B), z(ws_.z.data(), H, B);
+  dense_relu(weight(kATrunk0), bias(kATrunk0), z0.data(), Z0w, H, B, a1.data(), H);
+  dense_relu(weight(kATrunk1), bias(kATrunk1), a1.data(), H, H, B, z.data(), H);
 
   // Fixed head straight into the output rows: its P rows are columns [0, P) of the
   // layout, "none" last (validate_heads).
-  MatMap y(ws_[kAwOut].data(), OUT, B);
-  y.topRows(P).noalias() = CMatMap(w(kAHead), H, P).transpose() * z;
+  MatMap y(ws_.out.data(), OUT, B);
+  y.topRows(P).noalias() = CMatMap(weight(kAHead), H, P).transpose() * z;
   y.topRows(P).colwise() += CVecMap(bias(kAHead), P);
 
   if (attack && E > 0) {
     // Pointer head: logit_e = w_ptr . ReLU(v_e + g) + b_ptr, one GEMV per row.
-    MatMap g(ws_[kAwG].data(), W, B);
-    g.noalias() = CMatMap(w(kAQuery), H, W).transpose() * z;
+    MatMap g(ws_.g.data(), W, B);
+    g.noalias() = CMatMap(weight(kAQuery), H, W).transpose() * z;
     g.colwise() += CVecMap(bias(kAQuery), W);
-    CVecMap wptr(w(kAPointer), W);
+    CVecMap wptr(weight(kAPointer), W);
     const float bptr = *bias(kAPointer);
-    MatMap re(ws_[kAwRE].data(), W, E);
+    MatMap re(ws_.re.data(), W, E);
     for (int b = 0; b < B; ++b) {
       add_bias_relu(ue + size_t(b) * E * W, g.col(b).data(), re.data(), W, E, W);
-      VecMap logits(ws_[kAwOut].data() + size_t(b) * OUT + P, E);
+      VecMap logits(ws_.out.data() + size_t(b) * OUT + P, E);
       logits.noalias() = re.transpose() * wptr;
       logits.array() += bptr;
     }
   }
-  input_ = nullptr;  // nothing of x is kept
   last_batch_ = B;
-  return ws_[kAwOut].data();
+  return ws_.out.data();
 }
 
 const float* EntityActor::backward(const float* dout, int batch, bool accumulate_param_grads,
@@ -442,33 +404,30 @@ const float* EntityActor::backward(const float* dout, int batch, bool accumulate
   const int fs = o.friend_stride, es = o.enemy_stride, S = o.own_size + o.objective_size;
   const int P = fixed_size(shape_.heads), Z0w = H + 2 * W, OUT = out();
   const bool attack = shape_.heads.attack.size > 0;
-  auto w = [&](int t) { return params_.data() + tensors_[size_t(2 * t)].offset; };
-  auto gw = [&](int t) { return grads_.data() + tensors_[size_t(2 * t)].offset; };
-  auto gb = [&](int t) { return grads_.data() + tensors_[size_t(2 * t + 1)].offset; };
 
   // Aligned copy of dout (rl/mlp.cpp: reductions must not depend on the caller's address).
-  std::memcpy(ws_[kAwDOut].data(), dout, sizeof(float) * size_t(OUT) * B);
-  MatMap d(ws_[kAwDOut].data(), OUT, B);
-  CMatMap z(ws_[kAwZ].data(), H, B), a1(ws_[kAwA1].data(), H, B), z0(ws_[kAwZ0].data(), Z0w, B);
-  const float* ue = ws_[kAwUE].data();
-  float* dslot = ws_[kAwDSlot].data();
+  std::memcpy(ws_.dout.data(), dout, sizeof(float) * size_t(OUT) * B);
+  MatMap d(ws_.dout.data(), OUT, B);
+  CMatMap z(ws_.z.data(), H, B), a1(ws_.a1.data(), H, B), z0(ws_.z0.data(), Z0w, B);
+  const float* ue = ws_.ue.data();
+  float* dslot = ws_.dslot.data();
 
-  MatMap dz(ws_[kAwDZ].data(), H, B);
-  dz.noalias() = CMatMap(w(kAHead), H, P) * d.topRows(P);
-  dense_param_grad(gw(kAHead), gb(kAHead), z.data(), H, P, B, d.topRows(P));
+  MatMap dz(ws_.dz.data(), H, B);
+  dz.noalias() = CMatMap(weight(kAHead), H, P) * d.topRows(P);
+  dense_param_grad(weight_grad(kAHead), bias_grad(kAHead), z.data(), H, P, B, d.topRows(P));
 
   if (attack && E > 0) {
     // Pointer: r_e = ReLU(v_e + g) is recomputed per row (cheaper than keeping
     // B*E*W floats); dv_e (attack part) = dg part = [r_e > 0] w_ptr dlogit_e.
-    CMatMap g(ws_[kAwG].data(), W, B);
-    CVecMap wptr(w(kAPointer), W);
-    VecMap dwptr(gw(kAPointer), W);
+    CMatMap g(ws_.g.data(), W, B);
+    CVecMap wptr(weight(kAPointer), W);
+    VecMap dwptr(weight_grad(kAPointer), W);
     float dbptr = 0.0f;
-    MatMap re(ws_[kAwRE].data(), W, E);
-    MatMap dg(ws_[kAwDG].data(), W, B);
+    MatMap re(ws_.re.data(), W, E);
+    MatMap dg(ws_.dg.data(), W, B);
     for (int b = 0; b < B; ++b) {
       add_bias_relu(ue + size_t(b) * E * W, g.col(b).data(), re.data(), W, E, W);
-      CVecMap dl(ws_[kAwDOut].data() + size_t(b) * OUT + P, E);
+      CVecMap dl(ws_.dout.data() + size_t(b) * OUT + P, E);
       dwptr.noalias() += re * dl;
       dbptr += dl.sum();
       MatMap ds(dslot + size_t(b) * E * W, W, E);
@@ -476,29 +435,29 @@ const float* EntityActor::backward(const float* dout, int batch, bool accumulate
       relu_grad(re.data(), ds.data(), ds.data(), size_t(W) * E);
       dg.col(b) = ds.rowwise().sum();
     }
-    *gb(kAPointer) += dbptr;
-    dense_param_grad(gw(kAQuery), gb(kAQuery), z.data(), H, W, B, dg);
-    dz.noalias() += CMatMap(w(kAQuery), H, W) * dg;
+    *bias_grad(kAPointer) += dbptr;
+    dense_param_grad(weight_grad(kAQuery), bias_grad(kAQuery), z.data(), H, W, B, dg);
+    dz.noalias() += CMatMap(weight(kAQuery), H, W) * dg;
   }
 
   // Trunk: z and a1 are post-ReLU, so > 0 <=> the unit was active.
   relu_grad(z.data(), dz.data(), dz.data(), size_t(H) * B);
-  dense_param_grad(gw(kATrunk1), gb(kATrunk1), a1.data(), H, H, B, dz);
-  MatMap da1(ws_[kAwDA1].data(), H, B);
-  da1.noalias() = CMatMap(w(kATrunk1), H, H) * dz;
+  dense_param_grad(weight_grad(kATrunk1), bias_grad(kATrunk1), a1.data(), H, H, B, dz);
+  MatMap da1(ws_.da1.data(), H, B);
+  da1.noalias() = CMatMap(weight(kATrunk1), H, H) * dz;
   relu_grad(a1.data(), da1.data(), da1.data(), size_t(H) * B);
-  dense_param_grad(gw(kATrunk0), gb(kATrunk0), z0.data(), Z0w, H, B, da1);
-  MatMap dz0(ws_[kAwDZ0].data(), Z0w, B);
-  dz0.noalias() = CMatMap(w(kATrunk0), Z0w, H) * da1;
+  dense_param_grad(weight_grad(kATrunk0), bias_grad(kATrunk0), z0.data(), Z0w, H, B, da1);
+  MatMap dz0(ws_.dz0.data(), Z0w, B);
+  dz0.noalias() = CMatMap(weight(kATrunk0), Z0w, H) * da1;
 
   // Self encoder.
   relu_grad_rows(z0.data(), dz0.data(), H, B, Z0w);
-  dense_param_grad(gw(kASelf), gb(kASelf), ws_[kAwS].data(), S, H, B, dz0.topRows(H));
+  dense_param_grad(weight_grad(kASelf), bias_grad(kASelf), ws_.s.data(), S, H, B, dz0.topRows(H));
 
   // Enemy encoder: dv_e = (m_e / n) dpool (+ the pointer's part already in dslot),
   // through v_e's ReLU; one outer product per row.
   if (E > 0) {
-    const float* share = ws_[kAwME].data();
+    const float* share = ws_.me.data();
     for (int b = 0; b < B; ++b) {
       MatMap ds(dslot + size_t(b) * E * W, W, E);
       CVecMap sh(share + size_t(b) * E, E);
@@ -508,17 +467,11 @@ const float* EntityActor::backward(const float* dout, int batch, bool accumulate
         ds.noalias() = dz0.col(b).segment(H + W, W) * sh.transpose();
     }
     relu_grad(ue, dslot, dslot, size_t(B) * E * W);
-    dense_param_grad(gw(kAEnemy), gb(kAEnemy), ws_[kAwXE].data(), es, W, B * E, CMatMap(dslot, W, B * E));
+    dense_param_grad(weight_grad(kAEnemy), bias_grad(kAEnemy), ws_.xe.data(), es, W, B * E, CMatMap(dslot, W, B * E));
   }
   // Friend encoder (reuses the delta buffer).
-  if (F > 0) {
-    const float* share = ws_[kAwMF].data();
-    for (int b = 0; b < B; ++b)
-      MatMap(dslot + size_t(b) * F * W, W, F).noalias() =
-          dz0.col(b).segment(H, W) * CVecMap(share + size_t(b) * F, F).transpose();
-    relu_grad(ws_[kAwUF].data(), dslot, dslot, size_t(B) * F * W);
-    dense_param_grad(gw(kAFriend), gb(kAFriend), ws_[kAwXF].data(), fs, W, B * F, CMatMap(dslot, W, B * F));
-  }
+  pool_param_grad(*this, B, H, W, {ws_.xf.data(), fs, F, ws_.mf.data(), ws_.invf.data(), ws_.uf.data()},
+                  dz0.data(), Z0w, dslot);
   return nullptr;
 }
 
@@ -529,45 +482,31 @@ const float* EntityActor::input_grad_range(const float*, int, int, int) {
 // ---------------------------------------------------------------------------
 // EntityCritic
 
-namespace {
-
-// Q's backward from dQ [B] to dz0 [(H+3W) x B] (kCwDZ0); parameter gradients of
-// out, trunk1 and trunk0 only when grads != nullptr (input_grad_range leaves them).
-void critic_trunk_backward(const EntityCriticShape& sh, const std::vector<MlpTensor>& ts, const float* params,
-                           float* grads, std::vector<AlignedFloats>& ws, const float* dout, int B) {
-  const int H = sh.hidden, W = sh.width, Z0w = H + 3 * W;
-  auto w = [&](int t) { return params + ts[size_t(2 * t)].offset; };
-  auto gw = [&](int t) { return grads + ts[size_t(2 * t)].offset; };
-  auto gb = [&](int t) { return grads + ts[size_t(2 * t + 1)].offset; };
-  std::memcpy(ws[kCwDQ].data(), dout, sizeof(float) * size_t(B));
-  CMatMap dq(ws[kCwDQ].data(), 1, B);
-  CMatMap a2(ws[kCwA2].data(), H, B), a1(ws[kCwA1].data(), H, B), z0(ws[kCwZ0].data(), Z0w, B);
-  if (grads) dense_param_grad(gw(kCOut), gb(kCOut), a2.data(), H, 1, B, dq);
-  MatMap da2(ws[kCwDA2].data(), H, B);
-  da2.noalias() = CMatMap(w(kCOut), H, 1) * dq;
+void EntityCritic::trunk_backward(const float* dout, int B, bool param_grads) {
+  const int H = shape_.hidden, W = shape_.width, Z0w = H + 3 * W;
+  std::memcpy(ws_.dq.data(), dout, sizeof(float) * size_t(B));
+  CMatMap dq(ws_.dq.data(), 1, B);
+  CMatMap a2(ws_.a2.data(), H, B), a1(ws_.a1.data(), H, B), z0(ws_.z0.data(), Z0w, B);
+  if (param_grads) dense_param_grad(weight_grad(kCOut), bias_grad(kCOut), a2.data(), H, 1, B, dq);
+  MatMap da2(ws_.da2.data(), H, B);
+  da2.noalias() = CMatMap(weight(kCOut), H, 1) * dq;
   relu_grad(a2.data(), da2.data(), da2.data(), size_t(H) * B);
-  if (grads) dense_param_grad(gw(kCTrunk1), gb(kCTrunk1), a1.data(), H, H, B, da2);
-  MatMap da1(ws[kCwDA1].data(), H, B);
-  da1.noalias() = CMatMap(w(kCTrunk1), H, H) * da2;
+  if (param_grads) dense_param_grad(weight_grad(kCTrunk1), bias_grad(kCTrunk1), a1.data(), H, H, B, da2);
+  MatMap da1(ws_.da1.data(), H, B);
+  da1.noalias() = CMatMap(weight(kCTrunk1), H, H) * da2;
   relu_grad(a1.data(), da1.data(), da1.data(), size_t(H) * B);
-  if (grads) dense_param_grad(gw(kCTrunk0), gb(kCTrunk0), z0.data(), Z0w, H, B, da1);
-  MatMap dz0(ws[kCwDZ0].data(), Z0w, B);
-  dz0.noalias() = CMatMap(w(kCTrunk0), Z0w, H) * da1;
+  if (param_grads) dense_param_grad(weight_grad(kCTrunk0), bias_grad(kCTrunk0), z0.data(), Z0w, H, B, da1);
+  MatMap dz0(ws_.dz0.data(), Z0w, B);
+  dz0.noalias() = CMatMap(weight(kCTrunk0), Z0w, H) * da1;
   // dh: h = z0's first H rows is post-ReLU.
   relu_grad_rows(z0.data(), dz0.data(), H, B, Z0w);
 }
 
-}  // namespace
-
 EntityCritic::EntityCritic(const EntityCriticShape& shape, int max_batch, bool forward_only)
-    : shape_(shape), max_batch_(max_batch), forward_only_(forward_only) {
+    : FlatParamsNetwork(max_batch), shape_(shape), forward_only_(forward_only) {
   const std::string who = "EntityCritic";
   const EntitySlots& o = shape.obs;
-  validate_slots(who, o);
-  validate_heads(who, shape.heads, o.enemy_count + 1);
-  if (shape.hidden <= 0 || shape.width <= 0)
-    fail(who, "hidden " + str(shape.hidden) + " and width " + str(shape.width) + " must be positive");
-  if (max_batch <= 0) fail(who, "max_batch must be positive, got " + str(max_batch));
+  validate_network(who, o, shape.heads, shape.hidden, shape.width, max_batch);
   if (shape.row <= 0) fail(who, "row must be positive, got " + str(shape.row));
   auto inside = [&](long long begin, long long len, const std::string& what) {
     if (begin < 0 || begin + len > shape.row)
@@ -598,45 +537,36 @@ EntityCritic::EntityCritic(const EntityCriticShape& shape, int max_batch, bool f
   const int H = shape.hidden, W = shape.width, J = int(shape.allies.size()), E = o.enemy_count;
   const int SC = o.own_size + o.objective_size + fixed_size(shape.heads), Ya = ally_input_width(shape);
   const bool attack = shape.heads.attack.size > 0;
-  size_t off = 0;
-  off = add_linear(tensors_, off, "self", H, SC);
-  off = add_linear(tensors_, off, "ally", W, Ya);
-  off = add_linear(tensors_, off, "enemy", W, o.enemy_stride);
-  off = add_linear(tensors_, off, "trunk0", H, H + 3 * W);
-  off = add_linear(tensors_, off, "trunk1", H, H);
-  off = add_linear(tensors_, off, "out", 1, H);
-  params_.assign(off, 0.0f);
-  grads_.assign(off, 0.0f);
+  add_linear("self", H, SC);
+  add_linear("ally", W, Ya);
+  add_linear("enemy", W, o.enemy_stride);
+  add_linear("trunk0", H, H + 3 * W);
+  add_linear("trunk1", H, H);
+  add_linear("out", 1, H);
+  allocate_params();
   const size_t MB = size_t(max_batch);
-  const size_t sizes[kCriticWsCount] = {
-      MB * SC,
-      MB * J * Ya,
-      MB * J,
-      MB,
-      MB * E * o.enemy_stride,
-      MB * E,
-      MB,
-      attack ? MB * E : 0,
-      MB * J * W,
-      MB * E * W,
-      MB * (H + 3 * W),
-      MB * H,
-      MB * H,
-      MB,
-      MB,
-      MB * H,
-      MB * H,
-      MB * (H + 3 * W),
-      MB * size_t(std::max(J, E)) * W,
-      MB * shape.heads.size,
-  };
-  ws_.resize(kCriticWsCount);
-  for (size_t k = 0; k < kCriticWsCount; ++k) ws_[k].assign(forward_only && k >= kCwDQ ? 0 : sizes[k], 0.0f);
+  allocate_workspace({{&ws_.sc, MB * SC, false},
+                      {&ws_.y, MB * J * Ya, false},
+                      {&ws_.mj, MB * J, false},
+                      {&ws_.invj, MB, false},
+                      {&ws_.xe, MB * E * o.enemy_stride, false},
+                      {&ws_.me, MB * E, false},
+                      {&ws_.inve, MB, false},
+                      {&ws_.att, attack ? MB * E : 0, false},
+                      {&ws_.uj, MB * J * W, false},
+                      {&ws_.ue, MB * E * W, false},
+                      {&ws_.z0, MB * (H + 3 * W), false},
+                      {&ws_.a1, MB * H, false},
+                      {&ws_.a2, MB * H, false},
+                      {&ws_.q, MB, false},
+                      {&ws_.dq, MB, true},
+                      {&ws_.da2, MB * H, true},
+                      {&ws_.da1, MB * H, true},
+                      {&ws_.dz0, MB * (H + 3 * W), true},
+                      {&ws_.dslot, MB * size_t(std::max(J, E)) * W, true},
+                      {&ws_.gout, MB * shape.heads.size, true}},
+                     forward_only);
 }
-
-size_t EntityCritic::workspace_floats() const { return total_floats(ws_); }
-
-void EntityCritic::init(sim::Rng& rng) { glorot_init(tensors_, params_.data(), rng); }
 
 // Everything the critic reads is gathered into its workspace, so x need not
 // outlive the call and both entry points are the same.
@@ -658,14 +588,12 @@ const float* EntityCritic::forward_impl(const float* x, const float* own_action,
   const int es = o.enemy_stride, P = fixed_size(hd), SC = o.own_size + o.objective_size + P;
   const int Ya = ally_input_width(sh), Z0w = H + 3 * W, C = hd.continuous;
   const bool attack = hd.attack.size > 0;
-  auto w = [&](int t) { return params_.data() + tensors_[size_t(2 * t)].offset; };
-  auto bias = [&](int t) { return params_.data() + tensors_[size_t(2 * t + 1)].offset; };
-  float* sc = ws_[kCwSC].data();
-  float* y = ws_[kCwY].data();
-  float* mj = ws_[kCwMJ].data();
-  float* invj = ws_[kCwInvJ].data();
-  float* xe = ws_[kCwXE].data();
-  float* att = ws_[kCwAtt].data();
+  float* sc = ws_.sc.data();
+  float* y = ws_.y.data();
+  float* mj = ws_.mj.data();
+  float* invj = ws_.invj.data();
+  float* xe = ws_.xe.data();
+  float* att = ws_.att.data();
 
   for (int b = 0; b < B; ++b) {
     const float* r = x + size_t(b) * sh.row;
@@ -696,18 +624,10 @@ const float* EntityCritic::forward_impl(const float* x, const float* own_action,
       mj[size_t(b) * J + j] = oj[0] != 0.0f ? 1.0f : 0.0f;  // own +0 alive
     }
   }
-  masks_to_shares(mj, invj, J, B);
-  enemy_masks(xe, es, E, B, ws_[kCwME].data());
-  masks_to_shares(ws_[kCwME].data(), ws_[kCwInvE].data(), E, B);
-
-  MatMap z0(ws_[kCwZ0].data(), Z0w, B);
-  dense_relu(w(kCSelf), bias(kCSelf), sc, SC, H, B, z0.data(), Z0w);
-  float* uj = ws_[kCwUJ].data();
-  float* ue = ws_[kCwUE].data();
-  dense_relu(w(kCAlly), bias(kCAlly), y, Ya, W, B * J, uj, W);
-  dense_relu(w(kCEnemy), bias(kCEnemy), xe, es, W, B * E, ue, W);
-  masked_mean(uj, mj, invj, W, J, B, z0.data() + H, Z0w);
-  masked_mean(ue, ws_[kCwME].data(), ws_[kCwInvE].data(), W, E, B, z0.data() + H + W, Z0w);
+  MatMap z0(ws_.z0.data(), Z0w, B);
+  const float* ue = ws_.ue.data();
+  encode_and_pool(*this, B, H, W, sc, SC, {y, Ya, J, mj, invj, ws_.uj.data()},
+                  {xe, es, E, ws_.me.data(), ws_.inve.data(), ws_.ue.data()}, z0.data(), Z0w);
   // t = sum_e a_i[attack e] v_e: the encoding of the enemy agent i attacks.
   for (int b = 0; b < B; ++b) {
     VecMap t(z0.data() + size_t(b) * Z0w + H + 2 * W, W);
@@ -717,15 +637,14 @@ const float* EntityCritic::forward_impl(const float* x, const float* own_action,
       t.setZero();
   }
 
-  MatMap a1(ws_[kCwA1].data(), H, B), a2(ws_[kCwA2].data(), H, B);
-  dense_relu(w(kCTrunk0), bias(kCTrunk0), z0.data(), Z0w, H, B, a1.data(), H);
-  dense_relu(w(kCTrunk1), bias(kCTrunk1), a1.data(), H, H, B, a2.data(), H);
-  MatMap q(ws_[kCwQ].data(), 1, B);
-  q.noalias() = CMatMap(w(kCOut), H, 1).transpose() * a2;
+  MatMap a1(ws_.a1.data(), H, B), a2(ws_.a2.data(), H, B);
+  dense_relu(weight(kCTrunk0), bias(kCTrunk0), z0.data(), Z0w, H, B, a1.data(), H);
+  dense_relu(weight(kCTrunk1), bias(kCTrunk1), a1.data(), H, H, B, a2.data(), H);
+  MatMap q(ws_.q.data(), 1, B);
+  q.noalias() = CMatMap(weight(kCOut), H, 1).transpose() * a2;
   q.array() += *bias(kCOut);
-  input_ = nullptr;  // nothing of x is kept
   last_batch_ = B;
-  return ws_[kCwQ].data();
+  return ws_.q.data();
 }
 
 const float* EntityCritic::backward(const float* dout, int batch, bool accumulate_param_grads,
@@ -740,31 +659,23 @@ const float* EntityCritic::backward(const float* dout, int batch, bool accumulat
   const int B = batch, H = sh.hidden, W = sh.width, J = int(sh.allies.size()), E = o.enemy_count;
   const int SC = o.own_size + o.objective_size + fixed_size(sh.heads), Ya = ally_input_width(sh), Z0w = H + 3 * W;
   const bool attack = sh.heads.attack.size > 0;
-  auto gw = [&](int t) { return grads_.data() + tensors_[size_t(2 * t)].offset; };
-  auto gb = [&](int t) { return grads_.data() + tensors_[size_t(2 * t + 1)].offset; };
-  critic_trunk_backward(sh, tensors_, params_.data(), grads_.data(), ws_, dout, B);
-  MatMap dz0(ws_[kCwDZ0].data(), Z0w, B);
-  dense_param_grad(gw(kCSelf), gb(kCSelf), ws_[kCwSC].data(), SC, H, B, dz0.topRows(H));
-  float* dslot = ws_[kCwDSlot].data();
-  if (J > 0) {
-    const float* share = ws_[kCwMJ].data();
-    for (int b = 0; b < B; ++b)
-      MatMap(dslot + size_t(b) * J * W, W, J).noalias() =
-          dz0.col(b).segment(H, W) * CVecMap(share + size_t(b) * J, J).transpose();
-    relu_grad(ws_[kCwUJ].data(), dslot, dslot, size_t(B) * J * W);
-    dense_param_grad(gw(kCAlly), gb(kCAlly), ws_[kCwY].data(), Ya, W, B * J, CMatMap(dslot, W, B * J));
-  }
+  trunk_backward(dout, B, true);
+  MatMap dz0(ws_.dz0.data(), Z0w, B);
+  dense_param_grad(weight_grad(kCSelf), bias_grad(kCSelf), ws_.sc.data(), SC, H, B, dz0.topRows(H));
+  float* dslot = ws_.dslot.data();
+  pool_param_grad(*this, B, H, W, {ws_.y.data(), Ya, J, ws_.mj.data(), ws_.invj.data(), ws_.uj.data()},
+                  dz0.data(), Z0w, dslot);
   if (E > 0) {
     // dv_e = (m_e / n) dpool + a_i[attack e] dt, through v_e's ReLU.
-    const float* share = ws_[kCwME].data();
-    const float* att = ws_[kCwAtt].data();
+    const float* share = ws_.me.data();
+    const float* att = ws_.att.data();
     for (int b = 0; b < B; ++b) {
       MatMap ds(dslot + size_t(b) * E * W, W, E);
       ds.noalias() = dz0.col(b).segment(H + W, W) * CVecMap(share + size_t(b) * E, E).transpose();
       if (attack) ds.noalias() += dz0.col(b).segment(H + 2 * W, W) * CVecMap(att + size_t(b) * E, E).transpose();
     }
-    relu_grad(ws_[kCwUE].data(), dslot, dslot, size_t(B) * E * W);
-    dense_param_grad(gw(kCEnemy), gb(kCEnemy), ws_[kCwXE].data(), o.enemy_stride, W, B * E, CMatMap(dslot, W, B * E));
+    relu_grad(ws_.ue.data(), dslot, dslot, size_t(B) * E * W);
+    dense_param_grad(weight_grad(kCEnemy), bias_grad(kCEnemy), ws_.xe.data(), o.enemy_stride, W, B * E, CMatMap(dslot, W, B * E));
   }
   return nullptr;
 }
@@ -780,16 +691,15 @@ const float* EntityCritic::input_grad_range(const float* dout, int batch, int be
   const EntitySlots& o = sh.obs;
   const int B = batch, H = sh.hidden, W = sh.width, E = o.enemy_count, P = fixed_size(sh.heads);
   const int S = o.own_size + o.objective_size, SC = S + P, Z0w = H + 3 * W;
-  critic_trunk_backward(sh, tensors_, params_.data(), nullptr, ws_, dout, B);
-  CMatMap dz0(ws_[kCwDZ0].data(), Z0w, B);
-  float* g = ws_[kCwGOut].data();
+  trunk_backward(dout, B, false);
+  CMatMap dz0(ws_.dz0.data(), Z0w, B);
+  float* g = ws_.gout.data();
   // a_fix columns [0, P): through the self encoder's input rows [S, S + P).
   MatMap gm(g, count, B);
-  const float* wself = params_.data() + tensors_[size_t(2 * kCSelf)].offset;
-  gm.topRows(P).noalias() = CMatMap(wself, SC, H).middleRows(S, P) * dz0.topRows(H);
+  gm.topRows(P).noalias() = CMatMap(weight(kCSelf), SC, H).middleRows(S, P) * dz0.topRows(H);
   // Attack entries 1+e: dQ/da_i[1+e] = dt . v_e.
   if (sh.heads.attack.size > 0 && E > 0) {
-    const float* ue = ws_[kCwUE].data();
+    const float* ue = ws_.ue.data();
     for (int b = 0; b < B; ++b)
       VecMap(g + size_t(b) * count + P, E).noalias() =
           CMatMap(ue + size_t(b) * E * W, W, E).transpose() * dz0.col(b).segment(H + 2 * W, W);

@@ -47,8 +47,7 @@
 #include <vector>
 
 #include "rl/env_adapter.h"
-#include "rl/mlp.h"
-#include "rl/network.h"
+#include "rl/flat_params_network.h"
 
 namespace skyisle::rl {
 
@@ -68,7 +67,9 @@ struct EntityActorShape {
   int width = 32;         // W, the slot encoders' width
 };
 
-class EntityActor final : public Network {
+// max_batch, workspace_floats, tensors, params, grads and init (Glorot uniform
+// weights, zero biases, tensor by tensor as rl/mlp.h): rl/flat_params_network.h.
+class EntityActor final : public FlatParamsNetwork {
  public:
   EntityActor() = default;
   // Throws std::invalid_argument for inconsistent shapes (sizes that do not add up,
@@ -79,14 +80,6 @@ class EntityActor final : public Network {
 
   int in() const override { return shape_.obs.size; }
   int out() const override { return shape_.heads.size; }
-  int max_batch() const override { return max_batch_; }
-  size_t workspace_floats() const override;
-  const std::vector<MlpTensor>& tensors() const override { return tensors_; }
-  float* params() override { return params_.data(); }
-  const float* params() const override { return params_.data(); }
-  float* grads() override { return grads_.data(); }
-  const float* grads() const override { return grads_.data(); }
-  void init(sim::Rng& rng) override;
   const float* forward(const float* x, int batch) override;            // copies x
   const float* forward_in_place(const float* x, int batch) override;
   // need_input_grad must be false (an actor's input is data): std::logic_error otherwise.
@@ -97,14 +90,32 @@ class EntityActor final : public Network {
 
  private:
   EntityActorShape shape_;
-  int max_batch_ = 0;
-  std::vector<MlpTensor> tensors_;
-  AlignedFloats params_, grads_;
-  // Workspace (implementation-defined; sized for max_batch at construction).
-  std::vector<AlignedFloats> ws_;
-  const float* input_ = nullptr;
-  int last_batch_ = -1;
   bool forward_only_ = false;
+  // Workspace, sized for B = max_batch at construction (F friends, E enemies).
+  // Forward activations, then the buffers only backward uses.
+  struct Workspace {
+    AlignedFloats s;      // [B][own + objective]
+    AlignedFloats xf;     // [B*F][friend_stride]
+    AlignedFloats xe;     // [B*E][enemy_stride]
+    AlignedFloats mf;     // [B*F] friend shares m_f / max(1, sum m)
+    AlignedFloats me;     // [B*E] enemy shares
+    AlignedFloats invf;   // [B] 1 / max(1, friends present)
+    AlignedFloats inve;   // [B]
+    AlignedFloats uf;     // [B*F][W] friend encodings
+    AlignedFloats ue;     // [B*E][W] enemy encodings v_e
+    AlignedFloats z0;     // [B][H + 2W]
+    AlignedFloats a1;     // [B][H]
+    AlignedFloats z;      // [B][H]
+    AlignedFloats g;      // [B][W] pointer query
+    AlignedFloats re;     // [E][W] ReLU(v_e + g) of one row (recomputed in backward)
+    AlignedFloats out;    // [B][out]
+    AlignedFloats dout;   // [B][out] aligned copy of dout
+    AlignedFloats dg;     // [B][W]
+    AlignedFloats dz;     // [B][H]
+    AlignedFloats da1;    // [B][H]
+    AlignedFloats dz0;    // [B][H + 2W]
+    AlignedFloats dslot;  // [B*max(E,F)][W] encoder deltas, enemies then friends
+  } ws_;
 };
 
 // One ally of agent i in the joint critic row.
@@ -130,7 +141,7 @@ struct EntityCriticShape {
   int width = 32;              // W
 };
 
-class EntityCritic final : public Network {
+class EntityCritic final : public FlatParamsNetwork {
  public:
   EntityCritic() = default;
   // Throws std::invalid_argument for inconsistent shapes (offsets outside the row,
@@ -141,14 +152,6 @@ class EntityCritic final : public Network {
 
   int in() const override { return shape_.row; }
   int out() const override { return 1; }
-  int max_batch() const override { return max_batch_; }
-  size_t workspace_floats() const override;
-  const std::vector<MlpTensor>& tensors() const override { return tensors_; }
-  float* params() override { return params_.data(); }
-  const float* params() const override { return params_.data(); }
-  float* grads() override { return grads_.data(); }
-  const float* grads() const override { return grads_.data(); }
-  void init(sim::Rng& rng) override;
   // Both read x in place (the row is wide; the critic keeps only what it derives).
   const float* forward(const float* x, int batch) override;
   const float* forward_in_place(const float* x, int batch) override;
@@ -165,14 +168,35 @@ class EntityCritic final : public Network {
 
  private:
   const float* forward_impl(const float* x, const float* own_action, int batch);
+  // Q's backward from dQ [B] to dz0; the out and trunk parameter gradients only
+  // when param_grads (input_grad_range leaves grads() untouched).
+  void trunk_backward(const float* dout, int B, bool param_grads);
   EntityCriticShape shape_;
-  int max_batch_ = 0;
-  std::vector<MlpTensor> tensors_;
-  AlignedFloats params_, grads_;
-  std::vector<AlignedFloats> ws_;
-  const float* input_ = nullptr;
-  int last_batch_ = -1;
   bool forward_only_ = false;
+  // Workspace, sized for B = max_batch at construction (J allies, E enemies).
+  // Forward activations, then the buffers only backward uses.
+  struct Workspace {
+    AlignedFloats sc;     // [B][own + objective + a_fix]
+    AlignedFloats y;      // [B*J][ally input]
+    AlignedFloats mj;     // [B*J] ally shares m_j / max(1, sum m)
+    AlignedFloats invj;   // [B]
+    AlignedFloats xe;     // [B*E][enemy_stride]
+    AlignedFloats me;     // [B*E] enemy shares
+    AlignedFloats inve;   // [B]
+    AlignedFloats att;    // [B][E] a_i's per-enemy attack entries
+    AlignedFloats uj;     // [B*J][W]
+    AlignedFloats ue;     // [B*E][W]
+    AlignedFloats z0;     // [B][H + 3W]
+    AlignedFloats a1;     // [B][H]
+    AlignedFloats a2;     // [B][H]
+    AlignedFloats q;      // [B]
+    AlignedFloats dq;     // [B]
+    AlignedFloats da2;    // [B][H]
+    AlignedFloats da1;    // [B][H]
+    AlignedFloats dz0;    // [B][H + 3W]
+    AlignedFloats dslot;  // [B*max(J,E)][W]
+    AlignedFloats gout;   // [B][heads.size] dQ/d(a_i)
+  } ws_;
 };
 
 }  // namespace skyisle::rl

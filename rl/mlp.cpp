@@ -20,7 +20,8 @@ using CMatMap = Eigen::Map<const Eigen::MatrixXf>;
 using VecMap = Eigen::Map<Eigen::VectorXf>;
 using CVecMap = Eigen::Map<const Eigen::VectorXf>;
 
-Mlp::Mlp(const MlpShape& shape, int max_batch, int input_grad_cols) : shape_(shape), max_batch_(max_batch) {
+Mlp::Mlp(const MlpShape& shape, int max_batch, int input_grad_cols)
+    : FlatParamsNetwork(max_batch), shape_(shape) {
   if (shape.in <= 0 || shape.out <= 0 || max_batch <= 0)
     throw std::invalid_argument("Mlp: in, out and max_batch must be positive");
   dims_.push_back(shape.in);
@@ -29,40 +30,22 @@ Mlp::Mlp(const MlpShape& shape, int max_batch, int input_grad_cols) : shape_(sha
     dims_.push_back(h);
   }
   dims_.push_back(shape.out);
-  size_t off = 0;
   int widest = 0;
   for (int l = 0; l + 1 < int(dims_.size()); ++l) {
-    const int in = dims_[l], out = dims_[l + 1];
-    w_off_.push_back(off);
-    tensors_.push_back({"layer" + std::to_string(l) + ".weight", off, {out, in}, size_t(out) * in});
-    off += size_t(out) * in;
-    b_off_.push_back(off);
-    tensors_.push_back({"layer" + std::to_string(l) + ".bias", off, {out}, size_t(out)});
-    off += size_t(out);
+    add_linear("layer" + std::to_string(l), dims_[l + 1], dims_[l]);
+    w_off_.push_back(tensors_[tensors_.size() - 2].offset);
+    b_off_.push_back(tensors_.back().offset);
   }
   input_grad_cols_ = input_grad_cols < 0 ? -1 : std::min(input_grad_cols, shape.in);
   for (size_t l = 1; l < dims_.size(); ++l) widest = std::max(widest, dims_[l]);
   widest = std::max(widest, input_grad_cols_ < 0 ? dims_[0] : input_grad_cols_);
-  params_.assign(off, 0.0f);
-  grads_.assign(off, 0.0f);
+  allocate_params();
   acts_.resize(dims_.size());
   for (size_t l = input_grad_cols_ < 0 ? 0 : 1; l < dims_.size(); ++l)
     acts_[l].assign(size_t(dims_[l]) * max_batch, 0.0f);
   delta_a_.assign(size_t(widest) * max_batch, 0.0f);
   delta_b_.assign(size_t(widest) * max_batch, 0.0f);
-}
-
-size_t Mlp::workspace_floats() const { return delta_a_.size() + delta_b_.size() + total_floats(acts_); }
-
-void Mlp::init(sim::Rng& rng) {
-  for (int l = 0; l < num_layers(); ++l) {
-    const int in = dims_[l], out = dims_[l + 1];
-    // Glorot & Bengio 2010 uniform limit; TF fully_connected's default initializer.
-    const float a = std::sqrt(6.0f / float(in + out));
-    float* w = params_.data() + w_off_[l];
-    for (size_t i = 0; i < size_t(in) * out; ++i) w[i] = rng.uniform(-a, a);
-    std::fill_n(params_.data() + b_off_[l], out, 0.0f);
-  }
+  workspace_floats_ = delta_a_.size() + delta_b_.size() + total_floats(acts_);
 }
 
 const float* Mlp::forward(const float* x, int batch) {

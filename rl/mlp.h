@@ -20,7 +20,7 @@
 #include <new>
 
 #include "rl/aligned_allocator.h"
-#include "rl/network.h"
+#include "rl/flat_params_network.h"
 #include "sim/random.h"
 
 namespace skyisle::rl {
@@ -32,7 +32,7 @@ struct MlpShape {
   int out = 0;
 };
 
-class Mlp final : public Network {
+class Mlp final : public FlatParamsNetwork {
  public:
   Mlp() = default;
   // input_grad_cols >= 0 makes a lean network for wide inputs (a centralised
@@ -46,18 +46,8 @@ class Mlp final : public Network {
   int in() const override { return shape_.in; }
   int out() const override { return shape_.out; }
   int num_layers() const { return int(dims_.size()) - 1; }
-  int max_batch() const override { return max_batch_; }
-  // Floats of the forward/backward workspace (activations and backward buffers).
-  size_t workspace_floats() const override;
-  const std::vector<MlpTensor>& tensors() const override { return tensors_; }
-
-  float* params() override { return params_.data(); }
-  const float* params() const override { return params_.data(); }
-  float* grads() override { return grads_.data(); }
-  const float* grads() const override { return grads_.data(); }
-
-  // Glorot uniform weights, zero biases (see header comment).
-  void init(sim::Rng& rng) override;
+  // max_batch, workspace_floats (activations and backward buffers), tensors,
+  // params, grads and init (Glorot, see the header comment): rl/flat_params_network.h.
 
   // x: [batch][in] row-major (copied into the workspace, so the caller may reuse
   // it). Returns the output [batch][out] row-major, valid until the next forward.
@@ -90,13 +80,9 @@ class Mlp final : public Network {
   MlpShape shape_;
   std::vector<int> dims_;            // in, hidden..., out
   std::vector<size_t> w_off_, b_off_;
-  std::vector<MlpTensor> tensors_;
-  int max_batch_ = 0;
-  AlignedFloats params_, grads_;
   // Workspace: acts_[l] = input of layer l ([B][dims_[l]]), acts_.back() = output.
   std::vector<AlignedFloats> acts_;
   AlignedFloats delta_a_, delta_b_;  // ping-pong backward buffers, max width
-  int last_batch_ = -1;
   const float* input_ = nullptr;     // input of the last forward: acts_[0] or the caller's x
   int input_grad_cols_ = -1;         // lean network: most input-gradient columns; -1 = all
   const float* run_forward(int batch);
