@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -170,6 +171,47 @@ TEST(Checkpoint, MissingSideNamesTheFileAndTheKey) {
   const std::string e = load_error(make_checkpoint(temp_dir() / "run"), "blue");
   EXPECT_NE(e.find("ckpt_000040.safetensors: has no trained blue side: metadata key 'blue.spec' absent"),
             std::string::npos) << e;
+}
+
+TEST(Checkpoint, TeamContentsChooseThePartsAndALoadRestoresThem) {
+  const std::vector<AgentSpec> agents = {AgentSpec{5, 2, {3}}, AgentSpec{4, 2, {2}}};
+  MaddpgConfig mc;
+  mc.hidden = 8;
+  mc.max_batch = 2;
+  Maddpg a(agents, mc, nullptr);
+  a.nets(1).actor_opt.set_t(7);
+  a.nets(0).rng.set_raw(11, 13);
+  a.set_updates(42);
+  auto names = [&](TeamContents what) {
+    SafetensorsWriter w;
+    add_team_tensors(w, "red", a, what);
+    return SafetensorsFile::parse(w.serialize(), "mem").names();
+  };
+  const std::vector<std::string> actors = names(TeamContents::Actors);
+  ASSERT_EQ(actors.size(), 12u);  // 2 agents x 3 layers x (weight, bias)
+  EXPECT_EQ(actors.front(), "red.agent0.actor.layer0.weight");
+  EXPECT_EQ(actors.back(), "red.agent1.actor.layer2.bias");
+  const std::vector<std::string> nets = names(TeamContents::Networks);
+  EXPECT_EQ(nets.size(), 2u * 12 + 1);
+  EXPECT_EQ(nets.back(), "red.updates");
+  const std::vector<std::string> all = names(TeamContents::TrainingState);
+  EXPECT_EQ(all.size(), 2u * (4 * 6 + 2 * 3 + 1) + 1);
+  EXPECT_EQ(all[24], "red.agent0.actor_opt.m");
+  EXPECT_EQ(all[30], "red.agent0.rng");
+
+  SafetensorsWriter w;
+  add_team_tensors(w, "red", a, TeamContents::TrainingState);
+  const SafetensorsFile f = SafetensorsFile::parse(w.serialize(), "mem");
+  mc.seed = 99;  // other initial weights
+  Maddpg b(agents, mc, nullptr);
+  read_team_tensors(f, "red", b, TeamContents::TrainingState);
+  EXPECT_EQ(b.updates(), 42);
+  EXPECT_EQ(b.nets(1).actor_opt.t(), 7);
+  EXPECT_EQ(b.nets(0).rng.state(), 11u);
+  EXPECT_EQ(b.nets(0).rng.increment(), 13u);
+  for (int i = 0; i < 2; ++i)
+    EXPECT_EQ(0, std::memcmp(a.nets(i).target_critic->params(), b.nets(i).target_critic->params(),
+                             sizeof(float) * a.nets(i).target_critic->num_params()));
 }
 
 TEST(Checkpoint, ReplayObservationsAreTaggedF16AndOldU16FilesLoad) {
