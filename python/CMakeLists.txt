@@ -43,7 +43,7 @@ set_target_properties(skyisle_core PROPERTIES OUTPUT_NAME _core
                       LIBRARY_OUTPUT_DIRECTORY ${SKYISLE_PY_DIR})
 
 # Pure-Python files, copied next to the extension (re-copied when they change).
-set(SKYISLE_PY_FILES __init__.py spaces.py scenario.py parallel_env.py vec_env.py replay.py policy.py)
+set(SKYISLE_PY_FILES __init__.py spaces.py scenario.py parallel_env.py vec_env.py unit_groups.py replay.py policy.py)
 foreach(f ${SKYISLE_PY_FILES})
   configure_file(skyisle/${f} ${SKYISLE_PY_DIR}/${f} COPYONLY)
 endforeach()

@@ -3,8 +3,10 @@
 // mix_seed(mix_seed(seed, k), e), so results depend on (scenario, seed,
 // num_envs) only; under ByCaller the caller names every episode's seed. The envs are split
 // into fixed contiguous ranges, one per pool worker; every env is created and
-// touched by exactly one thread and envs share nothing, so the bytes are
-// identical for any thread count and for step() versus run_steps().
+// touched by exactly one thread (with VecEnvOptions::steal, step() may move an
+// env another thread has not started, never two threads at once) and envs
+// share nothing, so the bytes are identical for any thread count and for
+// step() versus run_steps().
 #include "sim/vec_env.h"
 
 #include <algorithm>
@@ -40,6 +42,7 @@ struct VecEnv::Impl {
   WorkerPool* pool = nullptr;
   Episodes episodes = Episodes::AutoReset;
   int workers = 1;  // workers of the pool that own envs
+  bool steal = false;
 
   int E() const { return int(envs.size()); }
   int begin(int w) const { return int(int64_t(E()) * w / workers); }
@@ -59,9 +62,10 @@ struct VecEnv::Impl {
   uint64_t auto_seed(int k) const {
     return mix_seed(mix_seed(seed, uint64_t(k)), envs[size_t(k)]->episode);
   }
-  void write_obs(int k) {
+  void write_obs(int k) { write_obs_to(k, buf.obs); }
+  void write_obs_to(int k, float* out) {
     const Arena& a = envs[size_t(k)]->arena;
-    float* base = buf.obs + size_t(k) * size_t(stride);
+    float* base = out + size_t(k) * size_t(stride);
     for (int s = 0; s < n_uavs; ++s) {
       const int t = s < n_red ? 0 : 1;
       a.observe(t, t == 0 ? s : s - n_red, base + offsets[size_t(s)]);
@@ -86,8 +90,10 @@ struct VecEnv::Impl {
       e.last[0] = e.arena.metrics(0);
       e.last[1] = e.arena.metrics(1);
       e.episode++;
-      if (episodes == Episodes::AutoReset)
+      if (episodes == Episodes::AutoReset) {
+        if (buf.final_obs) write_obs_to(k, buf.final_obs);
         reset_env(k, auto_seed(k));  // the obs written is the new episode's first
+      }
       else
         e.running = false;  // ByCaller: the arena keeps the final state
     } else if (buf.obs) {
@@ -101,6 +107,7 @@ struct VecEnv::Impl {
       throw std::invalid_argument("VecEnv: workers must be >= 0, got " + std::to_string(opt.workers));
     seed = sd;
     episodes = opt.episodes;
+    steal = opt.steal;
     workers = std::min(opt.workers > 0 ? opt.workers : pool->size(), pool->size());
     envs.resize(size_t(num_envs));
     // Each worker builds its own envs (first touch on the thread that steps them).
@@ -189,6 +196,11 @@ void VecEnv::step(std::span<const UavAction> actions) {
   if (actions.size() < need)
     throw std::invalid_argument("VecEnv::step: " + std::to_string(actions.size()) +
                                 " actions, need " + std::to_string(need));
+  if (m.steal && m.workers > 1) {
+    m.pool->for_each_task_stealing(m.E(), m.workers,
+                                   [&](int k) { m.step_env(k, actions.subspan(size_t(k) * n, n)); });
+    return;
+  }
   m.on_workers([&](int w) {
     for (int k = m.begin(w); k < m.end(w); ++k) m.step_env(k, actions.subspan(size_t(k) * n, n));
   });

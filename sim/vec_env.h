@@ -40,6 +40,13 @@ struct VecEnvOptions {
   // caller's thread with no hand-off — what a few envs want when a pool
   // hand-off costs more than a step (the trainer below 8 envs).
   int workers = 0;
+  // step() hands the envs to the pool as a stealable job (WorkerPool::
+  // for_each_task_stealing; the pool needs steal_capacity >= num_envs): each
+  // env still belongs to its worker's range, but an env its worker has not
+  // started is stepped by whichever thread is free, so a worker asleep or
+  // descheduled between two steps never stalls one. For callers that step
+  // once per call from outside (Python); the bytes are the same either way.
+  bool steal = false;
 };
 
 struct VecEnvBuffers {
@@ -48,6 +55,9 @@ struct VecEnvBuffers {
   float* rewards = nullptr;      // [E][num_uavs]
   uint8_t* terminated = nullptr; // [E]
   uint8_t* truncated = nullptr;  // [E]
+  // [E][obs_stride]: when an episode ends under AutoReset, its last
+  // observation (before the reset overwrites obs); rows of other envs untouched.
+  float* final_obs = nullptr;
 };
 
 class VecEnv {

@@ -1,15 +1,18 @@
 #!/usr/bin/python3
 """Python VecEnv throughput beside `skyisle bench sim`, measured in the same run.
 
-Both step the same scenario (default scenarios/10v10_rectangle.json) with the same
-number of envs and threads and random actions for every UAV, drawn up front (256
-frames) so the timing is the environment's, not the generator's. Repeats
-alternate C++ and Python; medians are reported with their ratio.
+For every (envs, threads) pair (default 1/1, 2/2, 8/2) both step the same
+scenario (default scenarios/10v10_rectangle.json) with the same envs and
+threads and random actions for every UAV, drawn up front (256 frames) so the
+timing is the environment's, not the generator's. C++ is `skyisle bench sim`
+with its defaults otherwise (batch 64: one hand-off per 64 steps); Python calls
+``VecEnv.step(actions)`` once per step (the Gymnasium API: 5-tuple, infos built
+when an episode ends) and, beside it, ``step_many(64, policy)`` (one call per 64
+steps, the policy a Python callback). Repeats alternate C++ and Python; medians
+are reported with their ratios, and the load average before and after.
 
-  PYTHONPATH=build/python /usr/bin/python3 bench/python/bench_vec_env.py \
-      --skyisle build/skyisle [--envs 1 --threads 0 --steps 5000 --repeat 5]
-
-Defaults are those of `skyisle bench sim` (1 env; --threads 0 = min(envs, 2)).
+  PYTHONPATH=build/python /usr/bin/python3 bench/python/bench_vec_env.py \\
+      --skyisle build/skyisle [--pairs 1/1,2/2,8/2 --steps 5000 --repeat 5]
 """
 import argparse
 import os
@@ -25,11 +28,17 @@ import skyisle
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 SOURCE_DIR = os.path.abspath(os.path.join(HERE, "..", ".."))
+STEP_MANY_BATCH = 64
 
 
-def cpp_rate(args, scenario):
-    cmd = [args.skyisle, "bench", "sim", "--scenario", scenario, "--envs", str(args.envs), "--threads",
-           str(args.threads), "--steps", str(args.steps), "--repeat", "1", "--seed", str(args.seed)]
+def load():
+    with open("/proc/loadavg") as f:
+        return float(f.read().split()[0])
+
+
+def cpp_rate(args, envs, threads, scenario):
+    cmd = [args.skyisle, "bench", "sim", "--scenario", scenario, "--envs", str(envs), "--threads",
+           str(threads), "--steps", str(args.steps), "--repeat", "1", "--seed", str(args.seed)]
     out = subprocess.run(cmd, capture_output=True, text=True, check=True).stdout
     m = re.search(r"env steps/s\s+([0-9.]+)", out)
     if not m:
@@ -37,50 +46,80 @@ def cpp_rate(args, scenario):
     return float(m.group(1))
 
 
-def python_rate(env, frames, steps):
+def python_step_rate(env, frames, steps):
     env.reset()
-    warm = min(steps, 500)
-    for i in range(warm):
+    for i in range(min(steps, 500)):
         env.step(frames[i % len(frames)])
     episodes = 0
     t0 = time.perf_counter()
     for i in range(steps):
-        env.step(frames[i % len(frames)])
-        episodes += int(np.count_nonzero(env.terminated | env.truncated))
+        _, _, term, trunc, infos = env.step(frames[i % len(frames)])
+        if infos:
+            episodes += int(np.count_nonzero(infos["_episode"]))
     dt = time.perf_counter() - t0
     return steps * env.num_envs / dt, episodes
+
+
+def python_step_many_rate(env, frames, steps):
+    env.reset()
+    i = [0]
+
+    def policy(obs):
+        i[0] += 1
+        return frames[i[0] % len(frames)]
+
+    env.step_many(min(steps, 500), policy)
+    t0 = time.perf_counter()
+    done = 0
+    while done < steps:
+        n = min(STEP_MANY_BATCH, steps - done)
+        env.step_many(n, policy)
+        done += n
+    dt = time.perf_counter() - t0
+    return steps * env.num_envs / dt
 
 
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--skyisle", default=os.path.join(SOURCE_DIR, "build", "skyisle"))
     p.add_argument("--scenario", default=os.path.join(SOURCE_DIR, "scenarios", "10v10_rectangle.json"))
-    p.add_argument("--envs", type=int, default=1)
-    p.add_argument("--threads", type=int, default=0, help="0: min(envs, 2), as skyisle bench sim")
+    p.add_argument("--pairs", default="1/1,2/2,8/2", help="envs/threads pairs, comma-separated")
     p.add_argument("--steps", type=int, default=5000, help="steps per env per repeat")
     p.add_argument("--repeat", type=int, default=5)
     p.add_argument("--seed", type=int, default=1)
     args = p.parse_args()
-    if args.threads == 0:
-        args.threads = min(args.envs, 2)
+    try:
+        pairs = [tuple(int(x) for x in s.split("/")) for s in args.pairs.split(",")]
+        if any(len(q) != 2 or q[0] < 1 or q[1] < 1 for q in pairs):
+            raise ValueError
+    except ValueError:
+        sys.exit(f"bench_vec_env: --pairs: expected envs/threads pairs like 1/1,2/2,8/2, got {args.pairs!r}")
 
-    env = skyisle.VecEnv(args.scenario, num_envs=args.envs, seed=args.seed, threads=args.threads)
-    rng = np.random.default_rng(args.seed)
-    frames = [env.random_actions(rng, np.zeros_like(env.actions)) for _ in range(256)]
-    cpp, py, eps = [], [], 0
-    for _ in range(args.repeat):
-        cpp.append(cpp_rate(args, args.scenario))
-        r, e = python_rate(env, frames, args.steps)
-        py.append(r)
-        eps += e
-    c, q = statistics.median(cpp), statistics.median(py)
-    s = env.scenario
-    print(f"scenario           {args.scenario} ({s.team_size(0)} v {s.team_size(1)})")
-    print(f"envs / threads     {args.envs} / {env.threads}, {args.steps} steps per env x {args.repeat} repeats "
-          f"(alternating), {eps} Python episodes ended")
-    print(f"C++ skyisle bench sim  env steps/s {c:.0f} (median; min {min(cpp):.0f}, max {max(cpp):.0f})")
-    print(f"Python skyisle.VecEnv  env steps/s {q:.0f} (median; min {min(py):.0f}, max {max(py):.0f})")
-    print(f"ratio Python / C++ {q / c:.2f} (target >= 0.50)")
+    load0 = load()
+    rows = []
+    for envs, threads in pairs:
+        env = skyisle.VecEnv(args.scenario, num_envs=envs, seed=args.seed, threads=threads)
+        rng = np.random.default_rng(args.seed)
+        frames = [env.random_actions(rng, np.zeros_like(env.actions)) for _ in range(256)]
+        cpp, py, many, eps = [], [], [], 0
+        for _ in range(args.repeat):
+            cpp.append(cpp_rate(args, envs, threads, args.scenario))
+            r, e = python_step_rate(env, frames, args.steps)
+            py.append(r)
+            eps += e
+            many.append(python_step_many_rate(env, frames, args.steps))
+        rows.append((envs, env.threads, statistics.median(cpp), statistics.median(py), statistics.median(many), eps))
+        env.close()
+    load1 = load()
+
+    s = skyisle.load_scenario(args.scenario)
+    print(f"scenario  {args.scenario} ({s.team_size(0)} v {s.team_size(1)}), {args.steps} steps per env x "
+          f"{args.repeat} repeats (alternating C++ / Python), medians; load average {load0:.2f} -> {load1:.2f}")
+    print(f"{'envs':>4} {'threads':>7} {'C++ bench sim':>14} {'Python step':>12} {'ratio':>6} "
+          f"{'step_many':>10} {'ratio':>6} {'episodes':>8}")
+    for envs, threads, c, q, m, eps in rows:
+        print(f"{envs:>4} {threads:>7} {c:>14.0f} {q:>12.0f} {q / c:>6.2f} {m:>10.0f} {m / c:>6.2f} {eps:>8}")
+    print("env steps/s; ratio = Python / C++ (target >= 0.90)")
 
 
 if __name__ == "__main__":

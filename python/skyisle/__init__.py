@@ -2,6 +2,7 @@
 
 * ``parallel_env(scenario, blue="rule", ...)`` - PettingZoo Parallel API env
 * ``VecEnv(scenario, num_envs, ...)`` - batched numpy env over the C++ thread pool
+  (Gymnasium vector API, same-step autoreset; ``groups``: UAVs by unit type)
 * ``load_scenario`` / ``validate`` - scenario files, JSON text, dicts, overrides
 * ``Replay(path)`` - .skyrep replays as numpy arrays; ``verify()``
 * ``Policy(checkpoint)`` - trained actors; ``act()`` as ``skyisle policy act``
@@ -14,7 +15,8 @@ from .parallel_env import ACTION_DTYPE, ParallelEnv, parallel_env
 from .policy import Policy
 from .replay import Replay
 from .scenario import Scenario, load_scenario, validate
-from .vec_env import VecEnv
+from .unit_groups import UnitGroups
+from .vec_env import AutoresetMode, VecEnv
 
 __version__ = _core.__version__
 
@@ -40,5 +42,5 @@ def write_png(image, path):
     _core.write_png(image, str(path))
 
 
-__all__ = ["ACTION_DTYPE", "ParallelEnv", "Policy", "Replay", "Scenario", "VecEnv", "load_scenario",
-           "parallel_env", "read_png", "render_frame", "spaces", "validate", "write_png"]
+__all__ = ["ACTION_DTYPE", "AutoresetMode", "ParallelEnv", "Policy", "Replay", "Scenario", "UnitGroups", "VecEnv",
+           "load_scenario", "parallel_env", "read_png", "render_frame", "spaces", "validate", "write_png"]

@@ -23,7 +23,67 @@ from . import _core
 from .scenario import load_scenario
 from .spaces import Box, Dict, Discrete
 
+try:  # pragma: no cover - depends on the machine
+    from pettingzoo import ParallelEnv as _ParallelEnvBase
+except ImportError:  # Debian packages neither pettingzoo nor gymnasium
+    _ParallelEnvBase = None
+
 ACTION_DTYPE = _core.ACTION_DTYPE
+
+# Reset options this env reads; any other is ignored with a warning, as the
+# PettingZoo API test passes arbitrary options (reset(seed=0, options={"options": 1})).
+KNOWN_RESET_OPTIONS = ("replay_path",)
+
+
+class _FallbackParallelEnv:
+    """The attributes and defaults of ``pettingzoo.ParallelEnv`` (pettingzoo/utils/env.py)
+    for machines without PettingZoo, so code written against it runs unchanged."""
+
+    metadata = {}
+    possible_agents = []
+    agents = []
+    render_mode = None
+
+    def reset(self, seed=None, options=None):
+        raise NotImplementedError
+
+    def step(self, actions):
+        raise NotImplementedError
+
+    def render(self):
+        raise NotImplementedError
+
+    def close(self):
+        pass
+
+    def state(self):
+        raise NotImplementedError(
+            f"state() method has not been implemented in the environment {self.metadata.get('name', type(self).__name__)}.")
+
+    def observation_space(self, agent):
+        return self.observation_spaces[agent]
+
+    def action_space(self, agent):
+        return self.action_spaces[agent]
+
+    @property
+    def num_agents(self):
+        return len(self.agents)
+
+    @property
+    def max_num_agents(self):
+        return len(self.possible_agents)
+
+    def __str__(self):
+        return self.metadata.get("name", type(self).__name__)
+
+    @property
+    def unwrapped(self):
+        return self
+
+
+ParallelEnvBase = _FallbackParallelEnv if _ParallelEnvBase is None else _ParallelEnvBase
+USING_PETTINGZOO = _ParallelEnvBase is not None
 
 
 def _team_unit(agent):
@@ -31,7 +91,7 @@ def _team_unit(agent):
     return (0 if team == "red" else 1), int(unit)
 
 
-class ParallelEnv:
+class ParallelEnv(ParallelEnvBase):
     metadata = {"name": "skyisle_v0", "render_modes": ["rgb_array"], "is_parallelizable": True,
                 "render_fps": 30}
 
@@ -59,6 +119,9 @@ class ParallelEnv:
         self._obs_spaces = {a: Box(-1.0, 1.0, shape=(l["obs_size"],), dtype=np.float32)
                             for a, l in self._layout.items()}
         self._act_spaces = {a: self._make_action_space(l) for a, l in self._layout.items()}
+        # PettingZoo's dict attributes; observation_space(agent) returns these very objects.
+        self.observation_spaces = self._obs_spaces
+        self.action_spaces = self._act_spaces
         self.state_space = Box(-1.0, 1.0, shape=(self._battle.state_vector().shape[0],), dtype=np.float32)
         self._base_seed = 0 if seed is None else int(seed)
         self._episode = 0
@@ -107,7 +170,8 @@ class ParallelEnv:
         options = dict(options or {})
         path = options.pop("replay_path", self.replay_path)
         if options:
-            raise ValueError(f"reset options: unknown {', '.join(map(repr, options))} (known: 'replay_path')")
+            warnings.warn(f"reset options: ignoring unknown {', '.join(map(repr, options))} "
+                          f"(known: {', '.join(map(repr, KNOWN_RESET_OPTIONS))})", stacklevel=2)
         path = "" if path is None else os.fspath(path).format(episode=self._episode)
         if path and os.path.dirname(path):
             try:
@@ -167,6 +231,10 @@ class ParallelEnv:
             warnings.warn("render() called with render_mode=None; create the env with render_mode='rgb_array'")
             return None
         return self._battle.render(*self.render_size)
+
+    @property
+    def unwrapped(self):
+        return self
 
     def state(self):
         """Global state (world frame): per UAV alive, x/W, y/H, cos/sin heading, speed, roll, hp, team; capture."""

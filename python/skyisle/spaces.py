@@ -91,6 +91,32 @@ class Discrete(Space):
         return isinstance(other, Discrete) and self.n == other.n and self.start == other.start
 
 
+class MultiDiscrete(Space):
+    """Independent Discrete heads of ``nvec`` choices each (int64 array of nvec's shape)."""
+
+    def __init__(self, nvec, dtype=np.int64, seed=None, start=None):
+        nvec = np.asarray(nvec, dtype=np.int64)
+        super().__init__(nvec.shape, dtype, seed)
+        self.nvec = nvec
+        self.start = np.zeros_like(nvec) if start is None else np.asarray(start, dtype=np.int64)
+
+    def sample(self):
+        return (self.start + self.np_random.integers(0, self.nvec, size=self.shape)).astype(self.dtype)
+
+    def contains(self, x):
+        if not isinstance(x, np.ndarray):
+            x = np.asarray(x)
+        return bool(x.shape == self.shape and np.issubdtype(x.dtype, np.integer)
+                    and np.all(x >= self.start) and np.all(x < self.start + self.nvec))
+
+    def __repr__(self):
+        return f"MultiDiscrete({self.nvec.tolist()})"
+
+    def __eq__(self, other):
+        return (isinstance(other, MultiDiscrete) and np.array_equal(self.nvec, other.nvec)
+                and np.array_equal(self.start, other.start))
+
+
 class Dict(Space):
     def __init__(self, spaces, seed=None):
         super().__init__(None, None, seed)
@@ -137,3 +163,4 @@ if USING_GYMNASIUM:  # pragma: no cover
     Box = _gym_spaces.Box  # noqa: F811
     Discrete = _gym_spaces.Discrete  # noqa: F811
     Dict = _gym_spaces.Dict  # noqa: F811
+    MultiDiscrete = _gym_spaces.MultiDiscrete  # noqa: F811

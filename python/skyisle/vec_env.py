@@ -1,40 +1,150 @@
-"""Batched environments (PufferLib style): ``num_envs`` battles stepped in one call.
+"""Batched environments (PufferLib style) with Gymnasium's vector interface.
+
+``VecEnv`` subclasses ``gymnasium.vector.VectorEnv`` when Gymnasium can be
+imported, otherwise a base class with the same attributes
+(https://gymnasium.farama.org/api/vector/):
+
+* ``reset(*, seed=None, options=None) -> (obs, infos)``,
+* ``step(actions) -> (obs, rewards, terminations, truncations, infos)``,
+* ``num_envs``, ``single_observation_space`` / ``observation_space``,
+  ``single_action_space`` / ``action_space``, ``metadata["autoreset_mode"]``,
+  ``render_mode``, ``closed``, ``close()``, ``unwrapped``, ``np_random``.
 
 Every UAV of both teams is controlled from Python (self-play layout, as in
 ``skyisle bench sim``). The arrays are allocated once and written in place by the
-C++ env (no copies; the GIL is released while the C++ thread pool steps):
+C++ env (no copies; the GIL is released while the C++ thread pool steps), so
+``step()`` returns the same arrays every call — copy what you keep:
 
 * ``observations`` float32 (num_envs, obs_stride): slot s at columns
-  ``obs_offset(s) : obs_offset(s) + obs_size(s)`` (``obs(s)`` is that view),
+  ``obs_offset(s) : obs_offset(s) + obs_size(s)`` (``obs(s)`` is that view;
+  ``groups`` gathers them per unit type, see skyisle/unit_groups.py),
 * ``rewards`` float32 (num_envs, num_uavs), ``terminated`` / ``truncated`` bool (num_envs,),
 * ``actions`` ACTION_DTYPE (num_envs, num_uavs): fields roll_rate, thrust (float32,
-  [-1, 1]), radar, jammer, attack (int16); write into it, then ``step()``.
+  [-1, 1]), radar, jammer, attack (int16); write into it, then ``step()``. ``step``
+  also takes such an array, or a dict of heads as ``action_space.sample()`` gives.
 
-An env whose episode ends writes its final rewards and flags, then resets itself
-and writes the new episode's first observation (autoreset); ``last_metrics(k)``
-has the finished episode's metrics. Env k's arena is seeded from mix_seed(seed, k).
+Autoreset: same-step (``AutoresetMode.SAME_STEP``). The step that ends an episode
+returns that step's rewards and flags and, in ``observations``, the next
+episode's first observation; the ended episode's last observation is in
+``infos["final_obs"]`` (rows of the envs in ``infos["_final_obs"]``), its return
+per UAV, length and wall time in ``infos["episode"]`` = {"r", "l", "t"} (mask
+``"_episode"``), its outcome in ``infos["final_info"]`` (winner, end_reason,
+per-team metrics; mask ``"_final_info"``). ``infos`` is ``{}`` when no env ended.
+Env k's episodes are seeded from mix_seed(seed, k) (``reset(seed=S)`` re-seeds).
 """
 from __future__ import annotations
+
+import enum
+import time
+import warnings
 
 import numpy as np
 
 from . import _core
 from .scenario import load_scenario
+from .spaces import Box, Dict, MultiDiscrete
+from .unit_groups import UnitGroups
+
+try:  # pragma: no cover - depends on the machine
+    from gymnasium.vector import AutoresetMode
+    from gymnasium.vector import VectorEnv as _VectorEnvBase
+except ImportError:  # Debian packages neither gymnasium nor pettingzoo
+    _VectorEnvBase = None
+
+    class AutoresetMode(enum.Enum):
+        """gymnasium.vector.AutoresetMode's names and values."""
+        NEXT_STEP = "NextStep"
+        SAME_STEP = "SameStep"
+        DISABLED = "Disabled"
 
 ACTION_DTYPE = _core.ACTION_DTYPE
+USING_GYMNASIUM = _VectorEnvBase is not None
 
 
-class VecEnv:
+class _FallbackVectorEnv:
+    """The attributes and defaults of ``gymnasium.vector.VectorEnv`` for machines
+    without Gymnasium (gymnasium/vector/vector_env.py)."""
+
+    metadata = {}
+    spec = None
+    render_mode = None
+    closed = False
+    observation_space = None
+    action_space = None
+    single_observation_space = None
+    single_action_space = None
+    num_envs = 0
+    _np_random = None
+    _np_random_seed = None
+
+    def reset(self, *, seed=None, options=None):
+        if seed is not None:
+            self._np_random = np.random.default_rng(seed)
+            self._np_random_seed = seed
+
+    def step(self, actions):
+        raise NotImplementedError
+
+    def render(self):
+        raise NotImplementedError(f"{type(self).__name__} render is not implemented.")
+
+    def close(self, **kwargs):
+        if self.closed:
+            return
+        self.close_extras(**kwargs)
+        self.closed = True
+
+    def close_extras(self, **kwargs):
+        pass
+
+    @property
+    def np_random(self):
+        if self._np_random is None:
+            seed = int(np.random.SeedSequence().entropy % (2**31))
+            self._np_random, self._np_random_seed = np.random.default_rng(seed), seed
+        return self._np_random
+
+    @np_random.setter
+    def np_random(self, value):
+        self._np_random, self._np_random_seed = value, -1
+
+    @property
+    def np_random_seed(self):
+        if self._np_random_seed is None:
+            self.np_random  # noqa: B018 - initialises both
+        return self._np_random_seed
+
+    @property
+    def unwrapped(self):
+        return self
+
+    def __del__(self):
+        if not getattr(self, "closed", True):
+            self.close()
+
+    def __repr__(self):
+        return f"{type(self).__name__}(num_envs={self.num_envs})"
+
+
+VectorEnvBase = _FallbackVectorEnv if _VectorEnvBase is None else _VectorEnvBase
+
+
+class VecEnv(VectorEnvBase):
+    metadata = {"autoreset_mode": AutoresetMode.SAME_STEP, "render_modes": []}
+
     def __init__(self, scenario, num_envs=1, seed=0, threads=0, max_steps=None, **overrides):
         if max_steps is not None:
             overrides["max_steps"] = int(max_steps)
         self.scenario = load_scenario(scenario, **overrides)
         self._core = _core.VecEnvCore(self.scenario.json, self.scenario.source, int(num_envs), int(seed),
                                       int(threads))
+        self.base_seed = int(seed)
         self.num_envs = self._core.num_envs
         self.num_uavs = self._core.num_uavs
         self.obs_stride = self._core.obs_stride
         self.threads = self._core.threads
+        self.render_mode = None
+        self.closed = False
         self.observations = self._core.observations
         self.rewards = self._core.rewards
         self.terminated = self._core.terminated
@@ -43,11 +153,26 @@ class VecEnv:
         self.slots = [self._core.slot_info(s) for s in range(self.num_uavs)]
         n_red = self._core.team_size(0)
         self.agents = [f"red_{s}" if s < n_red else f"blue_{s - n_red}" for s in range(self.num_uavs)]
-        # Upper bounds (exclusive) of each discrete head per slot, for random actions.
+        # Exclusive bounds of each discrete head per slot (1 where the head has no choice: 0 only).
         self._radar_n = np.array([s["radar_choices"] for s in self.slots], dtype=np.int64)
         self._jammer_n = np.array([max(s["jammer_choices"], 1) for s in self.slots], dtype=np.int64)
         self._attack_n = np.array([max(s["attack_choices"], 1) for s in self.slots], dtype=np.int64)
+        U = self.num_uavs
+        self.single_observation_space = Box(-1.0, 1.0, shape=(self.obs_stride,), dtype=np.float32)
+        self.observation_space = Box(-1.0, 1.0, shape=(self.num_envs, self.obs_stride), dtype=np.float32)
+        self.single_action_space = Dict({"continuous": Box(-1.0, 1.0, shape=(U, 2), dtype=np.float32),
+                                         "radar": MultiDiscrete(self._radar_n),
+                                         "jammer": MultiDiscrete(self._jammer_n),
+                                         "attack": MultiDiscrete(self._attack_n)})
+        E = self.num_envs
+        self.action_space = Dict({"continuous": Box(-1.0, 1.0, shape=(E, U, 2), dtype=np.float32),
+                                  "radar": MultiDiscrete(np.tile(self._radar_n, (E, 1))),
+                                  "jammer": MultiDiscrete(np.tile(self._jammer_n, (E, 1))),
+                                  "attack": MultiDiscrete(np.tile(self._attack_n, (E, 1)))})
+        self.groups = UnitGroups(self)
+        self._episode_start = np.full(E, time.perf_counter())
 
+    # -- layout ------------------------------------------------------------------
     def obs_offset(self, slot):
         return self.slots[slot]["obs_offset"]
 
@@ -62,16 +187,51 @@ class VecEnv:
     def observation_names(self, slot):
         return list(self.slots[slot]["obs_names"])
 
-    def reset(self):
-        self._core.reset()
-        return self.observations
+    # -- Gymnasium vector API ------------------------------------------------------
+    def reset(self, *, seed=None, options=None):
+        """Restarts every env at episode 0; ``seed`` (an int) re-seeds env k from
+        mix_seed(seed, k). Options are not used (a warning names any given)."""
+        if seed is not None and not isinstance(seed, (int, np.integer)):
+            raise ValueError(f"reset: seed must be an int or None (env k is seeded from mix_seed(seed, k)), "
+                             f"got {type(seed).__name__}")
+        if options:
+            warnings.warn(f"VecEnv.reset: ignoring unknown options {', '.join(map(repr, options))}", stacklevel=2)
+        super().reset(seed=seed)
+        if seed is not None:
+            self.base_seed = int(seed)
+        self._core.reset(None if seed is None else int(seed))
+        self._episode_start[:] = time.perf_counter()
+        return self.observations, {}
 
     def step(self, actions=None):
-        """Steps every env with ``self.actions`` (or a C-contiguous (num_envs, num_uavs)
-        ACTION_DTYPE array read in place); returns the (same) output arrays."""
-        self._core.step(actions)
-        return self.observations, self.rewards, self.terminated, self.truncated
+        """Steps every env with ``actions``: None (``self.actions``), a C-contiguous
+        (num_envs, num_uavs) ACTION_DTYPE array read in place, or a dict of heads
+        (``continuous`` (E, U, 2), ``radar`` / ``jammer`` / ``attack`` (E, U))."""
+        if isinstance(actions, dict):
+            actions = self._write_head_dict(actions)
+        ended = self._core.step(actions)
+        infos = self._end_infos() if ended else {}
+        return self.observations, self.rewards, self.terminated, self.truncated, infos
 
+    def step_many(self, n, policy):
+        """``n`` steps in one call: before each, ``policy(observations)`` returns the
+        actions as ``step`` takes them (None: ``self.actions``, which it may fill).
+        Returns the number of episodes that ended; ``infos`` are not built."""
+        def call(obs):
+            a = policy(obs)
+            return self._write_head_dict(a) if isinstance(a, dict) else a
+        return self._core.step_many(int(n), call)
+
+    def step_grouped(self, actions=None):
+        """``step`` with actions per unit group ({group: {head: array}}; default the
+        arrays of ``groups.action_arrays()``), see skyisle/unit_groups.py."""
+        self.groups.write_actions(actions)
+        return self.step()
+
+    def close_extras(self, **kwargs):
+        pass
+
+    # -- helpers -----------------------------------------------------------------
     def random_actions(self, rng, out=None):
         """Uniformly random valid actions (every head) into ``out`` (default ``self.actions``)."""
         out = self.actions if out is None else out
@@ -86,5 +246,44 @@ class VecEnv:
     def last_metrics(self, env, team=0):
         return self._core.last_metrics(int(env), int(team))
 
-    def close(self):
-        pass
+    def _write_head_dict(self, actions):
+        unknown = set(actions) - {"continuous", "radar", "jammer", "attack"}
+        if unknown:
+            raise ValueError(f"actions: unknown head(s) {sorted(unknown)} (heads: continuous, radar, jammer, attack)")
+        out = self.actions
+        cont = np.asarray(actions.get("continuous", 0.0), dtype=np.float32)
+        cont = np.broadcast_to(cont, out.shape + (2,))
+        out["roll_rate"], out["thrust"] = cont[..., 0], cont[..., 1]
+        for h in ("radar", "jammer", "attack"):
+            out[h] = actions.get(h, 0)
+        return None
+
+    def _end_infos(self):
+        """Gymnasium's same-step infos for the envs whose episode just ended."""
+        mask = self.terminated | self.truncated
+        ended = np.flatnonzero(mask)
+        now = time.perf_counter()
+        final_obs = np.zeros_like(self.observations)
+        final_obs[ended] = self._core.final_observations[ended]
+        r = np.zeros_like(self.rewards)
+        r[ended] = self._core.episode_returns[ended]
+        length = np.zeros(self.num_envs, dtype=np.int32)
+        length[ended] = self._core.episode_lengths[ended]
+        t = np.zeros(self.num_envs, dtype=np.float64)
+        t[ended] = np.round(now - self._episode_start[ended], 6)
+        self._episode_start[ended] = now
+        winner = np.full(self.num_envs, None, dtype=object)
+        end_reason = np.full(self.num_envs, None, dtype=object)
+        red = np.full(self.num_envs, None, dtype=object)
+        blue = np.full(self.num_envs, None, dtype=object)
+        for k in ended:
+            red[k], blue[k] = self.last_metrics(k, 0), self.last_metrics(k, 1)
+            end_reason[k] = red[k]["end_reason"]
+            winner[k] = ("red" if red[k]["outcome"] == "win" else "blue" if blue[k]["outcome"] == "win" else "draw")
+        return {"final_obs": final_obs, "_final_obs": mask.copy(),
+                "final_info": {"winner": winner, "_winner": mask.copy(), "end_reason": end_reason,
+                               "_end_reason": mask.copy(), "red": red, "_red": mask.copy(),
+                               "blue": blue, "_blue": mask.copy()},
+                "_final_info": mask.copy(),
+                "episode": {"r": r, "l": length, "t": t},
+                "_episode": mask.copy()}

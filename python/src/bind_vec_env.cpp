@@ -1,20 +1,34 @@
 // python/src/bind_vec_env.cpp — sim::VecEnv over numpy arrays (PufferLib style):
 // the observation, reward, flag and action arrays are allocated once here and
 // bound to the C++ env, so step() writes into them in place (no copies, the GIL
-// released, the C++ thread pool underneath) and auto-resets finished envs.
+// released, the C++ thread pool underneath) and auto-resets finished envs,
+// keeping each ended episode's final observation, return and length for the
+// Gymnasium-style infos built in python/skyisle/vec_env.py.
+//
+// Python calls step() once per step with its policy in between, so the pool is
+// made for that (sim/worker_pool.h): workers spin a bounded time after a step
+// to be awake for the next, and a step is a stealable job, so a worker that
+// slept anyway (or lost its core to another process) never stalls a step.
 #include <pybind11/stl.h>
 
 #include <algorithm>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 
 #include "python/src/bindings.h"
 #include "python/src/convert.h"
 #include "sim/vec_env.h"
+#include "sim/worker_pool.h"
 
 namespace skyisle::py {
 namespace {
+
+// Microseconds an idle worker spins for the next step before it sleeps: longer
+// than the Python between two steps of a small policy, bounded so an idle env
+// does not hold a core.
+constexpr int kStepSpinUs = 2000;
 
 class PyVecEnv {
  public:
@@ -24,37 +38,69 @@ class PyVecEnv {
     if (threads < 0) throw pyb::value_error("threads: must be >= 0, got " + std::to_string(threads));
     const int hw = int(std::max(1u, std::thread::hardware_concurrency()));
     threads_ = threads == 0 ? std::min(num_envs, hw) : std::min(threads, num_envs);
-    env_ = std::make_unique<sim::VecEnv>(scenario_, num_envs, seed, threads_);
-    const pyb::ssize_t E = num_envs, U = env_->num_uavs();
-    obs_ = pyb::array_t<float>({E, pyb::ssize_t(env_->obs_stride())});
+    num_envs_ = num_envs;
+    pool_ = std::make_unique<sim::WorkerPool>(threads_, sim::WorkerPoolOptions{kStepSpinUs, num_envs});
+    make_env(seed);
+    const pyb::ssize_t E = num_envs, U = env_->num_uavs(), S = env_->obs_stride();
+    obs_ = pyb::array_t<float>({E, S});
+    final_obs_ = pyb::array_t<float>({E, S});
     rewards_ = pyb::array_t<float>({E, U});
+    returns_ = pyb::array_t<float>({E, U});
+    episode_returns_ = pyb::array_t<float>({E, U});
+    lengths_ = pyb::array_t<int32_t>(E);
+    episode_lengths_ = pyb::array_t<int32_t>(E);
     terminated_ = pyb::array_t<bool>(E);
     truncated_ = pyb::array_t<bool>(E);
     actions_ = pyb::array(action_dtype(), {E, U});
-    std::fill_n(obs_.mutable_data(), obs_.size(), 0.0f);
-    std::fill_n(rewards_.mutable_data(), rewards_.size(), 0.0f);
+    for (pyb::array_t<float>* a : {&obs_, &final_obs_, &rewards_, &returns_, &episode_returns_})
+      std::fill_n(a->mutable_data(), a->size(), 0.0f);
+    std::fill_n(lengths_.mutable_data(), E, 0);
+    std::fill_n(episode_lengths_.mutable_data(), E, 0);
     std::fill_n(terminated_.mutable_data(), E, false);
     std::fill_n(truncated_.mutable_data(), E, false);
     std::fill_n(static_cast<sim::UavAction*>(actions_.mutable_data()), E * U, sim::UavAction{});
-    env_->bind({obs_.mutable_data(), rewards_.mutable_data(), reinterpret_cast<uint8_t*>(terminated_.mutable_data()),
-                reinterpret_cast<uint8_t*>(truncated_.mutable_data())});
+    bind_buffers();
   }
 
-  void reset() {
+  // seed: None keeps the env's seed and restarts every env at episode 0;
+  // otherwise env k's episodes are seeded from mix_seed(seed, k) from now on.
+  void reset(std::optional<uint64_t> seed) {
+    if (seed) {
+      make_env(*seed);
+      bind_buffers();
+    }
+    std::fill_n(returns_.mutable_data(), returns_.size(), 0.0f);
+    std::fill_n(lengths_.mutable_data(), lengths_.size(), 0);
+    std::fill_n(terminated_.mutable_data(), terminated_.size(), false);
+    std::fill_n(truncated_.mutable_data(), truncated_.size(), false);
     pyb::gil_scoped_release nogil;
     env_->reset();
   }
 
   // None: the env's own `actions` array; otherwise a C-contiguous (E, U) array of
-  // ACTION_DTYPE, read in place.
-  void step(const pyb::object& actions) {
-    const size_t n = size_t(env_->num_envs()) * size_t(env_->num_uavs());
-    const sim::UavAction* a = actions.is_none() ? static_cast<const sim::UavAction*>(actions_.data())
-                                                : action_pointer(actions.cast<pyb::array>(), n, "actions");
-    pyb::gil_scoped_release nogil;
-    env_->step(std::span<const sim::UavAction>(a, n));
+  // ACTION_DTYPE, read in place. Returns how many envs ended their episode.
+  int step(const pyb::object& actions) {
+    const sim::UavAction* a = action_source(actions);
+    {
+      pyb::gil_scoped_release nogil;
+      env_->step(std::span<const sim::UavAction>(a, action_count()));
+    }
+    return tally();
   }
 
+  // n steps in one call: before each, policy(observations) returns the actions
+  // (as step() takes them; None: the env's `actions` array, which the policy may
+  // fill in place). Returns how many episodes ended in the n steps; the infos
+  // arrays (final obs, returns, lengths) then hold each env's latest ended one.
+  int step_many(int n, const pyb::function& policy) {
+    if (n < 0) throw pyb::value_error("step_many: n must be >= 0, got " + std::to_string(n));
+    int ended = 0;
+    for (int i = 0; i < n; ++i) {
+      const pyb::object acts = policy(obs_);
+      ended += step(acts);
+    }
+    return ended;
+  }
   pyb::dict slot_info(int slot) const {
     if (slot < 0 || slot >= env_->num_uavs())
       throw pyb::value_error("slot " + std::to_string(slot) + " outside 0.." + std::to_string(env_->num_uavs() - 1));
@@ -88,13 +134,58 @@ class PyVecEnv {
   int threads() const { return threads_; }
   int team_size(int t) const { return env_->arena(0).team_size(t & 1); }
 
-  pyb::array_t<float> obs_, rewards_;
+  pyb::array_t<float> obs_, final_obs_, rewards_, returns_, episode_returns_;
+  pyb::array_t<int32_t> lengths_, episode_lengths_;
   pyb::array_t<bool> terminated_, truncated_;
   pyb::array actions_;
 
  private:
+  void make_env(uint64_t seed) {
+    env_.reset();  // the old env frees its arenas on the pool first
+    sim::VecEnvOptions opt;
+    opt.steal = true;
+    env_ = std::make_unique<sim::VecEnv>(scenario_, num_envs_, seed, *pool_, opt);
+  }
+  void bind_buffers() {
+    env_->bind({obs_.mutable_data(), rewards_.mutable_data(), reinterpret_cast<uint8_t*>(terminated_.mutable_data()),
+                reinterpret_cast<uint8_t*>(truncated_.mutable_data()), final_obs_.mutable_data()});
+  }
+  size_t action_count() const { return size_t(env_->num_envs()) * size_t(env_->num_uavs()); }
+  const sim::UavAction* action_source(const pyb::object& actions) {
+    return actions.is_none() ? static_cast<const sim::UavAction*>(actions_.data())
+                             : action_pointer(actions.cast<pyb::array>(), action_count(), "actions");
+  }
+  // Episode returns and lengths after a step; an ended env's go to the
+  // episode_* arrays and restart at 0. Returns the number of ended envs.
+  int tally() {
+    const int E = env_->num_envs(), U = env_->num_uavs();
+    const float* r = rewards_.data();
+    float* ret = returns_.mutable_data();
+    float* ep_ret = episode_returns_.mutable_data();
+    int32_t* len = lengths_.mutable_data();
+    int32_t* ep_len = episode_lengths_.mutable_data();
+    const bool* term = terminated_.data();
+    const bool* trunc = truncated_.data();
+    int ended = 0;
+    for (int k = 0; k < E; ++k) {
+      float* rk = ret + size_t(k) * size_t(U);
+      for (int u = 0; u < U; ++u) rk[u] += r[size_t(k) * size_t(U) + size_t(u)];
+      ++len[k];
+      if (term[k] || trunc[k]) {
+        std::copy(rk, rk + U, ep_ret + size_t(k) * size_t(U));
+        std::fill(rk, rk + U, 0.0f);
+        ep_len[k] = len[k];
+        len[k] = 0;
+        ++ended;
+      }
+    }
+    return ended;
+  }
+
   sim::Scenario scenario_;
   int threads_ = 1;
+  int num_envs_ = 0;
+  std::unique_ptr<sim::WorkerPool> pool_;  // outlives env_ (declared first)
   std::unique_ptr<sim::VecEnv> env_;
 };
 
@@ -104,8 +195,9 @@ void bind_vec_env(pybind11::module_& m) {
   pyb::class_<PyVecEnv>(m, "VecEnvCore")
       .def(pyb::init<const std::string&, const std::string&, int, uint64_t, int>(), pyb::arg("scenario_json"),
            pyb::arg("source"), pyb::arg("num_envs"), pyb::arg("seed"), pyb::arg("threads"))
-      .def("reset", &PyVecEnv::reset)
+      .def("reset", &PyVecEnv::reset, pyb::arg("seed") = pyb::none())
       .def("step", &PyVecEnv::step, pyb::arg("actions") = pyb::none())
+      .def("step_many", &PyVecEnv::step_many, pyb::arg("n"), pyb::arg("policy"))
       .def("slot_info", &PyVecEnv::slot_info, pyb::arg("slot"))
       .def("last_metrics", &PyVecEnv::last_metrics, pyb::arg("env"), pyb::arg("team"))
       .def("team_size", &PyVecEnv::team_size, pyb::arg("team"))
@@ -117,6 +209,9 @@ void bind_vec_env(pybind11::module_& m) {
       .def_readonly("rewards", &PyVecEnv::rewards_)
       .def_readonly("terminated", &PyVecEnv::terminated_)
       .def_readonly("truncated", &PyVecEnv::truncated_)
+      .def_readonly("final_observations", &PyVecEnv::final_obs_)
+      .def_readonly("episode_returns", &PyVecEnv::episode_returns_)
+      .def_readonly("episode_lengths", &PyVecEnv::episode_lengths_)
       .def_readonly("actions", &PyVecEnv::actions_);
 }
 
