@@ -31,13 +31,20 @@ def test_vec_env_random_policy_1000_steps():
     env.reset()
     ended = 0
     ret = np.zeros(env.num_envs)
+    episodes = 0
     for _ in range(1000):
         env.random_actions(rng)
-        obs, rew, term, trunc = env.step()
+        obs, rew, term, trunc, infos = env.step()
         assert np.all(np.abs(obs) <= 1.0)
         ret += rew.sum(axis=1)
         ended += int(np.count_nonzero(term | trunc))
-    assert ended >= 4 * (1000 // 120)
+        if infos:
+            assert np.array_equal(infos["_episode"], term | trunc)
+            assert np.all(np.abs(infos["final_obs"][infos["_final_obs"]]) <= 1.0)
+            episodes += int(np.count_nonzero(infos["_episode"]))
+        else:
+            assert not (term | trunc).any()
+    assert ended >= 4 * (1000 // 120) and episodes == ended
     assert np.all(np.isfinite(ret))
     m = env.last_metrics(0, 0)
     assert m["length"] >= 1 and m["end_reason"] in ("elimination", "capture", "time_limit")

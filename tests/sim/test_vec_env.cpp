@@ -257,5 +257,77 @@ TEST(WorkerPool, ForEachWorkerRunsOncePerWorkerAndRethrows) {
   EXPECT_EQ(ran[1], 101);
 }
 
+// Stealable jobs (Python's per-step hand-off): every task runs exactly once
+// whichever thread takes it, the first exception comes back, and a job larger
+// than the claims allocated is refused.
+TEST(WorkerPool, StealableJobsRunEveryTaskOnceAndRethrow) {
+  WorkerPool pool(2, {500, 9});
+  std::vector<int> ran(9, 0);
+  for (int rep = 0; rep < 300; ++rep)
+    pool.for_each_task_stealing(rep % 9 + 1, 2, [&](int t) { ran[size_t(t)]++; });
+  for (int t = 0; t < 9; ++t) {
+    int expected = 0;  // jobs with more than t tasks
+    for (int rep = 0; rep < 300; ++rep) expected += rep % 9 + 1 > t ? 1 : 0;
+    EXPECT_EQ(ran[size_t(t)], expected) << "task " << t;
+  }
+  EXPECT_THROW(pool.for_each_task_stealing(4, 2, [&](int t) {
+    if (t == 3) throw std::runtime_error("task 3");
+  }),
+               std::runtime_error);
+  EXPECT_THROW(pool.for_each_task_stealing(10, 2, [](int) {}), std::invalid_argument);
+  // Static jobs still reach every worker after stealable ones.
+  std::vector<int> per(2, 0);
+  pool.for_each_worker([&](int w) { per[size_t(w)]++; });
+  EXPECT_EQ(per[0], 1);
+  EXPECT_EQ(per[1], 1);
+}
+
+// VecEnvOptions::steal changes who steps an env, never the bytes; the final
+// observation of an auto-reset episode is the one a lone Arena ends on.
+TEST(VecEnv, StealingStepGivesTheSameBytesAndTheFinalObservation) {
+  Scenario s = testing::duel_scenario(3, 1);
+  s.max_steps = 20;
+  const int envs = 5;
+  WorkerPool plain(2), stealing(2, {1000, envs});
+  VecEnv a(s, envs, 3, plain), b(s, envs, 3, stealing, {Episodes::AutoReset, 0, true});
+  const size_t S = size_t(a.obs_stride()) * envs, R = size_t(a.num_uavs()) * envs;
+  std::vector<float> oa(S), ob(S), fa(S, -2.0f), fb(S, -2.0f), ra(R), rb(R);
+  std::vector<uint8_t> ta(envs), tb(envs), ua(envs), ub(envs);
+  a.bind({oa.data(), ra.data(), ta.data(), ua.data(), fa.data()});
+  b.bind({ob.data(), rb.data(), tb.data(), ub.data(), fb.data()});
+  a.reset();
+  b.reset();
+  Arena lone(s);
+  lone.reset(mix_seed(mix_seed(3, 2), 0));  // env 2's first episode
+  std::vector<float> lone_obs(size_t(a.obs_stride()));
+  std::vector<UavAction> acts(R);
+  Rng r(5);
+  for (int i = 0; i < 20; ++i) {
+    for (auto& x : acts) {
+      x.roll_rate = r.uniform(-1.0f, 1.0f);
+      x.thrust = r.uniform(-1.0f, 1.0f);
+    }
+    a.step(acts);
+    b.step(acts);
+    lone.step(std::span<const UavAction>(acts.data() + 2 * size_t(a.num_uavs()), size_t(a.num_uavs())));
+    EXPECT_EQ(oa, ob);
+    EXPECT_EQ(ra, rb);
+    EXPECT_EQ(ua, ub);
+    if (i < 19) {
+      EXPECT_EQ(fa, std::vector<float>(S, -2.0f));  // untouched until an episode ends
+    }
+  }
+  EXPECT_EQ(ua[2], 1);
+  EXPECT_EQ(fa, fb);
+  const int n_red = lone.team_size(0);
+  for (int slot = 0; slot < a.num_uavs(); ++slot) {
+    const int t = slot < n_red ? 0 : 1;
+    lone.observe(t, t == 0 ? slot : slot - n_red, lone_obs.data() + a.obs_offset(slot));
+  }
+  const float* final2 = fa.data() + 2 * size_t(a.obs_stride());
+  EXPECT_TRUE(std::equal(lone_obs.begin(), lone_obs.end(), final2));
+  EXPECT_FALSE(std::equal(lone_obs.begin(), lone_obs.end(), oa.data() + 2 * size_t(a.obs_stride())));
+}
+
 }  // namespace
 }  // namespace skyisle::sim
