@@ -198,9 +198,13 @@ void WorkerPool::run_stealing(int n, int parts, Trampoline fn, void* ctx) {
   generation_.store(gen, std::memory_order_release);  // publishes the job and its claims
   generation_.notify_all();
   steal_tasks(0, gen);
+  // What is left are tasks a worker is running: spin for them, offering the
+  // core now and then (a worker descheduled on a loaded machine may take it),
+  // then sleep until the last one is done.
   int done = tasks_done_.load(std::memory_order_acquire);
   for (int i = 0; i < kSpins && done != n; ++i) {
     SKYISLE_PAUSE();
+    if (i % kPausesPerYield == kPausesPerYield - 1) std::this_thread::yield();
     done = tasks_done_.load(std::memory_order_acquire);
   }
   while (done != n) {

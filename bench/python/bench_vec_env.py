@@ -2,9 +2,11 @@
 """Python VecEnv throughput beside `skyisle bench sim`, measured in the same run.
 
 For every (envs, threads) pair (default 1/1, 2/2, 8/2) both step the same
-scenario (default scenarios/10v10_rectangle.json) with the same envs and
-threads and random actions for every UAV, drawn up front (256 frames) so the
-timing is the environment's, not the generator's. C++ is `skyisle bench sim`
+scenario (default scenarios/10v10_rectangle.json) with the same envs, threads
+and seed, and the very random actions `skyisle bench sim` draws up front (256
+frames per env, skyisle._core.bench_sim_actions), after the same 256 warm-up
+steps: both fly the same trajectories (the episodes ended are printed to show
+it), so the ratio is the cost of the Python path alone. C++ is `skyisle bench sim`
 with its defaults otherwise (batch 64: one hand-off per 64 steps); Python calls
 ``VecEnv.step(actions)`` once per step (the Gymnasium API: 5-tuple, infos built
 when an episode ends) and, beside it, ``step_many(64, policy)`` (one call per 64
@@ -29,6 +31,7 @@ import skyisle
 HERE = os.path.dirname(os.path.abspath(__file__))
 SOURCE_DIR = os.path.abspath(os.path.join(HERE, "..", ".."))
 STEP_MANY_BATCH = 64
+WARMUP = 256  # `skyisle bench sim`'s warm-up at batch 64: min(500, 4 * batch) steps
 
 
 def load():
@@ -37,23 +40,28 @@ def load():
 
 
 def cpp_rate(args, envs, threads, scenario):
+    """(env steps/s, episodes ended incl. warm-up) of one `skyisle bench sim` run."""
     cmd = [args.skyisle, "bench", "sim", "--scenario", scenario, "--envs", str(envs), "--threads",
            str(threads), "--steps", str(args.steps), "--repeat", "1", "--seed", str(args.seed)]
     out = subprocess.run(cmd, capture_output=True, text=True, check=True).stdout
     m = re.search(r"env steps/s\s+([0-9.]+)", out)
-    if not m:
-        sys.exit(f"bench_vec_env: cannot read 'env steps/s' from:\n{out}")
-    return float(m.group(1))
+    e = re.search(r"([0-9]+) episodes ended", out)
+    if not m or not e:
+        sys.exit(f"bench_vec_env: cannot read 'env steps/s' and 'episodes ended' from:\n{out}")
+    return float(m.group(1)), int(e.group(1))
 
 
 def python_step_rate(env, frames, steps):
+    """(env steps/s, episodes ended incl. warm-up) calling step() once per step."""
     env.reset()
-    for i in range(min(steps, 500)):
-        env.step(frames[i % len(frames)])
     episodes = 0
+    for i in range(WARMUP):
+        _, _, _, _, infos = env.step(frames[i % len(frames)])
+        if infos:
+            episodes += int(np.count_nonzero(infos["_episode"]))
     t0 = time.perf_counter()
-    for i in range(steps):
-        _, _, term, trunc, infos = env.step(frames[i % len(frames)])
+    for i in range(WARMUP, WARMUP + steps):
+        _, _, _, _, infos = env.step(frames[i % len(frames)])
         if infos:
             episodes += int(np.count_nonzero(infos["_episode"]))
     dt = time.perf_counter() - t0
@@ -65,10 +73,11 @@ def python_step_many_rate(env, frames, steps):
     i = [0]
 
     def policy(obs):
+        a = frames[i[0] % len(frames)]
         i[0] += 1
-        return frames[i[0] % len(frames)]
+        return a
 
-    env.step_many(min(steps, 500), policy)
+    env.step_many(WARMUP, policy)
     t0 = time.perf_counter()
     done = 0
     while done < steps:
@@ -99,16 +108,18 @@ def main():
     rows = []
     for envs, threads in pairs:
         env = skyisle.VecEnv(args.scenario, num_envs=envs, seed=args.seed, threads=threads)
-        rng = np.random.default_rng(args.seed)
-        frames = [env.random_actions(rng, np.zeros_like(env.actions)) for _ in range(256)]
-        cpp, py, many, eps = [], [], [], 0
+        frames = skyisle._core.bench_sim_actions(env.scenario.json, env.scenario.source, envs, args.seed)
+        cpp, py, many, cpp_eps, py_eps = [], [], [], 0, 0
         for _ in range(args.repeat):
-            cpp.append(cpp_rate(args, envs, threads, args.scenario))
+            r, e = cpp_rate(args, envs, threads, args.scenario)
+            cpp.append(r)
+            cpp_eps += e
             r, e = python_step_rate(env, frames, args.steps)
             py.append(r)
-            eps += e
+            py_eps += e
             many.append(python_step_many_rate(env, frames, args.steps))
-        rows.append((envs, env.threads, statistics.median(cpp), statistics.median(py), statistics.median(many), eps))
+        rows.append((envs, env.threads, statistics.median(cpp), statistics.median(py), statistics.median(many),
+                     cpp_eps, py_eps))
         env.close()
     load1 = load()
 
@@ -116,9 +127,10 @@ def main():
     print(f"scenario  {args.scenario} ({s.team_size(0)} v {s.team_size(1)}), {args.steps} steps per env x "
           f"{args.repeat} repeats (alternating C++ / Python), medians; load average {load0:.2f} -> {load1:.2f}")
     print(f"{'envs':>4} {'threads':>7} {'C++ bench sim':>14} {'Python step':>12} {'ratio':>6} "
-          f"{'step_many':>10} {'ratio':>6} {'episodes':>8}")
-    for envs, threads, c, q, m, eps in rows:
-        print(f"{envs:>4} {threads:>7} {c:>14.0f} {q:>12.0f} {q / c:>6.2f} {m:>10.0f} {m / c:>6.2f} {eps:>8}")
+          f"{'step_many':>10} {'ratio':>6} {'episodes C++/Py':>16}")
+    for envs, threads, c, q, m, ce, pe in rows:
+        print(f"{envs:>4} {threads:>7} {c:>14.0f} {q:>12.0f} {q / c:>6.2f} {m:>10.0f} {m / c:>6.2f} "
+              f"{f'{ce}/{pe}':>16}")
     print("env steps/s; ratio = Python / C++ (target >= 0.90)")
 
 

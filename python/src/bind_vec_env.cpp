@@ -189,9 +189,36 @@ class PyVecEnv {
   std::unique_ptr<sim::VecEnv> env_;
 };
 
+// The random actions `skyisle bench sim` steps its envs with (app/cmd_bench.cpp:
+// per env k an Rng seeded mix_seed(mix_seed(seed, k), 0xbe4c), `frames` frames of
+// every uav), as (frames, E, U) ACTION_DTYPE, so bench/python/bench_vec_env.py
+// replays the very trajectories the C++ bench times and compares like with like.
+pyb::array bench_sim_actions(const std::string& json, const std::string& source, int num_envs, uint64_t seed,
+                             int frames) {
+  if (num_envs < 1 || frames < 1) throw pyb::value_error("bench_sim_actions: num_envs and frames must be >= 1");
+  const sim::Scenario s = scenario_or_raise(json, source);
+  const int U = s.red.size + s.blue.size;
+  sim::ActionLayout layout;
+  layout.attack_choices = std::max(s.red.size, s.blue.size) + 1;
+  const int K = std::max(1, s.ew.frequencies);
+  layout.radar_choices = K + 1;
+  layout.jammer_choices = K + 2;
+  pyb::array out(action_dtype(), {pyb::ssize_t(frames), pyb::ssize_t(num_envs), pyb::ssize_t(U)});
+  auto* a = static_cast<sim::UavAction*>(out.mutable_data());
+  for (int k = 0; k < num_envs; ++k) {
+    sim::Rng rng(sim::mix_seed(sim::mix_seed(seed, uint64_t(k)), 0xbe4c));
+    for (int f = 0; f < frames; ++f)
+      for (int u = 0; u < U; ++u)
+        a[(size_t(f) * size_t(num_envs) + size_t(k)) * size_t(U) + size_t(u)] = sim::random_uav_action(rng, layout);
+  }
+  return out;
+}
+
 }  // namespace
 
 void bind_vec_env(pybind11::module_& m) {
+  m.def("bench_sim_actions", &bench_sim_actions, pyb::arg("scenario_json"), pyb::arg("source"), pyb::arg("num_envs"),
+        pyb::arg("seed"), pyb::arg("frames") = 256);
   pyb::class_<PyVecEnv>(m, "VecEnvCore")
       .def(pyb::init<const std::string&, const std::string&, int, uint64_t, int>(), pyb::arg("scenario_json"),
            pyb::arg("source"), pyb::arg("num_envs"), pyb::arg("seed"), pyb::arg("threads"))
