@@ -145,14 +145,14 @@ void WorkerPool::run(int n, bool per_worker, Trampoline fn, void* ctx) {
 }
 
 void WorkerPool::run_task(int t) {
+  const int n = steal_n_.load(std::memory_order_relaxed);  // this job's until its last task is done
   try {
     fn_(ctx_, t);
   } catch (...) {
     std::lock_guard<std::mutex> lk(error_mu_);
     if (!error_) error_ = std::current_exception();
   }
-  if (tasks_done_.fetch_add(1, std::memory_order_acq_rel) + 1 == steal_n_.load(std::memory_order_relaxed))
-    tasks_done_.notify_one();
+  if (tasks_done_.fetch_add(1, std::memory_order_acq_rel) + 1 == n) tasks_done_.notify_one();
 }
 
 // Own range first, in order; then the other ranges from their ends (away from
