@@ -147,13 +147,7 @@ class ParallelEnv(ParallelEnvBase):
     def action_space(self, agent):
         return self._act_spaces[agent]
 
-    @property
-    def num_agents(self):
-        return len(self.agents)
-
-    @property
-    def max_num_agents(self):
-        return len(self.possible_agents)
+    # num_agents, max_num_agents, unwrapped and __str__ come from the base class.
 
     def observation_names(self, agent):
         """Name of every index of ``agent``'s observation (``enemy[3].seen``)."""
@@ -231,10 +225,6 @@ class ParallelEnv(ParallelEnvBase):
             warnings.warn("render() called with render_mode=None; create the env with render_mode='rgb_array'")
             return None
         return self._battle.render(*self.render_size)
-
-    @property
-    def unwrapped(self):
-        return self
 
     def state(self):
         """Global state (world frame): per UAV alive, x/W, y/H, cos/sin heading, speed, roll, hp, team; capture."""
