@@ -138,6 +138,7 @@ class VecEnv(VectorEnvBase):
         self.scenario = load_scenario(scenario, **overrides)
         self._core = _core.VecEnvCore(self.scenario.json, self.scenario.source, int(num_envs), int(seed),
                                       int(threads))
+        self._core_step = self._core.step  # bound once: step() is the hot path
         self.base_seed = int(seed)
         self.num_envs = self._core.num_envs
         self.num_uavs = self._core.num_uavs
@@ -207,11 +208,11 @@ class VecEnv(VectorEnvBase):
         """Steps every env with ``actions``: None (``self.actions``), a C-contiguous
         (num_envs, num_uavs) ACTION_DTYPE array read in place, or a dict of heads
         (``continuous`` (E, U, 2), ``radar`` / ``jammer`` / ``attack`` (E, U))."""
-        if isinstance(actions, dict):
+        if actions.__class__ is dict:
             actions = self._write_head_dict(actions)
-        ended = self._core.step(actions)
-        infos = self._end_infos() if ended else {}
-        return self.observations, self.rewards, self.terminated, self.truncated, infos
+        if self._core_step(actions):
+            return self.observations, self.rewards, self.terminated, self.truncated, self._end_infos()
+        return self.observations, self.rewards, self.terminated, self.truncated, {}
 
     def step_many(self, n, policy):
         """``n`` steps in one call: before each, ``policy(observations)`` returns the
