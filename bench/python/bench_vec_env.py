@@ -96,6 +96,7 @@ def main():
     p.add_argument("--steps", type=int, default=5000, help="steps per env per repeat")
     p.add_argument("--repeat", type=int, default=5)
     p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--spin-us", type=int, default=None, help="VecEnv(spin_us=...): idle workers' spin (default 2000)")
     args = p.parse_args()
     try:
         pairs = [tuple(int(x) for x in s.split("/")) for s in args.pairs.split(",")]
@@ -107,7 +108,7 @@ def main():
     load0 = load()
     rows = []
     for envs, threads in pairs:
-        env = skyisle.VecEnv(args.scenario, num_envs=envs, seed=args.seed, threads=threads)
+        env = skyisle.VecEnv(args.scenario, num_envs=envs, seed=args.seed, threads=threads, spin_us=args.spin_us)
         frames = skyisle._core.bench_sim_actions(env.scenario.json, env.scenario.source, envs, args.seed)
         cpp, py, many, cpp_eps, py_eps = [], [], [], 0, 0
         for _ in range(args.repeat):

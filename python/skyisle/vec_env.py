@@ -132,12 +132,16 @@ VectorEnvBase = _FallbackVectorEnv if _VectorEnvBase is None else _VectorEnvBase
 class VecEnv(VectorEnvBase):
     metadata = {"autoreset_mode": AutoresetMode.SAME_STEP, "render_modes": []}
 
-    def __init__(self, scenario, num_envs=1, seed=0, threads=0, max_steps=None, **overrides):
+    def __init__(self, scenario, num_envs=1, seed=0, threads=0, max_steps=None, spin_us=None, **overrides):
+        """``spin_us``: microseconds the pool's idle workers wait, spinning, for the next
+        step before they sleep (default 2000: longer than a small policy's Python between
+        two steps; bounded, so an idle env does not hold a core)."""
         if max_steps is not None:
             overrides["max_steps"] = int(max_steps)
         self.scenario = load_scenario(scenario, **overrides)
+        extra = {} if spin_us is None else {"spin_us": int(spin_us)}
         self._core = _core.VecEnvCore(self.scenario.json, self.scenario.source, int(num_envs), int(seed),
-                                      int(threads))
+                                      int(threads), **extra)
         self._core_step = self._core.step  # bound once: step() is the hot path
         self.base_seed = int(seed)
         self.num_envs = self._core.num_envs

@@ -32,14 +32,16 @@ constexpr int kStepSpinUs = 2000;
 
 class PyVecEnv {
  public:
-  PyVecEnv(const std::string& json, const std::string& source, int num_envs, uint64_t seed, int threads)
+  PyVecEnv(const std::string& json, const std::string& source, int num_envs, uint64_t seed, int threads,
+           int spin_us)
       : scenario_(scenario_or_raise(json, source)) {
     if (num_envs < 1) throw pyb::value_error("num_envs: must be >= 1, got " + std::to_string(num_envs));
     if (threads < 0) throw pyb::value_error("threads: must be >= 0, got " + std::to_string(threads));
+    if (spin_us < 0) throw pyb::value_error("spin_us: must be >= 0, got " + std::to_string(spin_us));
     const int hw = int(std::max(1u, std::thread::hardware_concurrency()));
     threads_ = threads == 0 ? std::min(num_envs, hw) : std::min(threads, num_envs);
     num_envs_ = num_envs;
-    pool_ = std::make_unique<sim::WorkerPool>(threads_, sim::WorkerPoolOptions{kStepSpinUs, num_envs});
+    pool_ = std::make_unique<sim::WorkerPool>(threads_, sim::WorkerPoolOptions{spin_us, num_envs});
     make_env(seed);
     const pyb::ssize_t E = num_envs, U = env_->num_uavs(), S = env_->obs_stride();
     obs_ = pyb::array_t<float>({E, S});
@@ -220,8 +222,9 @@ void bind_vec_env(pybind11::module_& m) {
   m.def("bench_sim_actions", &bench_sim_actions, pyb::arg("scenario_json"), pyb::arg("source"), pyb::arg("num_envs"),
         pyb::arg("seed"), pyb::arg("frames") = 256);
   pyb::class_<PyVecEnv>(m, "VecEnvCore")
-      .def(pyb::init<const std::string&, const std::string&, int, uint64_t, int>(), pyb::arg("scenario_json"),
-           pyb::arg("source"), pyb::arg("num_envs"), pyb::arg("seed"), pyb::arg("threads"))
+      .def(pyb::init<const std::string&, const std::string&, int, uint64_t, int, int>(), pyb::arg("scenario_json"),
+           pyb::arg("source"), pyb::arg("num_envs"), pyb::arg("seed"), pyb::arg("threads"),
+           pyb::arg("spin_us") = kStepSpinUs)
       .def("reset", &PyVecEnv::reset, pyb::arg("seed") = pyb::none())
       .def("step", &PyVecEnv::step, pyb::arg("actions") = pyb::none())
       .def("step_many", &PyVecEnv::step_many, pyb::arg("n"), pyb::arg("policy"))
