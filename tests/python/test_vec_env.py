@@ -257,3 +257,11 @@ def test_bad_arguments():
         make(num_envs=0)
     with pytest.raises(ValueError, match="no field 'teams.red.sizee'"):
         make(num_envs=1, teams__red__sizee=3)
+    with pytest.raises(ValueError, match="spin_us: must be >= 0"):
+        make(num_envs=2, threads=2, spin_us=-1)
+    # spin_us=0: workers sleep between steps; the results do not change.
+    a, b = make(num_envs=3, threads=2, seed=4, spin_us=0), make(num_envs=3, threads=2, seed=4)
+    a.reset(), b.reset()
+    for _ in range(20):
+        a.step(), b.step()
+    assert np.array_equal(a.observations, b.observations)
