@@ -4,7 +4,6 @@
 #include <filesystem>
 
 #include "app/commands.h"
-#include "rl/actor_policy.h"
 
 namespace skyisle::app {
 
@@ -19,13 +18,7 @@ rl::LoadedPolicy load_policy_or_throw(const std::string& path, const std::string
 
 SidePolicy make_side_policy(const std::string& arg, int team, const sim::Arena& arena,
                             const std::string& option, const std::string& evaluated) {
-  SidePolicy sp;
-  if (auto p = sim::make_policy(arg)) {
-    sp.policy = std::move(p);
-    sp.label = arg;
-    return sp;
-  }
-  const char* team_name = sim::team_name(team);
+  if (SidePolicy sp = rl::scripted_side_policy(arg); sp.policy) return sp;
   std::string side = "red";
   std::string path = arg;
   if (arg == "maddpg") {
@@ -40,17 +33,12 @@ SidePolicy make_side_policy(const std::string& arg, int team, const sim::Arena& 
       throw CliError(option + ": '" + arg + "' is neither a policy (" + sim::scripted_policy_names() +
                      (team == 1 ? ", maddpg" : "") + ") nor an existing checkpoint, run folder or policy file");
   }
-  sp.nets = std::make_unique<rl::LoadedPolicy>(load_policy_or_throw(path, side, option));
   try {
-    rl::fit_policy_to(*sp.nets, rl::make_team_spec(arena, team, sp.nets->spec.expert),
-                      std::string("the ") + team_name + " side of this scenario");
+    return rl::checkpoint_side_policy(path, side, team, arena,
+                                      std::string("the ") + sim::team_name(team) + " side of this scenario");
   } catch (const rl::CheckpointError& e) {
-    throw CliError(option + ": " + e.what());
+    throw CliError(option.empty() ? std::string(e.what()) : option + ": " + e.what());
   }
-  sp.checkpoint = sp.nets->path;
-  sp.label = (side == "blue" ? "maddpg(blue):" : "maddpg:") + sp.nets->path;
-  sp.policy = std::make_unique<rl::ActorPolicy>(*sp.nets->nets, sp.nets->spec, sp.label);
-  return sp;
 }
 
 }  // namespace skyisle::app

@@ -12,17 +12,14 @@
 #include <string>
 
 #include "rl/checkpoint.h"
+#include "rl/opponents.h"
 #include "sim/arena.h"
 #include "sim/policy.h"
 
 namespace skyisle::app {
 
-struct SidePolicy {
-  std::unique_ptr<rl::LoadedPolicy> nets;  // set for neural policies (owns the actors)
-  std::unique_ptr<sim::Policy> policy;
-  std::string label;                       // "rule", "maddpg:PATH", ... for output and replays
-  std::string checkpoint;                  // resolved file, empty for scripted policies
-};
+// The shared factory (rl/opponents.h); this file adds the command line's words and messages.
+using SidePolicy = rl::SidePolicy;
 
 // `option` ("--blue") prefixes errors; `evaluated` is the checkpoint whose blue
 // side `maddpg` means (empty: `maddpg` is refused). Throws CliError.

@@ -25,6 +25,15 @@ set(RL_TRAINER_SOURCES
   behaviour_cloning.cpp
   checkpoint.cpp
   replay_state_io.cpp
+  network_config.cpp
+  memory_plan.cpp
+  network_side.cpp
+  maddpg_learner.cpp
+  warm_start.cpp
+  opponents.cpp
+  rollout.cpp
+  run_state.cpp
+  run_folder.cpp
   trainer.cpp
 )
 

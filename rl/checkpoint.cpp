@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "rl/network_config.h"
 #include "sim/policy.h"
 
 namespace skyisle::rl {
@@ -374,17 +375,9 @@ LoadedPolicy load_policy(const std::string& path_in, const std::string& side, in
   } else {
     check_sizes_against_tensors(f, side, lp.spec, lp.config.hidden, max_batch, !actors_only, critic_obs);
   }
-  MaddpgConfig mc;
-  mc.arch = lp.config.arch;
-  mc.entity_width = lp.config.entity_width;
-  mc.critic_obs = critic_obs;
-  mc.hidden = lp.config.hidden;
-  mc.max_batch = max_batch;
-  if (!lp.spec.expert.empty()) {
-    if (!(lp.config.residual_logit > 0))
-      throw CheckpointError(lp.path + ": metadata config residual_logit must be > 0 for residual actors");
-    mc.residual_logit = float(lp.config.residual_logit);
-  }
+  if (!lp.spec.expert.empty() && !(lp.config.residual_logit > 0))
+    throw CheckpointError(lp.path + ": metadata config residual_logit must be > 0 for residual actors");
+  const MaddpgConfig mc = maddpg_config(lp.config, max_batch, critic_obs, !lp.spec.expert.empty());
   try {
     lp.nets = std::make_unique<Maddpg>(lp.spec.agents, mc, nullptr, entity ? make_entity_team(lp.spec) : EntityTeam{});
   } catch (const std::invalid_argument& e) {

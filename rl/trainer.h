@@ -17,7 +17,8 @@
 // Run folder: config.json, metrics.csv (one row per episode), summary.json,
 // checkpoints/ckpt_EPISODE.safetensors and checkpoints/latest (name of the newest).
 // Every file is written atomically (temp file + rename); metrics.csv is appended
-// and, on resume, cut back to the checkpoint's episode count.
+// and, on resume, cut back to the checkpoint's episode count (rl/run_folder.h).
+// The pieces the loop wires are listed at the top of rl/trainer.cpp.
 #pragma once
 #include <atomic>
 #include <cstdint>
@@ -26,6 +27,8 @@
 #include <memory>
 #include <string>
 
+#include "rl/learner.h"        // MessageCallback
+#include "rl/memory_plan.h"    // auto_buffer_slots
 #include "rl/train_config.h"
 #include "sim/scenario.h"
 
@@ -67,16 +70,13 @@ struct TrainSummary {
   std::string last_checkpoint;
 };
 
-// Replay slots that buffer_size = 0 stands for with these learning agents: the
-// paper's 5e5 (Table 2), or as many as fit in 2 GiB when the slots are larger.
-int64_t auto_buffer_slots(const std::vector<AgentSpec>& agents, bool per, double critic_obs = 0);
-
 using EpisodeCallback = std::function<void(const EpisodeRow&, const TrainProgress&)>;
-using MessageCallback = std::function<void(const std::string&)>;
 
 class Trainer {
  public:
-  // scenario_json is embedded in checkpoints; cfg is validated (ConfigError).
+  // The scenario (with the run's max_steps, reward allocation and shaping gamma)
+  // is embedded in checkpoints; cfg is validated (ConfigError); the memory the
+  // run needs is checked (ConfigError, rl/memory_plan.h).
   Trainer(const sim::Scenario& scenario, const TrainConfig& cfg, std::filesystem::path run_dir);
   ~Trainer();
   Trainer(const Trainer&) = delete;

@@ -17,6 +17,7 @@
 #include "render/frame_renderer.h"
 #include "rl/actor_policy.h"
 #include "rl/checkpoint.h"
+#include "rl/opponents.h"
 #include "sim/arena.h"
 #include "sim/episode.h"
 #include "sim/policy.h"
@@ -33,19 +34,18 @@ class Battle {
       : scenario_(scenario_or_raise(json, source)), arena_(scenario_) {
     actions_.resize(size_t(arena_.num_uavs()));
     if (!blue.empty()) {
-      blue_ = sim::make_policy(blue);
-      blue_name_ = blue;
-      if (!blue_) {
+      rl::SidePolicy sp = rl::scripted_side_policy(blue);
+      if (!sp.policy) {
         try {
-          blue_nets_ = std::make_unique<rl::LoadedPolicy>(rl::load_policy(blue, "red", 1));
-          rl::fit_policy_to(*blue_nets_, rl::make_team_spec(arena_, 1, blue_nets_->spec.expert), "the blue side");
+          sp = rl::checkpoint_side_policy(blue, "red", 1, arena_, "the blue side", "checkpoint");
         } catch (const rl::CheckpointError& e) {
           throw pyb::value_error("blue: " + std::string(e.what()) + " (scripted policies: " +
                                  sim::scripted_policy_names() + ")");
         }
-        blue_ = std::make_unique<rl::ActorPolicy>(*blue_nets_->nets, blue_nets_->spec, "checkpoint");
-        blue_name_ = "checkpoint";
       }
+      blue_ = std::move(sp.policy);
+      blue_nets_ = std::move(sp.nets);
+      blue_name_ = sp.label;
     }
   }
   ~Battle() { close_recording(); }

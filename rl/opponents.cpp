@@ -1,0 +1,148 @@
+// rl/opponents.cpp — see opponents.h.
+#include "rl/opponents.h"
+
+#include <filesystem>
+
+#include "rl/actor_policy.h"
+#include "rl/network_config.h"
+
+namespace skyisle::rl {
+namespace fs = std::filesystem;
+
+// ---------- one side's policy from one argument ----------
+
+SidePolicy scripted_side_policy(const std::string& name) {
+  SidePolicy sp;
+  sp.policy = sim::make_policy(name);
+  if (sp.policy) sp.label = name;
+  return sp;
+}
+
+std::unique_ptr<LoadedPolicy> load_side_networks(const std::string& path, const std::string& stored_side, int team,
+                                                 const sim::Arena& arena, const std::string& what, int max_batch,
+                                                 TeamSpec* fitted_spec) {
+  auto lp = std::make_unique<LoadedPolicy>(load_policy(path, stored_side, max_batch));
+  TeamSpec env = make_team_spec(arena, team, lp->spec.expert);
+  fit_policy_to(*lp, env, what);
+  if (fitted_spec) *fitted_spec = std::move(env);
+  return lp;
+}
+
+SidePolicy checkpoint_side_policy(const std::string& path, const std::string& stored_side, int team,
+                                  const sim::Arena& arena, const std::string& what, std::string label) {
+  SidePolicy sp;
+  sp.nets = load_side_networks(path, stored_side, team, arena, what, 1);
+  sp.checkpoint = sp.nets->path;
+  sp.label = label.empty() ? (stored_side == "blue" ? "maddpg(blue):" : "maddpg:") + sp.nets->path : std::move(label);
+  sp.policy = std::make_unique<ActorPolicy>(*sp.nets->nets, sp.nets->spec, sp.label);
+  return sp;
+}
+
+// ---------- scripted ----------
+
+ScriptedOpponent::ScriptedOpponent(const std::string& name, const std::string& curriculum, int envs)
+    : name_(name), curriculum_(parse_curriculum(curriculum)) {
+  for (int k = 0; k < envs; ++k) per_env_.push_back(sim::make_policy(name));
+}
+
+void ScriptedOpponent::begin_episode(int env, const sim::Arena& arena, uint64_t episode_seed, int episode) {
+  std::unique_ptr<sim::Policy>& p = per_env_[size_t(env)];
+  if (!curriculum_.empty()) {
+    // Opponent curriculum: a new scripted blue when this episode's stage changes it.
+    const std::string& b = curriculum_blue(curriculum_, name_, episode);
+    if (b != p->name()) p = sim::make_policy(b);
+  }
+  p->reset(arena, 1, sim::mix_seed(episode_seed, 7));
+}
+
+void ScriptedOpponent::act_env(int env, const sim::Arena& arena, std::span<sim::UavAction> blue) {
+  per_env_[size_t(env)]->act(arena, 1, blue);
+}
+
+// ---------- self-play ----------
+
+void SnapshotPool::add(std::vector<float> params) {
+  pool_.push_back(std::move(params));
+  if (int(pool_.size()) > capacity_) pool_.pop_front();
+}
+
+const std::vector<float>& SnapshotPool::pick(sim::Rng& rng) const { return pool_[rng.below(uint32_t(pool_.size()))]; }
+
+SelfPlayOpponent::SelfPlayOpponent(const TrainConfig& cfg, const MaddpgLearner& red, const sim::Arena& arena,
+                                   WorkerPool* pool)
+    : red_(red), every_(cfg.self_play_every), pool_(cfg.self_play_pool), rng_(sim::mix_seed(cfg.seed, 0x5e1f)) {
+  // Red's own actors fly blue through the side-symmetric frame: the teams must match.
+  TeamSpec spec = make_team_spec(arena, 1);
+  check_team_compatible(red.spec(), spec, "blue = self", "the blue side of this scenario");
+  MaddpgConfig mc = maddpg_config(cfg, std::max(cfg.batch_size, cfg.envs), 0, false);
+  mc.seed = sim::mix_seed(cfg.seed, 303);
+  nets_ = std::make_unique<Maddpg>(spec.agents, mc, pool);
+  side_.init(1, std::move(spec), nets_.get(), 0, cfg.envs, arena);
+}
+
+void SelfPlayOpponent::begin_round(int episodes_done) {
+  if (pool_.empty() || episodes_done >= next_snapshot_) {
+    std::vector<float> p;
+    const Maddpg& red = red_.nets();
+    for (int i = 0; i < red.num_agents(); ++i) {
+      const Network& a = *red.nets(i).actor;
+      p.insert(p.end(), a.params(), a.params() + a.num_params());
+    }
+    pool_.add(std::move(p));
+    next_snapshot_ = episodes_done + every_;
+  }
+  const std::vector<float>& p = pool_.pick(rng_);
+  size_t at = 0;
+  for (int i = 0; i < nets_->num_agents(); ++i) {
+    Network& a = *nets_->nets(i).actor;
+    std::copy_n(p.data() + at, a.num_params(), a.params());
+    at += a.num_params();
+  }
+}
+
+void SelfPlayOpponent::begin_episode(int env, const sim::Arena& arena, uint64_t episode_seed, int) {
+  side_.begin_episode(env, arena, episode_seed);
+}
+void SelfPlayOpponent::observe(int env, const sim::Arena& arena, bool final) { side_.observe(env, arena, final); }
+void SelfPlayOpponent::act(std::span<const int> active, const RolloutTasks& tasks, std::span<sim::UavAction> actions) {
+  side_.act(active, tasks, nullptr, actions);
+}
+
+// ---------- a frozen checkpoint ----------
+
+FrozenOpponent::FrozenOpponent(const std::string& path, const sim::Arena& arena, int envs) {
+  TeamSpec spec;
+  policy_ = load_side_networks(path, "red", 1, arena, "the blue side of this scenario", std::max(envs, 1), &spec);
+  side_.init(1, std::move(spec), policy_->nets.get(), 0, envs, arena);
+}
+
+void FrozenOpponent::begin_episode(int env, const sim::Arena& arena, uint64_t episode_seed, int) {
+  side_.begin_episode(env, arena, episode_seed);
+}
+void FrozenOpponent::observe(int env, const sim::Arena& arena, bool final) { side_.observe(env, arena, final); }
+void FrozenOpponent::act(std::span<const int> active, const RolloutTasks& tasks, std::span<sim::UavAction> actions) {
+  side_.act(active, tasks, nullptr, actions);
+}
+
+// ---------- the factory ----------
+
+BlueSide make_blue_side(const TrainConfig& cfg, const MaddpgLearner& red, const sim::Arena& arena, WorkerPool* pool) {
+  BlueSide side;
+  const std::string& b = cfg.blue;
+  if (b == "maddpg") {
+    // The paper's opponent: standard MADDPG, learning at the same time.
+    side.learner = std::make_unique<MaddpgLearner>(cfg, 1, Variant::Maddpg, 202, arena, pool, "");
+  } else if (b == "self") {
+    side.opponent = std::make_unique<SelfPlayOpponent>(cfg, red, arena, pool);
+  } else if (sim::make_policy(b)) {
+    side.opponent = std::make_unique<ScriptedOpponent>(b, cfg.blue_curriculum, cfg.envs);
+  } else if (fs::exists(b) || b.find(".safetensors") != std::string::npos) {
+    side.opponent = std::make_unique<FrozenOpponent>(b, arena, cfg.envs);
+  } else {
+    throw ConfigError("config key 'blue': '" + b + "' is neither a policy (" +
+                      std::string(sim::scripted_policy_names()) + ", maddpg, self) nor a checkpoint file");
+  }
+  return side;
+}
+
+}  // namespace skyisle::rl

@@ -1,0 +1,148 @@
+// rl/opponents.h — who flies blue in a training run (config `blue`), and the one
+// factory that turns a policy argument into a side's policy for the rest of the
+// project (app simulate/eval `--red`/`--blue`, python Battle, the trainer).
+//
+// Blue sides of a run:
+//   idle | random | rule      ScriptedOpponent, one policy object per env; with
+//                             blue_curriculum its policy changes by episode
+//                             (docs/training.md "Opponent curriculum")
+//   self                      SelfPlayOpponent: red's own actors of a pool of
+//                             snapshots, one drawn uniformly per round, flying
+//                             blue through the side-symmetric frame (sim/side_frame.h)
+//   PATH(.safetensors) | DIR  FrozenOpponent: a checkpoint's red actors
+//   maddpg                    a co-trained MaddpgLearner (paper 3.3: the opponent
+//                             learns with standard MADDPG at the same time)
+// A new kind of opponent (e.g. a league with ratings) is one Opponent subclass
+// and one branch of make_blue_side().
+#pragma once
+#include <deque>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "rl/checkpoint.h"
+#include "rl/maddpg_learner.h"
+#include "rl/network_side.h"
+#include "rl/train_config.h"
+#include "sim/arena.h"
+#include "sim/policy.h"
+
+namespace skyisle::rl {
+
+// ---------- one side's policy from one argument ----------
+
+struct SidePolicy {
+  std::unique_ptr<LoadedPolicy> nets;  // set for neural policies (owns the actors)
+  std::unique_ptr<sim::Policy> policy;
+  std::string label;                   // "rule", "maddpg:PATH", ... for output and replays
+  std::string checkpoint;              // resolved file, empty for scripted policies
+};
+
+// The scripted policy `name` (sim/policy.h), labelled so; policy is null when
+// `name` is none of them.
+SidePolicy scripted_side_policy(const std::string& name);
+
+// The `stored_side` actors of a checkpoint, run folder or policy file, fitted to
+// fly `team` of `arena` (rl/checkpoint.h fit_policy_to; `what` names that team in
+// messages). fitted_spec, when given, gets the team spec of the arena they fly.
+// Throws CheckpointError.
+std::unique_ptr<LoadedPolicy> load_side_networks(const std::string& path, const std::string& stored_side, int team,
+                                                 const sim::Arena& arena, const std::string& what, int max_batch,
+                                                 TeamSpec* fitted_spec = nullptr);
+
+// load_side_networks flying through an ActorPolicy. label empty: "maddpg:PATH"
+// ("maddpg(blue):PATH" for a stored blue side), the resolved file.
+SidePolicy checkpoint_side_policy(const std::string& path, const std::string& stored_side, int team,
+                                  const sim::Arena& arena, const std::string& what, std::string label = {});
+
+// ---------- the blue side of a training run ----------
+
+// Blue when it does not learn; the rollout (rl/rollout.h) calls these.
+class Opponent {
+ public:
+  virtual ~Opponent() = default;
+  // Before each round, episodes_done episodes in.
+  virtual void begin_round(int /*episodes_done*/) {}
+  // Episode `episode` (0-based) starts in env k with this seed.
+  virtual void begin_episode(int env, const sim::Arena& arena, uint64_t episode_seed, int episode) = 0;
+  // Network opponents: observe (parallel over envs) and batched act.
+  virtual void observe(int /*env*/, const sim::Arena& /*arena*/, bool /*final*/) {}
+  virtual void act(std::span<const int> /*active*/, const RolloutTasks& /*tasks*/,
+                   std::span<sim::UavAction> /*actions*/) {}
+  // Scripted opponents: blue's commands of env k (parallel over envs).
+  virtual void act_env(int /*env*/, const sim::Arena& /*arena*/, std::span<sim::UavAction> /*blue*/) {}
+  // The scripted policy the warm start's demonstrations face.
+  virtual std::string demo_blue() const { return "rule"; }
+};
+
+class ScriptedOpponent final : public Opponent {
+ public:
+  ScriptedOpponent(const std::string& name, const std::string& curriculum, int envs);
+  void begin_episode(int env, const sim::Arena& arena, uint64_t episode_seed, int episode) override;
+  void act_env(int env, const sim::Arena& arena, std::span<sim::UavAction> blue) override;
+  std::string demo_blue() const override { return name_; }
+
+ private:
+  std::string name_;
+  std::vector<CurriculumStage> curriculum_;  // blue_curriculum, parsed
+  std::vector<std::unique_ptr<sim::Policy>> per_env_;
+};
+
+// Snapshots of actor parameters, oldest first; the oldest leaves when full.
+class SnapshotPool {
+ public:
+  explicit SnapshotPool(int capacity) : capacity_(capacity) {}
+  void add(std::vector<float> params);
+  const std::vector<float>& pick(sim::Rng& rng) const;  // uniformly drawn
+  size_t size() const { return pool_.size(); }
+  bool empty() const { return pool_.empty(); }
+  const std::vector<float>& at(size_t i) const { return pool_[i]; }
+
+ private:
+  int capacity_;
+  std::deque<std::vector<float>> pool_;
+};
+
+class SelfPlayOpponent final : public Opponent {
+ public:
+  // red: the learning side whose actors are snapshotted (its team must match blue's).
+  SelfPlayOpponent(const TrainConfig& cfg, const MaddpgLearner& red, const sim::Arena& arena, WorkerPool* pool);
+  // Takes a snapshot when one is due (every self_play_every episodes), then flies a uniformly drawn one.
+  void begin_round(int episodes_done) override;
+  void begin_episode(int env, const sim::Arena& arena, uint64_t episode_seed, int episode) override;
+  void observe(int env, const sim::Arena& arena, bool final) override;
+  void act(std::span<const int> active, const RolloutTasks& tasks, std::span<sim::UavAction> actions) override;
+  const SnapshotPool& pool() const { return pool_; }
+
+ private:
+  const MaddpgLearner& red_;
+  int every_;
+  std::unique_ptr<Maddpg> nets_;
+  NetworkSide side_;
+  SnapshotPool pool_;
+  int next_snapshot_ = 0;
+  sim::Rng rng_;
+};
+
+class FrozenOpponent final : public Opponent {
+ public:
+  FrozenOpponent(const std::string& path, const sim::Arena& arena, int envs);
+  void begin_episode(int env, const sim::Arena& arena, uint64_t episode_seed, int episode) override;
+  void observe(int env, const sim::Arena& arena, bool final) override;
+  void act(std::span<const int> active, const RolloutTasks& tasks, std::span<sim::UavAction> actions) override;
+
+ private:
+  std::unique_ptr<LoadedPolicy> policy_;
+  NetworkSide side_;
+};
+
+// Exactly one of the two is set.
+struct BlueSide {
+  std::unique_ptr<Opponent> opponent;
+  std::unique_ptr<MaddpgLearner> learner;  // blue = maddpg
+};
+// Throws ConfigError for a `blue` that names nothing.
+BlueSide make_blue_side(const TrainConfig& cfg, const MaddpgLearner& red, const sim::Arena& arena, WorkerPool* pool);
+
+}  // namespace skyisle::rl

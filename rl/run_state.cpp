@@ -1,0 +1,92 @@
+// rl/run_state.cpp — see run_state.h.
+#include "rl/run_state.h"
+
+#include <nlohmann/json.hpp>
+
+#include "rl/checkpoint.h"
+
+namespace skyisle::rl {
+
+namespace {
+constexpr const char* kResumeKeys[] = {"variant", "blue", "blue_curriculum", "seed", "envs", "hidden", "arch",
+                                       "entity_width", "buffer_size", "batch_size", "nstep", "max_steps",
+                                       "reward_allocation", "train_every", "critic_opponent_obs", "residual",
+                                       "residual_logit", "updates_per_round", "warmup_steps"};
+}  // namespace
+
+std::span<const char* const> resume_keys() { return kResumeKeys; }
+
+void save_rngs(SafetensorsWriter& w, const std::string& name, const std::vector<const sim::Rng*>& rngs) {
+  std::vector<uint64_t> raw;
+  for (const sim::Rng* r : rngs) {
+    raw.push_back(r->state());
+    raw.push_back(r->increment());
+  }
+  w.add_u64(name, {int64_t(raw.size() / 2), 2}, raw.data());
+}
+
+void load_rngs(const SafetensorsFile& f, const std::string& name, const std::vector<sim::Rng*>& rngs) {
+  std::vector<uint64_t> raw(rngs.size() * 2);
+  f.read_u64(name, {int64_t(raw.size() / 2), 2}, raw.data());
+  for (size_t i = 0; i < rngs.size(); ++i) rngs[i]->set_raw(raw[2 * i], raw[2 * i + 1]);
+}
+
+SafetensorsWriter save_run_state(const TrainConfig& cfg, const sim::Scenario& scenario, const RunCounters& c,
+                                 const std::vector<const Learner*>& learners) {
+  SafetensorsWriter w;
+  w.set_metadata("format", "skyisle.checkpoint");
+  w.set_metadata("version", "1");
+  w.set_metadata("config", config_to_json(cfg));
+  w.set_metadata("scenario", sim::scenario_to_json(scenario));
+  w.set_metadata("episode", std::to_string(c.episodes_done));
+  w.set_metadata("env_steps", std::to_string(c.env_steps));
+  w.set_metadata("variant", variant_name(cfg.variant));
+  for (const Learner* l : learners) l->save_spec(w);
+  bool with_buffer = cfg.checkpoint_buffer == CheckpointBuffer::Always;
+  if (cfg.checkpoint_buffer == CheckpointBuffer::Auto) {
+    size_t bytes = 0;
+    for (const Learner* l : learners) bytes += l->buffer_bytes();
+    with_buffer = bytes <= size_t(cfg.checkpoint_buffer_max_mb) * 1024u * 1024u;
+  }
+  w.set_metadata("replay_included", with_buffer ? "1" : "0");
+  int64_t counters[3] = {c.episodes_done, c.env_steps, c.steps_since_update};
+  w.add_i64("trainer.counters", {3}, counters);
+  for (const Learner* l : learners) l->save(w, with_buffer);
+  return w;
+}
+
+bool load_run_state(const std::string& path, const TrainConfig& cfg, RunCounters& c,
+                    const std::vector<Learner*>& learners) {
+  SafetensorsFile f;
+  try {
+    f = SafetensorsFile::read(path);
+  } catch (const SafetensorsError& e) {
+    throw CheckpointError(e.what());
+  }
+  try {
+    if (f.metadata_value("format") != "skyisle.checkpoint")
+      throw CheckpointError(path + ": not a skyisle checkpoint (metadata format)");
+    TrainConfig saved = config_from_json(f.metadata_value("config"), path + " (metadata config)");
+    nlohmann::json a = nlohmann::json::parse(config_to_json(saved));
+    nlohmann::json b = nlohmann::json::parse(config_to_json(cfg));
+    for (const char* k : kResumeKeys)
+      if (a[k] != b[k])
+        throw CheckpointError(path + ": config key '" + k + "' is " + a[k].dump() + " in the checkpoint but " +
+                              b[k].dump() + " now; a resumed run must keep it");
+    for (const Learner* l : learners) l->check_spec(f, path);
+    const bool with_buffer = f.metadata_value("replay_included") == "1";
+    int64_t counters[3];
+    f.read_i64("trainer.counters", {3}, counters);
+    c.episodes_done = int(counters[0]);
+    c.env_steps = counters[1];
+    c.steps_since_update = counters[2];
+    for (Learner* l : learners) l->load(f, with_buffer);
+    return with_buffer;
+  } catch (const SafetensorsError& e) {
+    throw CheckpointError(e.what());
+  } catch (const ConfigError& e) {
+    throw CheckpointError(e.what());
+  }
+}
+
+}  // namespace skyisle::rl

@@ -1,0 +1,48 @@
+// rl/run_state.h — the trainer's checkpoint (rl/trainer.h "Rounds"): everything
+// a resumed run needs to continue bit for bit, saved and loaded by walking the
+// same list in the same order:
+//   metadata  format, version, config, scenario, episode, env_steps, variant,
+//             {side}.spec of each learner, replay_included;
+//   tensors   trainer.counters (RunCounters), then per learner (red, then a
+//             learning blue) its tensors (rl/learner.h save/load: networks,
+//             optimisers, {side}.rollout_rng, the replay when included).
+// A resumed run must keep the config keys of kResumeKeys; load() names the key
+// that differs.
+#pragma once
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "rl/learner.h"
+#include "rl/safetensors.h"
+#include "rl/train_config.h"
+#include "sim/random.h"
+#include "sim/scenario.h"
+
+namespace skyisle::rl {
+
+// The trainer's own counters, tensor trainer.counters = [episodes_done, env_steps,
+// steps_since_update] (I64).
+struct RunCounters {
+  int episodes_done = 0;
+  int64_t env_steps = 0;
+  int64_t steps_since_update = 0;  // env steps since the last update round
+};
+
+// Config keys that must agree between a checkpoint and the config of the resumed run.
+std::span<const char* const> resume_keys();
+
+// RNGs as one U64 tensor [n][2] (state, increment), in list order.
+void save_rngs(SafetensorsWriter& w, const std::string& name, const std::vector<const sim::Rng*>& rngs);
+void load_rngs(const SafetensorsFile& f, const std::string& name, const std::vector<sim::Rng*>& rngs);
+
+// learners: red first, then blue when it learns.
+SafetensorsWriter save_run_state(const TrainConfig& cfg, const sim::Scenario& scenario, const RunCounters& counters,
+                                 const std::vector<const Learner*>& learners);
+// Restores counters and learners from `path`; returns whether the replay was in
+// the checkpoint (else the continuation is not bit-identical). Throws CheckpointError.
+bool load_run_state(const std::string& path, const TrainConfig& cfg, RunCounters& counters,
+                    const std::vector<Learner*>& learners);
+
+}  // namespace skyisle::rl
