@@ -20,6 +20,10 @@ set(RL_TRAINER_TESTS
   test_trainer.cpp
   test_behaviour_cloning.cpp
   test_checkpoint.cpp
+  test_memory_plan.cpp
+  test_opponents.cpp
+  test_run_folder.cpp
+  test_run_state.cpp
 )
 
 set(RL_TESTS ${RL_CORE_TESTS} ${RL_TRAINER_TESTS})

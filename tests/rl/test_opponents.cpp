@@ -1,0 +1,106 @@
+// tests/rl/test_opponents.cpp — rl/opponents.h: the self-play pool keeps the
+// newest snapshots, the side-policy factory, and the blue side a config names.
+#include <gtest/gtest.h>
+
+#include "rl/maddpg_learner.h"
+#include "rl/opponents.h"
+#include "sim/arena.h"
+#include "sim/scenario.h"
+
+namespace skyisle::rl {
+namespace {
+
+sim::Scenario five_v_five() {
+  auto l = sim::load_scenario_file(std::string(SKYISLE_SOURCE_DIR) + "/scenarios/5v5_rectangle.json");
+  EXPECT_TRUE(l.scenario.has_value());
+  return *l.scenario;
+}
+
+TEST(TrainerOpponents, SnapshotPoolEvictsItsOldestSnapshot) {
+  for (int capacity : {2, 3}) {
+    SnapshotPool pool(capacity);
+    for (int s = 0; s < 5; ++s) pool.add({float(s)});
+    ASSERT_EQ(pool.size(), size_t(capacity));
+    // The newest `capacity` snapshots stay, oldest first.
+    for (int i = 0; i < capacity; ++i) EXPECT_EQ(pool.at(size_t(i))[0], float(5 - capacity + i)) << capacity;
+  }
+}
+
+TEST(TrainerOpponents, SnapshotPoolPicksEverySnapshot) {
+  SnapshotPool pool(3);
+  for (int s = 0; s < 3; ++s) pool.add({float(s)});
+  sim::Rng rng(7);
+  bool seen[3] = {false, false, false};
+  for (int i = 0; i < 200; ++i) seen[int(pool.pick(rng)[0])] = true;
+  EXPECT_TRUE(seen[0] && seen[1] && seen[2]);
+}
+
+TEST(TrainerOpponents, ScriptedSidePolicyKnowsOnlyScriptedNames) {
+  SidePolicy rule = scripted_side_policy("rule");
+  ASSERT_TRUE(rule.policy);
+  EXPECT_EQ(rule.label, "rule");
+  EXPECT_TRUE(rule.checkpoint.empty());
+  EXPECT_FALSE(scripted_side_policy("maddpg").policy);
+  EXPECT_FALSE(scripted_side_policy("no/such/file.safetensors").policy);
+}
+
+TEST(TrainerOpponents, CheckpointSidePolicyNamesAMissingFile) {
+  const sim::Scenario s = five_v_five();
+  sim::Arena arena(s);
+  EXPECT_THROW(checkpoint_side_policy("/nonexistent/run", "red", 1, arena, "the blue side"), CheckpointError);
+}
+
+TEST(TrainerOpponents, BlueSideOfTheConfig) {
+  const sim::Scenario s = five_v_five();
+  sim::Arena arena(s);
+  TrainConfig c;
+  c.envs = 2;
+  c.buffer_size = 64;
+  c.batch_size = 16;
+  WorkerPool pool(1);
+  MaddpgLearner red(c, 0, c.variant, 101, arena, &pool, "");
+  c.blue = "rule";
+  BlueSide b = make_blue_side(c, red, arena, &pool);
+  ASSERT_TRUE(b.opponent);
+  EXPECT_FALSE(b.learner);
+  EXPECT_EQ(b.opponent->demo_blue(), "rule");
+  c.blue = "maddpg";
+  b = make_blue_side(c, red, arena, &pool);
+  ASSERT_TRUE(b.learner);
+  EXPECT_EQ(b.learner->team(), 1);
+  c.blue = "self";
+  b = make_blue_side(c, red, arena, &pool);
+  ASSERT_TRUE(b.opponent);
+  EXPECT_EQ(b.opponent->demo_blue(), "rule");
+  c.blue = "nobody";
+  try {
+    make_blue_side(c, red, arena, &pool);
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("config key 'blue': 'nobody'"), std::string::npos) << e.what();
+  }
+}
+
+TEST(TrainerOpponents, SelfPlaySnapshotsOnItsCadence) {
+  const sim::Scenario s = five_v_five();
+  sim::Arena arena(s);
+  TrainConfig c;
+  c.envs = 2;
+  c.buffer_size = 64;
+  c.batch_size = 16;
+  c.self_play_every = 4;
+  c.self_play_pool = 2;
+  WorkerPool pool(1);
+  MaddpgLearner red(c, 0, c.variant, 101, arena, &pool, "");
+  SelfPlayOpponent self(c, red, arena, &pool);
+  self.begin_round(0);
+  EXPECT_EQ(self.pool().size(), 1u);
+  self.begin_round(2);  // before the next snapshot is due
+  EXPECT_EQ(self.pool().size(), 1u);
+  self.begin_round(4);
+  self.begin_round(8);
+  EXPECT_EQ(self.pool().size(), 2u);  // capped at self_play_pool
+}
+
+}  // namespace
+}  // namespace skyisle::rl
