@@ -16,7 +16,7 @@
 //   warm start  optional (behaviour cloning, rl/warm_start.h), before round 1.
 //
 // A new algorithm plugs in as one file: a class deriving from Learner, built in
-// the trainer's make_learner() for its config `variant`. An off-policy learner
+// make_red_learner() of rl/trainer.cpp for its config `variant`. An off-policy learner
 // keeps a replay and returns train_every from update_every(); an on-policy one
 // (e.g. MAPPO over entity networks) stores the round's transitions with the
 // values and log-probabilities of its act(), returns 0 from update_every() and
@@ -32,6 +32,7 @@
 #include <vector>
 
 #include "rl/env_adapter.h"
+#include "rl/maddpg.h"
 #include "rl/network_side.h"
 #include "rl/safetensors.h"
 #include "sim/action.h"
@@ -98,6 +99,9 @@ class Learner {
   virtual void warm_start(const WarmStartSetup& /*setup*/, const MessageCallback& /*msg*/) {}
   // Lines for the end of the run (e.g. what self-imitation kept).
   virtual std::vector<std::string> end_of_run_notes() const { return {}; }
+  // Actors that self-play (rl/opponents.h) can snapshot; null when the learner
+  // has no MADDPG-layout actors (blue = self is then refused).
+  virtual const Maddpg* actor_networks() const { return nullptr; }
 };
 
 }  // namespace skyisle::rl

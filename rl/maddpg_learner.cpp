@@ -20,7 +20,7 @@ MaddpgLearner::MaddpgLearner(const TrainConfig& cfg, int team, Variant variant, 
   const int opponent_obs = cfg.critic_opponent_obs ? team_obs_size(arena, 1 - team) : 0;
   MaddpgConfig mc = maddpg_config(cfg, std::max(cfg.batch_size, cfg.envs), opponent_obs, !spec.expert.empty());
   mc.seed = sim::mix_seed(cfg.seed, salt);
-  m_ = std::make_unique<Maddpg>(spec.agents, mc, pool,
+  maddpg_ = std::make_unique<Maddpg>(spec.agents, mc, pool,
                                 cfg.arch == Architecture::Entity ? make_entity_team(spec) : EntityTeam{});
   ReplayConfig rc;
   rc.capacity = size_t(cfg.buffer_size);
@@ -40,7 +40,7 @@ MaddpgLearner::MaddpgLearner(const TrainConfig& cfg, int team, Variant variant, 
   sample_rng_ = sim::Rng(sim::mix_seed(cfg.seed, salt + 7));
   rew_.assign(size_t(cfg.envs) * spec.agents.size(), 0.0f);
   frozen_actor_updates_ = team == 0 ? cfg.critic_warmup_updates : 0;
-  side_.init(team, std::move(spec), m_.get(), opponent_obs, cfg.envs, arena);
+  side_.init(team, std::move(spec), maddpg_.get(), opponent_obs, cfg.envs, arena);
 }
 
 MaddpgLearner::~MaddpgLearner() = default;
@@ -94,11 +94,11 @@ void MaddpgLearner::end_episode(int env, const sim::Arena& arena) {
 // Critic-only updates: the actors' learning rate at 0 while they last; the
 // actors then start learning at actor_lr with fresh Adam moments.
 void MaddpgLearner::set_actor_lr(float lr) {
-  for (int i = 0; i < m_->num_agents(); ++i) m_->nets(i).actor_opt.config().lr = lr;
+  for (int i = 0; i < maddpg_->num_agents(); ++i) maddpg_->nets(i).actor_opt.config().lr = lr;
 }
 void MaddpgLearner::thaw_actors() {
   set_actor_lr(float(cfg_.actor_lr));
-  for (int i = 0; i < m_->num_agents(); ++i) m_->nets(i).actor_opt.reset();
+  for (int i = 0; i < maddpg_->num_agents(); ++i) maddpg_->nets(i).actor_opt.reset();
 }
 
 void MaddpgLearner::update() {
@@ -106,21 +106,21 @@ void MaddpgLearner::update() {
   if (r.sampleable() < size_t(cfg_.batch_size) || r.steps_added() < uint64_t(cfg_.warmup_steps)) return;
   ReplayBatch view = batch_.view();
   for (int u = 0; u < cfg_.updates_per_round; ++u) {
-    const bool frozen = m_->updates() < frozen_actor_updates_;
+    const bool frozen = maddpg_->updates() < frozen_actor_updates_;
     if (frozen) set_actor_lr(0.0f);
     r.sample(cfg_.batch_size, beta_, sample_rng_, view);
     MaddpgBatch mb{cfg_.batch_size, view.obs, view.actions, view.returns, view.next_obs, view.discount,
                    per_ ? view.weights : nullptr};
-    UpdateStats st = m_->update(mb, prio_.data());
+    UpdateStats st = maddpg_->update(mb, prio_.data());
     if (frozen) {
-      if (m_->updates() == frozen_actor_updates_)
+      if (maddpg_->updates() == frozen_actor_updates_)
         thaw_actors();
       else
         set_actor_lr(float(cfg_.actor_lr));
     }
     if (per_) r.update_priorities(view.indices, prio_.data(), cfg_.batch_size);
     if (bc_term_)
-      for (int b = 0; b < cfg_.bc_reg_steps; ++b) bc_term_->step(*m_);
+      for (int b = 0; b < cfg_.bc_reg_steps; ++b) bc_term_->step(*maddpg_);
     aloss_ += st.actor_loss;
     closs_ += st.critic_loss;
     q_ += st.mean_q;
@@ -156,7 +156,7 @@ void MaddpgLearner::critic_warmup(const MessageCallback& msg) {
     r.sample(cfg_.batch_size, cfg_.per_beta0, sample_rng_, view);
     MaddpgBatch mb{cfg_.batch_size, view.obs, view.actions, view.returns, view.next_obs, view.discount,
                    per_ ? view.weights : nullptr};
-    UpdateStats st = m_->update(mb, prio_.data());
+    UpdateStats st = maddpg_->update(mb, prio_.data());
     if (per_) r.update_priorities(view.indices, prio_.data(), cfg_.batch_size);
     closs = st.critic_loss;
     q = st.mean_q;
@@ -174,9 +174,9 @@ void MaddpgLearner::critic_warmup(const MessageCallback& msg) {
 
 void MaddpgLearner::warm_start(const WarmStartSetup& setup, const MessageCallback& msg) {
   if (!cfg_.uses_bc() || cfg_.bc_episodes <= 0) return;
-  Demonstrations d = clone_teacher(cfg_, *setup.scenario, setup.demo_blue, side_, *m_, replay_.get(), msg);
+  Demonstrations d = clone_teacher(cfg_, *setup.scenario, setup.demo_blue, side_, *maddpg_, replay_.get(), msg);
   critic_warmup(msg);
-  bc_term_ = make_bc_term(cfg_, std::move(d), *m_);
+  bc_term_ = make_bc_term(cfg_, std::move(d), *maddpg_);
   if (bc_term_ && cfg_.sil_share > 0) sil_ = std::make_unique<SelfImitation>(cfg_, side_, *bc_term_);
 }
 
@@ -204,7 +204,7 @@ size_t MaddpgLearner::buffer_bytes() const { return ReplayStateIO::state_bytes(*
 
 void MaddpgLearner::save(SafetensorsWriter& w, bool with_buffer) const {
   const std::string side = sim::team_name(team());
-  add_team_tensors(w, side, *m_, true);
+  add_team_tensors(w, side, *maddpg_, true);
   std::vector<const sim::Rng*> rngs;
   for (const auto& r : explore_rng_) rngs.push_back(&r);
   rngs.push_back(&sample_rng_);
@@ -214,7 +214,7 @@ void MaddpgLearner::save(SafetensorsWriter& w, bool with_buffer) const {
 
 void MaddpgLearner::load(const SafetensorsFile& f, bool with_buffer) {
   const std::string side = sim::team_name(team());
-  read_team_tensors(f, side, *m_, true);
+  read_team_tensors(f, side, *maddpg_, true);
   std::vector<sim::Rng*> rngs;
   for (auto& r : explore_rng_) rngs.push_back(&r);
   rngs.push_back(&sample_rng_);

@@ -46,7 +46,7 @@ class MaddpgLearner final : public Learner {
   int64_t update_every() const override { return cfg_.train_every; }
   void update() override;
   LearnerLosses round_losses() const override;
-  int64_t updates() const override { return m_->updates(); }
+  int64_t updates() const override { return maddpg_->updates(); }
   int64_t transitions_stored() const override { return int64_t(replay_->steps_added()); }
 
   void save_spec(SafetensorsWriter& w) const override;
@@ -57,9 +57,10 @@ class MaddpgLearner final : public Learner {
 
   void warm_start(const WarmStartSetup& setup, const MessageCallback& msg) override;
   std::vector<std::string> end_of_run_notes() const override;
+  const Maddpg* actor_networks() const override { return maddpg_.get(); }
 
-  Maddpg& nets() { return *m_; }
-  const Maddpg& nets() const { return *m_; }
+  Maddpg& nets() { return *maddpg_; }
+  const Maddpg& nets() const { return *maddpg_; }
   const NetworkSide& side() const { return side_; }
 
  private:
@@ -68,7 +69,7 @@ class MaddpgLearner final : public Learner {
   void thaw_actors();
 
   TrainConfig cfg_;  // the run's, with this learner's variant
-  std::unique_ptr<Maddpg> m_;
+  std::unique_ptr<Maddpg> maddpg_;
   NetworkSide side_;
   std::unique_ptr<PrioritizedReplay> replay_;
   ReplayBatchStorage batch_;

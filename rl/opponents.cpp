@@ -68,9 +68,16 @@ void SnapshotPool::add(std::vector<float> params) {
 
 const std::vector<float>& SnapshotPool::pick(sim::Rng& rng) const { return pool_[rng.below(uint32_t(pool_.size()))]; }
 
-SelfPlayOpponent::SelfPlayOpponent(const TrainConfig& cfg, const MaddpgLearner& red, const sim::Arena& arena,
+namespace {
+const Maddpg& snapshot_source(const Learner& red) {
+  if (!red.actor_networks()) throw ConfigError("config key 'blue': self-play needs a learner with MADDPG actors");
+  return *red.actor_networks();
+}
+}  // namespace
+
+SelfPlayOpponent::SelfPlayOpponent(const TrainConfig& cfg, const Learner& red, const sim::Arena& arena,
                                    WorkerPool* pool)
-    : red_(red), every_(cfg.self_play_every), pool_(cfg.self_play_pool), rng_(sim::mix_seed(cfg.seed, 0x5e1f)) {
+    : red_(snapshot_source(red)), every_(cfg.self_play_every), pool_(cfg.self_play_pool), rng_(sim::mix_seed(cfg.seed, 0x5e1f)) {
   // Red's own actors fly blue through the side-symmetric frame: the teams must match.
   TeamSpec spec = make_team_spec(arena, 1);
   check_team_compatible(red.spec(), spec, "blue = self", "the blue side of this scenario");
@@ -83,7 +90,7 @@ SelfPlayOpponent::SelfPlayOpponent(const TrainConfig& cfg, const MaddpgLearner& 
 void SelfPlayOpponent::begin_round(int episodes_done) {
   if (pool_.empty() || episodes_done >= next_snapshot_) {
     std::vector<float> p;
-    const Maddpg& red = red_.nets();
+    const Maddpg& red = red_;
     for (int i = 0; i < red.num_agents(); ++i) {
       const Network& a = *red.nets(i).actor;
       p.insert(p.end(), a.params(), a.params() + a.num_params());
@@ -126,7 +133,7 @@ void FrozenOpponent::act(std::span<const int> active, const RolloutTasks& tasks,
 
 // ---------- the factory ----------
 
-BlueSide make_blue_side(const TrainConfig& cfg, const MaddpgLearner& red, const sim::Arena& arena, WorkerPool* pool) {
+BlueSide make_blue_side(const TrainConfig& cfg, const Learner& red, const sim::Arena& arena, WorkerPool* pool) {
   BlueSide side;
   const std::string& b = cfg.blue;
   if (b == "maddpg") {

@@ -106,8 +106,9 @@ class SnapshotPool {
 
 class SelfPlayOpponent final : public Opponent {
  public:
-  // red: the learning side whose actors are snapshotted (its team must match blue's).
-  SelfPlayOpponent(const TrainConfig& cfg, const MaddpgLearner& red, const sim::Arena& arena, WorkerPool* pool);
+  // red: the learning side whose actors are snapshotted (its team must match
+  // blue's); ConfigError when it has no MADDPG-layout actors.
+  SelfPlayOpponent(const TrainConfig& cfg, const Learner& red, const sim::Arena& arena, WorkerPool* pool);
   // Takes a snapshot when one is due (every self_play_every episodes), then flies a uniformly drawn one.
   void begin_round(int episodes_done) override;
   void begin_episode(int env, const sim::Arena& arena, uint64_t episode_seed, int episode) override;
@@ -116,7 +117,7 @@ class SelfPlayOpponent final : public Opponent {
   const SnapshotPool& pool() const { return pool_; }
 
  private:
-  const MaddpgLearner& red_;
+  const Maddpg& red_;
   int every_;
   std::unique_ptr<Maddpg> nets_;
   NetworkSide side_;
@@ -140,9 +141,9 @@ class FrozenOpponent final : public Opponent {
 // Exactly one of the two is set.
 struct BlueSide {
   std::unique_ptr<Opponent> opponent;
-  std::unique_ptr<MaddpgLearner> learner;  // blue = maddpg
+  std::unique_ptr<Learner> learner;  // blue = maddpg: a co-trained MaddpgLearner
 };
 // Throws ConfigError for a `blue` that names nothing.
-BlueSide make_blue_side(const TrainConfig& cfg, const MaddpgLearner& red, const sim::Arena& arena, WorkerPool* pool);
+BlueSide make_blue_side(const TrainConfig& cfg, const Learner& red, const sim::Arena& arena, WorkerPool* pool);
 
 }  // namespace skyisle::rl

@@ -46,6 +46,12 @@ sim::RewardAllocation allocation_for(const TrainConfig& c, sim::RewardAllocation
 // The residual key's names are the experts' policy names (rl/train_config.cpp).
 std::string red_expert(const TrainConfig& cfg) { return cfg.residual == Residual::None ? "" : enum_name(cfg.residual); }
 
+// The learner of the config's variant (rl/learner.h): every variant of the paper
+// is Rainbow-MADDPG with some parts on; a new algorithm is one more branch here.
+std::unique_ptr<Learner> make_red_learner(const TrainConfig& cfg, const sim::Arena& arena, WorkerPool* pool) {
+  return std::make_unique<MaddpgLearner>(cfg, 0, cfg.variant, 101, arena, pool, red_expert(cfg));
+}
+
 using Clock = std::chrono::steady_clock;
 
 // Where this session started, for the progress figures and the checkpoint cadence.
@@ -67,7 +73,7 @@ struct Trainer::Impl {
   // The rollout envs: a round starts episode episodes_done + k in env k with
   // its own seed and runs until all of them ended.
   std::unique_ptr<sim::VecEnv> envs;
-  std::unique_ptr<MaddpgLearner> red;
+  std::unique_ptr<Learner> red;
   BlueSide blue;
   std::vector<Learner*> learners;  // red, then a learning blue: the checkpoint's order
   std::unique_ptr<Rollout> rollout;
@@ -95,7 +101,7 @@ struct Trainer::Impl {
     const sim::Arena& arena = envs->arena(0);
     resolve_buffer_size(cfg, arena, red_expert(cfg));
     memory_line = check_memory(cfg, arena, red_expert(cfg));
-    red = std::make_unique<MaddpgLearner>(cfg, 0, cfg.variant, 101, arena, pool.get(), red_expert(cfg));
+    red = make_red_learner(cfg, arena, pool.get());
     blue = make_blue_side(cfg, *red, arena, pool.get());
     learners.push_back(red.get());
     if (blue.learner) learners.push_back(blue.learner.get());
