@@ -35,14 +35,14 @@ void append_demonstrations(Demonstrations& into, const Demonstrations& more) {
 namespace {
 
 // Red's side of a demonstration episode, flown through sim::run_episode: it
-// records each step's observations, the expert's actions as labels and which
+// records each step's observations, the teacher's actions as labels and which
 // units are alive, and (DAgger) lets a share of the units fly the driver
-// instead of the expert.
+// instead of the teacher.
 class DemoRecorder final : public sim::Policy {
  public:
-  DemoRecorder(const TeamSpec& spec, sim::Policy& expert, sim::Policy* driver, double expert_share,
+  DemoRecorder(const TeamSpec& spec, sim::Policy& teacher, sim::Policy* driver, double teacher_share,
                sim::Rng& mix_rng, int tot_obs, int tot_act, int total_uavs, bool opponent_obs)
-      : spec_(spec), expert_(expert), driver_(driver), expert_share_(expert_share), mix_rng_(mix_rng),
+      : spec_(spec), teacher_(teacher), driver_(driver), teacher_share_(teacher_share), mix_rng_(mix_rng),
         tot_obs_(tot_obs), tot_act_(tot_act), opponent_obs_(opponent_obs), driven_(size_t(total_uavs)) {}
   // One row: every red unit's observation, then (opponent_obs) every blue unit's.
   void write_obs(const sim::Arena& arena, float* o) const {
@@ -58,7 +58,7 @@ class DemoRecorder final : public sim::Policy {
     rewards.clear();
   }
   void reset(const sim::Arena& arena, int team, uint64_t seed) override {
-    expert_.reset(arena, team, seed);
+    teacher_.reset(arena, team, seed);
     if (driver_) driver_->reset(arena, team, sim::mix_seed(arena_seed_, 3));
   }
   void act(const sim::Arena& arena, int team, std::span<sim::UavAction> out) override {
@@ -68,18 +68,18 @@ class DemoRecorder final : public sim::Policy {
     act_labels.resize(a0 + size_t(tot_act_));
     float* a = act_labels.data() + a0;
     write_obs(arena, obs.data() + o0);
-    expert_.act(arena, team, out);
+    teacher_.act(arena, team, out);
     for (int u = 0; u < N; ++u) {
       from_uav_action(spec_.heads[size_t(u)], out[size_t(u)], a);
       a += spec_.agents[size_t(u)].action_dim();
       alive.push_back(arena.state().uav(team, u).alive ? 1 : 0);
     }
     if (driver_) {
-      // DAgger: the labels above are the expert's; some units fly the driver.
+      // DAgger: the labels above are the teacher's; some units fly the driver.
       std::span<sim::UavAction> mine(driven_);
       driver_->act(arena, team, mine.subspan(0, size_t(N)));
       for (int u = 0; u < N; ++u)
-        if (!(mix_rng_.uniform() < expert_share_)) out[size_t(u)] = driven_[size_t(u)];
+        if (!(mix_rng_.uniform() < teacher_share_)) out[size_t(u)] = driven_[size_t(u)];
     }
   }
   // One episode, buffered so it can be dropped when its success is too low.
@@ -88,9 +88,9 @@ class DemoRecorder final : public sim::Policy {
 
  private:
   const TeamSpec& spec_;
-  sim::Policy& expert_;
+  sim::Policy& teacher_;
   sim::Policy* driver_;
-  double expert_share_;
+  double teacher_share_;
   sim::Rng& mix_rng_;
   int tot_obs_, tot_act_;
   bool opponent_obs_;
@@ -100,7 +100,7 @@ class DemoRecorder final : public sim::Policy {
 
 }  // namespace
 
-Demonstrations collect_demonstrations(const sim::Scenario& s, sim::Policy& expert, sim::Policy& blue,
+Demonstrations collect_demonstrations(const sim::Scenario& s, sim::Policy& teacher, sim::Policy& blue,
                                       const DemoOptions& opt, PrioritizedReplay* replay) {
   sim::Arena arena(s);
   Demonstrations d;
@@ -116,7 +116,7 @@ Demonstrations collect_demonstrations(const sim::Scenario& s, sim::Policy& exper
   }
   if (opt.opponent_obs) tot_obs += team_obs_size(arena, 1);
   sim::Rng mix_rng(sim::mix_seed(opt.seed, 0xda66e7));
-  DemoRecorder rec(d.spec, expert, opt.driver, opt.expert_share, mix_rng, tot_obs, tot_act, arena.num_uavs(),
+  DemoRecorder rec(d.spec, teacher, opt.driver, opt.teacher_share, mix_rng, tot_obs, tot_act, arena.num_uavs(),
                    opt.opponent_obs);
   std::vector<float> final_obs(static_cast<size_t>(tot_obs));
   // Rewards of red's units after every step.
@@ -126,7 +126,7 @@ Demonstrations collect_demonstrations(const sim::Scenario& s, sim::Policy& exper
   };
   for (int e = 0; e < opt.episodes; ++e) {
     // Demonstration seeds (their own derivation, kept so that runs reproduce):
-    // arena mix_seed(S, e), expert mix_seed(arena, 1), blue mix_seed(arena, 2),
+    // arena mix_seed(S, e), teacher mix_seed(arena, 1), blue mix_seed(arena, 2),
     // DAgger driver mix_seed(arena, 3).
     sim::EpisodeSeeds seeds;
     seeds.arena = sim::mix_seed(opt.seed, uint64_t(e));
@@ -308,7 +308,7 @@ double BcRegulariser::step(Maddpg& m) {
     const int K = h.num_discrete;
     const int b = batch_;
     for (int r = 0; r < b; ++r) {
-      // Own successful steps with probability own_share (always when there are no expert labels).
+      // Own successful steps with probability own_share (always when there are no teacher labels).
       const bool own = SO > 0 && (S == 0 || rng_.uniform() < own_share_);
       const Demonstrations& src = own ? own_ : d_;
       const size_t s = rng_.below(uint32_t(own ? SO : S));

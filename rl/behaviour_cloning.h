@@ -1,16 +1,16 @@
 // rl/behaviour_cloning.h — the behaviour-cloning warm start (paper 2.2 (3)):
-// collect demonstrations from an expert acting for red (the rule-based expert of
+// collect demonstrations from a teacher acting for red (the rule-based teacher of
 // paper 3.3, or a converged checkpoint whose episodes are kept when their task
 // success is >= 75 %), then pre-train the actors by supervised learning:
 //   L_i = mean (tanh(x_cont) - a*_cont)^2  +  sum_heads CE(logits_head, a*_head)
 // (paper eq. BC loss: MSE on the continuous commands; cross-entropy on the
 // discrete heads). Samples of dead units are skipped (their action is meaningless).
 //
-// DAgger (Ross, Gordon & Bagnell 2011; docs/training.md): the rule expert keeps
+// DAgger (Ross, Gordon & Bagnell 2011; docs/training.md): the rule teacher keeps
 // memory (tracks, a frequency model, a per-episode plan) that a memoryless actor
 // cannot see, so states the clone reaches on its own drift away from the
-// expert's. collect_demonstrations can therefore let a `driver` (the clone) fly
-// a share of the units' steps while the expert still labels every state; the
+// teacher's. collect_demonstrations can therefore let a `driver` (the clone) fly
+// a share of the units' steps while the teacher still labels every state; the
 // labelled states are aggregated and the actors re-trained on all of them.
 #pragma once
 #include <cstdint>
@@ -40,12 +40,12 @@ struct DemoOptions {
   uint64_t seed = 1;
   // Episodes kept when success >= min_success; success of an episode = its
   // preservation rate, and 0 for a lost battle (ours: the paper does not define it).
-  double min_success = 0.0;   // 0 keeps everything (the rule expert); 0.75 for checkpoints
+  double min_success = 0.0;   // 0 keeps everything (the rule teacher); 0.75 for checkpoints
   // DAgger: when `driver` is set, each unit's executed action each step is the
-  // expert's with probability expert_share, else the driver's (labels are
-  // always the expert's). Draws come from a stream seeded by `seed`.
+  // teacher's with probability teacher_share, else the driver's (labels are
+  // always the teacher's). Draws come from a stream seeded by `seed`.
   sim::Policy* driver = nullptr;
-  double expert_share = 1.0;
+  double teacher_share = 1.0;
   // Rows written to the replay also carry the opponents' observations after
   // red's own (critics that see the opponents, TrainConfig::critic_opponent_obs).
   bool opponent_obs = false;
@@ -59,10 +59,10 @@ const char* head_kind_name(int kind);
 // Appends the samples of `more` to `into` (same team spec).
 void append_demonstrations(Demonstrations& into, const Demonstrations& more);
 
-// Runs `expert` for red against `blue` on the scenario (its max_steps applies).
+// Runs `teacher` for red against `blue` on the scenario (its max_steps applies).
 // When `replay` is given, every step of kept episodes is also stored there as
-// experience (stream 0), so the critics see the expert's transitions (DDPGfD).
-Demonstrations collect_demonstrations(const sim::Scenario& s, sim::Policy& expert, sim::Policy& blue,
+// experience (stream 0), so the critics see the teacher's transitions (DDPGfD).
+Demonstrations collect_demonstrations(const sim::Scenario& s, sim::Policy& teacher, sim::Policy& blue,
                                       const DemoOptions& opt, PrioritizedReplay* replay = nullptr);
 
 struct BcReport {
@@ -101,8 +101,8 @@ double bc_loss_gradient(Network& net, const HeadLayout& h, int A, const float* o
 // learner's own unit-steps from episodes it won (add_own), labelled with the
 // actions it actually flew, exploration included. A row of a batch is drawn
 // from that ring with probability own_share once it holds samples, else from
-// the expert's labels. Cloning its own successful battles moves the policy
-// towards the explored behaviour that won, beyond the expert that taught it.
+// the teacher's labels. Cloning its own successful battles moves the policy
+// towards the explored behaviour that won, beyond the teacher that taught it.
 class BcRegulariser {
  public:
   BcRegulariser(Demonstrations d, const Maddpg& m, int batch, float lr, uint64_t seed, size_t own_capacity = 0,
@@ -130,7 +130,7 @@ class BcRegulariser {
 };
 
 // Fraction of discrete-head choices of the deterministic actors that match the
-// expert labels, and the MSE of the continuous commands, over all samples.
+// teacher labels, and the MSE of the continuous commands, over all samples.
 // head_accuracy (optional, kHeadKinds entries) gets the accuracy of each head kind.
 void imitation_scores(Maddpg& m, const Demonstrations& d, double* accuracy, double* mse,
                       double* head_accuracy = nullptr);

@@ -60,19 +60,19 @@ Demonstrations clone_teacher(const TrainConfig& cfg, const sim::Scenario& scenar
   BcReport rep = behaviour_clone(nets, d, bo);
   report_bc(msg, "behaviour cloning", d, rep);
   // DAgger (behaviour_cloning.h): the clone flies, the teacher labels, aggregate, re-train.
-  // (DemoOptions::expert_share is the teacher's share of the flown actions.)
+  // (The config key bc_dagger_expert_share keeps its name: the teacher's share of the flown actions.)
   for (int it = 1; cfg.bc_source == "rule" && it <= cfg.bc_dagger_iters && cfg.bc_dagger_episodes > 0; ++it) {
     ActorPolicy clone(nets, side.spec(), "clone");
     DemoOptions dopt;
     dopt.episodes = cfg.bc_dagger_episodes;
     dopt.seed = sim::mix_seed(cfg.seed, 0xda0 + uint64_t(it));
     dopt.driver = &clone;
-    dopt.expert_share = std::pow(cfg.bc_dagger_expert_share, double(it));
+    dopt.teacher_share = std::pow(cfg.bc_dagger_expert_share, double(it));
     Demonstrations more = collect_demonstrations(demo_s, *teacher, *blue_demo, dopt, nullptr);
     append_demonstrations(d, more);
     bo.seed = sim::mix_seed(cfg.seed, uint64_t(it));
     rep = behaviour_clone(nets, d, bo);
-    report_bc(msg, "DAgger " + std::to_string(it) + " (expert share " + std::to_string(dopt.expert_share).substr(0, 5) + ")",
+    report_bc(msg, "DAgger " + std::to_string(it) + " (expert share " + std::to_string(dopt.teacher_share).substr(0, 5) + ")",
               d, rep);
   }
   return d;
