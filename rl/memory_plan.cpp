@@ -11,26 +11,9 @@
 #include "rl/maddpg.h"
 
 namespace skyisle::rl {
-namespace {
-
-// Bytes of one replay slot (rl/prioritized_replay.h storage: float16 observations,
-// continuous actions and argmax indices, rewards, links, flags, stream, sequence,
-// and the sum tree's leaf and node when prioritized).
-double replay_slot_bytes(const std::vector<AgentSpec>& agents, bool per, double critic_obs) {
-  double tot_obs = critic_obs, cont = 0, heads = 0;
-  for (const auto& a : agents) {
-    tot_obs += a.obs_dim;
-    cont += a.continuous;
-    heads += double(a.discrete_heads.size());
-  }
-  return 2 * tot_obs + 2 * cont + heads + 4 * double(agents.size()) + 4 + 1 + 2 + 8 + (per ? 16 : 0);
-}
-
-}  // namespace
-
 int64_t auto_buffer_slots(const std::vector<AgentSpec>& agents, bool per, double critic_obs) {
   constexpr double kAutoBufferBytes = 2.0 * 1024 * 1024 * 1024;
-  return std::min<int64_t>(500000, int64_t(kAutoBufferBytes / replay_slot_bytes(agents, per, critic_obs)));
+  return std::min<int64_t>(500000, int64_t(kAutoBufferBytes / PrioritizedReplay::slot_bytes(agents, per, critic_obs)));
 }
 
 namespace {
@@ -42,28 +25,7 @@ struct EntityNetSizes {
 };
 EntityNetSizes entity_net_sizes(const TeamSpec& spec, const TrainConfig& c, int i) {
   const EntityTeam team = make_entity_team(spec);
-  int D = 0, obs_off = 0, act_off = 0;
-  for (const auto& a : spec.agents) D += a.obs_dim + a.action_dim();
-  const int total_obs = D - [&] { int t = 0; for (const auto& a : spec.agents) t += a.action_dim(); return t; }();
-  EntityCriticShape cs;
-  cs.row = D;
-  for (int j = 0; j < int(spec.agents.size()); ++j) {
-    const EntityUnit& u = team.units[size_t(j)];
-    if (j == i) {
-      cs.obs_offset = obs_off;
-      cs.obs = u.slots;
-      cs.act_offset = total_obs + act_off;
-      cs.heads = u.heads;
-    } else {
-      cs.allies.push_back({obs_off, u.slots.own_size, u.recon, total_obs + act_off, u.heads});
-    }
-    obs_off += spec.agents[size_t(j)].obs_dim;
-    act_off += spec.agents[size_t(j)].action_dim();
-  }
-  cs.radar_choices = team.radar_choices;
-  cs.jammer_choices = team.jammer_choices;
-  cs.hidden = c.hidden;
-  cs.width = c.entity_width;
+  const EntityCriticShape cs = entity_critic_shape(spec.agents, team, i, 0, c.hidden, c.entity_width);
   const EntityUnit& u = team.units[size_t(i)];
   EntityActor actor({u.slots, u.heads, c.hidden, c.entity_width}, 1), target_actor({u.slots, u.heads, c.hidden, c.entity_width}, 1, true);
   EntityCritic critic(cs, 1), target_critic(cs, 1, true);
@@ -87,7 +49,7 @@ MemoryEstimate estimate_side(const TeamSpec& spec, const TrainConfig& c, bool pe
   }
   const double N = double(agents.size()), H = c.hidden, D = tot_obs + tot_act;
   MemoryEstimate m;
-  m.buffer = double(c.buffer_size) * replay_slot_bytes(agents, per, critic_obs);
+  m.buffer = double(c.buffer_size) * PrioritizedReplay::slot_bytes(agents, per, critic_obs);
   double params = 0;
   for (const auto& a : agents) {
     params += a.obs_dim * H + H + H * H + H + H * a.action_dim() + a.action_dim();  // actor

@@ -156,7 +156,7 @@ class PrioritizedReplay {
   // Bytes allocated for the storage arrays (for the memory report).
   size_t memory_bytes() const;
   // Bytes one slot costs, for the trainer's memory plan and automatic buffer size
-  // (rl/trainer.cpp; docs/training.md): every column at store_soft_actions = false,
+  // (rl/memory_plan.cpp; docs/training.md): every column at store_soft_actions = false,
   // plus, when prioritized, 16 bytes of the sum tree (one double of the sum tree
   // and one of the min tree per leaf; the inner nodes are not counted, which keeps
   // the documented automatic sizes, 500,000 slots up to 10 v 10 and 27,868 at 50 v 50).

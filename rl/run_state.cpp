@@ -34,8 +34,8 @@ void load_rngs(const SafetensorsFile& f, const std::string& name, const std::vec
 SafetensorsWriter save_run_state(const TrainConfig& cfg, const sim::Scenario& scenario, const RunCounters& c,
                                  const std::vector<const Learner*>& learners) {
   SafetensorsWriter w;
-  w.set_metadata("format", "skyisle.checkpoint");
-  w.set_metadata("version", "1");
+  w.set_metadata("format", kCheckpointFormat);
+  w.set_metadata("version", kCheckpointVersion);
   w.set_metadata("config", config_to_json(cfg));
   w.set_metadata("scenario", sim::scenario_to_json(scenario));
   w.set_metadata("episode", std::to_string(c.episodes_done));
@@ -64,7 +64,7 @@ bool load_run_state(const std::string& path, const TrainConfig& cfg, RunCounters
     throw CheckpointError(e.what());
   }
   try {
-    if (f.metadata_value("format") != "skyisle.checkpoint")
+    if (f.metadata_value("format") != kCheckpointFormat)
       throw CheckpointError(path + ": not a skyisle checkpoint (metadata format)");
     TrainConfig saved = config_from_json(f.metadata_value("config"), path + " (metadata config)");
     nlohmann::json a = nlohmann::json::parse(config_to_json(saved));
