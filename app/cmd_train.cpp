@@ -15,20 +15,50 @@
 #include "app/scenario_arg.h"
 #include "rl/checkpoint.h"
 #include "rl/train_config.h"
+#include "rl/train_recipe.h"
 #include "rl/trainer.h"
 
 namespace skyisle::app {
 namespace {
 
+// The flags that are config keys, one row each: each sets its key through the
+// config table (rl/train_config.cpp), like --set (docs/train-config-reference.md).
+struct KeyFlag {
+  const char* flag;
+  const char* key;
+  const char* value;  // shown in --help
+  const char* help;
+};
+constexpr KeyFlag kKeyFlags[] = {
+    {"--variant", "variant", "V",
+     "The paper's ablation (Figure 6), one config key: maddpg | maddpg+per (adds PER) | maddpg+per+nstep "
+     "(adds n-step returns) | rainbow (adds the BC warm start and dynamic reward allocation)"},
+    {"--blue", "blue", "P",
+     "Blue side: idle | random | rule | maddpg (learning alongside) | self (snapshots of red, docs/training.md) | "
+     "CHECKPOINT"},
+    {"--episodes", "episodes", "N", "Episodes (paper Table 2: 100)"},
+    {"--max-steps", "max_steps", "T", "Steps per episode (paper Table 2: 13000)"},
+    {"--seed", "seed", "S", "Seed of the run"},
+    {"--threads", "threads", "N", "Worker threads (default 2)"},
+    {"--max-memory", "max_memory_gb", "GB",
+     "Refuse to start when the run's estimated memory (printed at start) exceeds this many GB "
+     "(config key max_memory_gb; default: 80 % of the memory available)"},
+};
+constexpr size_t kNumKeyFlags = sizeof kKeyFlags / sizeof kKeyFlags[0];
+
 struct TrainArgs {
-  std::string scenario, variant, blue, config_file, out;
-  int episodes = 0, max_steps = 0, threads = 0;
-  double max_memory = 0;
-  uint64_t seed = 0;
+  std::string scenario, recipe, config_file, out;
+  std::string flag_values[kNumKeyFlags];
+  CLI::Option* flag_options[kNumKeyFlags] = {};
   std::vector<std::string> sets;
-  bool resume = false;
-  CLI::Option *o_variant = nullptr, *o_blue = nullptr, *o_episodes = nullptr, *o_max_steps = nullptr,
-              *o_seed = nullptr, *o_threads = nullptr, *o_max_memory = nullptr;
+  bool resume = false, config_reference = false;
+
+  // The value of a key flag when it was given on the command line.
+  const std::string* flag(const char* key) const {
+    for (size_t i = 0; i < kNumKeyFlags; ++i)
+      if (std::string(kKeyFlags[i].key) == key && flag_options[i]->count()) return &flag_values[i];
+    return nullptr;
+  }
 };
 
 // Set by SIGINT/SIGTERM; the trainer stops after the current round, checkpoints
@@ -53,34 +83,74 @@ std::string format_eta(double s) {
   return buf;
 }
 
-void run_train(const TrainArgs& a) {
-  sim::Scenario scenario = load_scenario_or_throw(a.scenario);
+// A recipe or config file must make a valid config on what lies below it; the
+// message names the file.
+void validate_layer(const rl::TrainConfig& cfg, const std::string& source) {
+  try {
+    rl::validate_config(cfg);
+  } catch (const rl::ConfigError& e) {
+    throw rl::ConfigError(source + ": " + e.what());
+  }
+}
+
+// The run's config, layered (docs/training.md "Recipes"): defaults < --recipe <
+// --config (or, on --resume without --config, the run folder's config.json in
+// place of both) < the key flags < --set. Sets `out` when it is empty and
+// collects in `given` the keys named by a recipe, a file or the command line.
+rl::TrainConfig resolve_config(const TrainArgs& a, const sim::Scenario& scenario, std::string& out,
+                               std::vector<std::string>& given) {
   namespace fs = std::filesystem;
+  rl::TrainConfig cfg;
+  if (!a.recipe.empty()) {
+    const rl::Recipe r = rl::find_recipe(a.recipe);
+    rl::apply_recipe(cfg, r, &given);
+    validate_layer(cfg, r.name);
+  }
+  if (!a.config_file.empty()) {
+    rl::apply_config_json(cfg, rl::read_config_text(a.config_file), a.config_file, &given);
+    validate_layer(cfg, a.config_file);
+  }
+  if (out.empty()) {
+    const std::string* flag_variant = a.flag("variant");
+    std::string variant = flag_variant ? *flag_variant : std::string(rl::variant_name(cfg.variant));
+    for (char& c : variant)
+      if (c == '+') c = '-';
+    out = "runs/" + scenario.name + "_" + variant;
+  }
+  // A resumed run starts from the run folder's own config; flags override it.
+  if (a.resume && a.config_file.empty() && fs::exists(fs::path(out) / "config.json")) {
+    cfg = rl::load_config_file((fs::path(out) / "config.json").string());
+    given.clear();
+  }
+  for (size_t i = 0; i < kNumKeyFlags; ++i)
+    if (a.flag_options[i]->count()) {
+      rl::set_value(cfg, kKeyFlags[i].key, a.flag_values[i]);
+      given.emplace_back(kKeyFlags[i].key);
+    }
+  for (const auto& kv : a.sets) {
+    rl::apply_setting(cfg, kv);
+    given.push_back(kv.substr(0, kv.find('=')));
+  }
+  rl::validate_config(cfg);
+  return cfg;
+}
+
+void run_train(const TrainArgs& a) {
+  if (a.config_reference) {
+    std::fputs(rl::config_reference_markdown().c_str(), stdout);
+    return;
+  }
+  if (a.scenario.empty()) throw CliError("train: no scenario file given (or --config-reference)", 2);
+  sim::Scenario scenario = load_scenario_or_throw(a.scenario);
   std::string out = a.out;
+  std::vector<std::string> given;
   rl::TrainConfig cfg;
   try {
-    if (!a.config_file.empty()) cfg = rl::load_config_file(a.config_file);
-    if (out.empty()) {
-      std::string variant = a.o_variant->count() ? a.variant : std::string(rl::variant_name(cfg.variant));
-      for (char& c : variant)
-        if (c == '+') c = '-';
-      out = "runs/" + scenario.name + "_" + variant;
-    }
-    // A resumed run starts from the run folder's own config; flags override it.
-    if (a.resume && a.config_file.empty() && fs::exists(fs::path(out) / "config.json"))
-      cfg = rl::load_config_file((fs::path(out) / "config.json").string());
-    if (a.o_variant->count()) rl::set_value(cfg, "variant", a.variant);
-    if (a.o_blue->count()) cfg.blue = a.blue;
-    if (a.o_episodes->count()) cfg.episodes = a.episodes;
-    if (a.o_max_steps->count()) cfg.max_steps = a.max_steps;
-    if (a.o_seed->count()) cfg.seed = a.seed;
-    if (a.o_threads->count()) cfg.threads = a.threads;
-    if (a.o_max_memory->count()) cfg.max_memory_gb = a.max_memory;
-    for (const auto& kv : a.sets) rl::apply_setting(cfg, kv);
-    rl::validate_config(cfg);
+    cfg = resolve_config(a, scenario, out, given);
   } catch (const rl::ConfigError& e) {
     throw CliError(e.what(), 2);
   }
+  for (const std::string& w : rl::ineffective_settings(cfg, given)) std::fprintf(stderr, "warning: %s\n", w.c_str());
   const bool tty = ::isatty(fileno(stderr));
   std::fprintf(stderr, "train: %s, variant %s, blue %s, %d episodes x <= %d steps, seed %llu -> %s\n",
                scenario.name.c_str(), rl::variant_name(cfg.variant), cfg.blue.c_str(), cfg.episodes, cfg.max_steps,
@@ -127,27 +197,42 @@ void run_train(const TrainArgs& a) {
   }
 }
 
+// The footer of `train --help`: the shipped recipes, one line each, and the order of the layers.
+std::string train_footer() {
+  std::string f = "Recipes (--recipe NAME, shipped in recipes/ and built into skyisle; or --recipe PATH.json):\n";
+  for (const rl::Recipe& r : rl::shipped_recipes()) {
+    char line[512];
+    std::snprintf(line, sizeof line, "  %-22s %s\n", r.name.c_str(), r.description.c_str());
+    f += line;
+  }
+  f += "Settings apply in this order, later ones winning: defaults < --recipe < --config < the flags above < --set.\n"
+       "--variant is one config key (the ablation switch), not a recipe; recipes set many keys. Every key, its\n"
+       "range and when it has an effect: docs/train-config-reference.md (--config-reference); a key set where it\n"
+       "has no effect draws a warning.\n"
+       "Example: skyisle train scenarios/5v5_rectangle.json --recipe residual-capture-5v5 --seed 12 --out runs/cap5\n"
+       "Example: skyisle train scenarios/5v5_rectangle.json --variant rainbow --blue rule --episodes 150 "
+       "--max-steps 1000 --seed 1 --out runs/r1   (docs/training.md)";
+  return f;
+}
+
 }  // namespace
 
 void add_train_command(CLI::App& app, CommandResult&) {
   auto a = std::make_shared<TrainArgs>();
   CLI::App* c = app.add_subcommand("train", "Train red with Rainbow-MADDPG (or an ablation variant), headless");
-  c->footer("Example: skyisle train scenarios/5v5_rectangle.json --variant rainbow --blue rule --episodes 150 "
-            "--max-steps 1000 --seed 1 --out runs/r1   (docs/training.md)");
-  c->add_option("scenario", a->scenario, "Scenario JSON file")->required();
-  a->o_variant = c->add_option("--variant", a->variant, "maddpg | maddpg+per | maddpg+per+nstep | rainbow");
-  a->o_blue = c->add_option("--blue", a->blue, "Blue side: idle | random | rule | maddpg (learning alongside) | self (snapshots of red, docs/training.md) | CHECKPOINT");
-  a->o_episodes = c->add_option("--episodes", a->episodes, "Episodes (paper Table 2: 100)");
-  a->o_max_steps = c->add_option("--max-steps", a->max_steps, "Steps per episode (paper Table 2: 13000)");
-  a->o_seed = c->add_option("--seed", a->seed, "Seed of the run");
-  a->o_threads = c->add_option("--threads", a->threads, "Worker threads (default 2)");
-  a->o_max_memory = c->add_option("--max-memory", a->max_memory,
-                                  "Refuse to start when the run's estimated memory (printed at start) exceeds this many GB "
-                                  "(config key max_memory_gb; default: 80 % of the memory available)");
+  c->footer(train_footer());
+  c->add_option("scenario", a->scenario, "Scenario JSON file (required unless --config-reference)");
+  c->add_option("--recipe", a->recipe, "Start from a named config (listed below) or a recipe file");
+  for (size_t i = 0; i < kNumKeyFlags; ++i)
+    a->flag_options[i] =
+        c->add_option(kKeyFlags[i].flag, a->flag_values[i], kKeyFlags[i].help)->type_name(kKeyFlags[i].value);
   c->add_option("--set", a->sets, "Override a config key: --set key=value (repeatable)");
-  c->add_option("--config", a->config_file, "Start from a JSON config (as written to RUN_DIR/config.json)");
+  c->add_option("--config", a->config_file,
+                "A JSON config (as written to RUN_DIR/config.json; a partial one sets only its keys)");
   c->add_option("--out", a->out, "Run folder (default runs/SCENARIO_VARIANT)");
   c->add_flag("--resume", a->resume, "Continue the run in --out from its latest checkpoint");
+  c->add_flag("--config-reference", a->config_reference,
+              "Print the reference of every config key (docs/train-config-reference.md) and exit");
   c->callback([a] { run_train(*a); });
 }
 

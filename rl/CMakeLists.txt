@@ -84,3 +84,14 @@ if(SKYISLE_BUILD_TESTS)
   target_compile_definitions(skyisle_rl_portable PUBLIC EIGEN_STACK_ALLOCATION_LIMIT=2097152)
   target_link_libraries(skyisle_rl_portable PUBLIC skyisle_sim Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
 endif()
+
+# Recipes: named configs (recipes/*.json, docs/training.md "Recipes") embedded at
+# build time so `skyisle train --recipe NAME` works from any directory.
+file(GLOB SKYISLE_RECIPE_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/recipes/*.json)
+set(SKYISLE_RECIPES_CPP ${CMAKE_CURRENT_BINARY_DIR}/embedded_recipes.cpp)
+add_custom_command(OUTPUT ${SKYISLE_RECIPES_CPP}
+  COMMAND ${CMAKE_COMMAND} -DDIR=${CMAKE_SOURCE_DIR}/recipes -DOUTPUT=${SKYISLE_RECIPES_CPP}
+          -P ${CMAKE_SOURCE_DIR}/recipes/embed_recipes.cmake
+  DEPENDS ${SKYISLE_RECIPE_FILES} ${CMAKE_SOURCE_DIR}/recipes/embed_recipes.cmake
+  COMMENT "Embedding recipes/*.json")
+target_sources(skyisle_rl PRIVATE train_recipe.cpp ${SKYISLE_RECIPES_CPP})

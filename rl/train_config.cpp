@@ -1,4 +1,6 @@
-// rl/train_config.cpp — the field table behind --set, JSON and validation.
+// rl/train_config.cpp — the one table of config keys (train_config.h) and
+// everything that walks it: --set, JSON, range checks, suggestions, warnings
+// about keys without effect, and docs/train-config-reference.md.
 #include "rl/train_config.h"
 
 #include <nlohmann/json.hpp>
@@ -6,10 +8,14 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <type_traits>
 #include <variant>
+
+#include "sim/close_names.h"
 
 namespace skyisle::rl {
 namespace {
@@ -23,75 +29,234 @@ using Member = std::variant<int TrainConfig::*, int64_t TrainConfig::*, uint64_t
 template <typename T>
 constexpr bool is_config_enum = std::is_enum_v<T>;
 
+// The groups of docs/train-config-reference.md, in its order.
+enum class Group : uint8_t {
+  Run, Opponents, Networks, Entity, Replay, Nstep, Cadence, Exploration, WarmStart, FineTuning, SelfImitation,
+  ResidualActors, Rewards, Checkpoints
+};
+struct GroupInfo {
+  Group group;
+  const char* name;
+  const char* doc;
+};
+constexpr GroupInfo kGroups[] = {
+    {Group::Run, "run", "The run's shape: the ablation variant (paper section 4, Figure 6), episodes, seed, parallelism."},
+    {Group::Opponents, "self-play and opponents", "What blue flies while red learns (docs/training.md \"Opponent curriculum\", \"Self-play\")."},
+    {Group::Networks, "networks", "Network sizes and the optimiser (paper Table 2 and section 4.1; public MADDPG code)."},
+    {Group::Entity, "entity", "Entity networks (docs/training.md \"Entity networks\")."},
+    {Group::Replay, "replay", "The replay buffer and prioritized replay (paper Table 2 and section 2.2)."},
+    {Group::Nstep, "n-step", "Multi-step returns (paper 4.1, Hessel et al.)."},
+    {Group::Cadence, "cadence", "When updates run (docs/training.md \"Horizon and update cadence\")."},
+    {Group::Exploration, "exploration", "Noise of the training rollouts."},
+    {Group::WarmStart, "warm start (BC)", "Behaviour cloning before RL (paper 2.2 (3); docs/training.md \"Behaviour cloning and DAgger\")."},
+    {Group::FineTuning, "fine-tuning", "RL near the clone (docs/training.md \"Fine-tuning near the clone\")."},
+    {Group::SelfImitation, "self-imitation", "The learner's own won episodes in the BC term (docs/training.md; Oh et al. 2018)."},
+    {Group::ResidualActors, "residual", "Residual actors on a scripted expert (docs/training.md \"Residual on the expert\")."},
+    {Group::Rewards, "rewards", "Reward allocation of the learning side (paper 2.1.3)."},
+    {Group::Checkpoints, "checkpoints", "What is saved and how often (docs/training.md \"Run-folder behaviour\")."},
+};
+
+// A key's documented range: [lo, hi], (lo, hi] when lo_open, no upper bound when
+// hi is infinite. `zero` also admits 0 with that meaning; `note` explains a bound.
+constexpr double kNoLimit = std::numeric_limits<double>::infinity();
+struct KeyRange {
+  bool none = true;
+  double lo = 0, hi = kNoLimit;
+  bool lo_open = false;
+  const char* zero = nullptr;
+  const char* note = nullptr;
+};
+constexpr KeyRange any() { return {}; }
+constexpr KeyRange at_least(double lo, const char* note = nullptr) { return {false, lo, kNoLimit, false, nullptr, note}; }
+constexpr KeyRange above(double lo) { return {false, lo, kNoLimit, true, nullptr, nullptr}; }
+constexpr KeyRange within(double lo, double hi) { return {false, lo, hi, false, nullptr, nullptr}; }
+constexpr KeyRange above_to(double lo, double hi) { return {false, lo, hi, true, nullptr, nullptr}; }
+constexpr KeyRange zero_or_at_least(const char* zero, double lo) { return {false, lo, kNoLimit, false, zero, nullptr}; }
+
+// When a key has an effect. `off` completes "KEY=VALUE has no effect: ..." and is
+// asked only when `on` is false.
+struct Condition {
+  const char* when;
+  bool (*on)(const TrainConfig&);
+  std::string (*off)(const TrainConfig&);
+};
+std::string of_variant(const TrainConfig& c) { return std::string(" for variant ") + variant_name(c.variant); }
+
+constexpr Condition kPer{"the variant uses prioritized replay (all but maddpg)",
+                         [](const TrainConfig& c) { return c.uses_per(); },
+                         [](const TrainConfig& c) { return "prioritized replay is off" + of_variant(c); }};
+constexpr Condition kNstep{"the variant uses n-step returns (maddpg+per+nstep, rainbow)",
+                           [](const TrainConfig& c) { return c.uses_nstep(); },
+                           [](const TrainConfig& c) { return "n-step returns are off" + of_variant(c); }};
+constexpr Condition kBcVariant{"variant = rainbow", [](const TrainConfig& c) { return c.uses_bc(); },
+                               [](const TrainConfig& c) { return "the behaviour-cloning warm start is off" + of_variant(c); }};
+bool warm_start_runs(const TrainConfig& c) { return c.uses_bc() && c.bc_episodes > 0; }
+std::string warm_start_off(const TrainConfig& c) {
+  return c.uses_bc() ? std::string("the behaviour-cloning warm start is off (bc_episodes=0)") : kBcVariant.off(c);
+}
+constexpr Condition kWarmStart{"variant = rainbow and bc_episodes > 0", warm_start_runs, warm_start_off};
+constexpr Condition kFromCheckpoint{
+    "the warm start runs from a checkpoint (bc_source not rule)",
+    [](const TrainConfig& c) { return warm_start_runs(c) && c.bc_source != "rule"; },
+    [](const TrainConfig& c) {
+      return warm_start_runs(c) ? std::string("it filters checkpoint demonstrations, and bc_source=rule") : warm_start_off(c);
+    }};
+bool dagger_possible(const TrainConfig& c) { return warm_start_runs(c) && c.bc_source == "rule"; }
+std::string dagger_off(const TrainConfig& c) {
+  return warm_start_runs(c) ? "DAgger needs bc_source=rule, not '" + c.bc_source + "'" : warm_start_off(c);
+}
+constexpr Condition kDaggerSource{"the warm start clones the rule expert (bc_source=rule)", dagger_possible, dagger_off};
+constexpr Condition kDagger{"the warm start clones the rule expert and bc_dagger_iters > 0",
+                            [](const TrainConfig& c) { return dagger_possible(c) && c.bc_dagger_iters > 0; },
+                            [](const TrainConfig& c) {
+                              return dagger_possible(c) ? std::string("DAgger is off (bc_dagger_iters=0)") : dagger_off(c);
+                            }};
+bool bc_term_on(const TrainConfig& c) { return warm_start_runs(c) && c.bc_reg_lr > 0; }
+std::string bc_term_off(const TrainConfig& c) {
+  return warm_start_runs(c) ? std::string("the BC term is off (bc_reg_lr=0)") : warm_start_off(c);
+}
+constexpr Condition kBcTerm{"the BC term is on (a warm start and bc_reg_lr > 0)", bc_term_on, bc_term_off};
+constexpr Condition kSelfImitation{"self-imitation is on (the BC term and sil_share > 0)",
+                                   [](const TrainConfig& c) { return bc_term_on(c) && c.sil_share > 0; },
+                                   [](const TrainConfig& c) {
+                                     return bc_term_on(c) ? std::string("self-imitation is off (sil_share=0)") : bc_term_off(c);
+                                   }};
+constexpr Condition kSelfPlay{"blue = self", [](const TrainConfig& c) { return c.blue == "self"; },
+                              [](const TrainConfig& c) { return "self-play is off (blue=" + c.blue + ")"; }};
+constexpr Condition kEntity{"arch = entity", [](const TrainConfig& c) { return c.arch == Architecture::Entity; },
+                            [](const TrainConfig&) { return std::string("entity networks are off (arch=paper)"); }};
+constexpr Condition kResidual{"residual is not none", [](const TrainConfig& c) { return c.residual != Residual::None; },
+                              [](const TrainConfig&) { return std::string("residual actors are off (residual=none)"); }};
+constexpr Condition kBufferAuto{
+    "checkpoint_buffer = auto", [](const TrainConfig& c) { return c.checkpoint_buffer == CheckpointBuffer::Auto; },
+    [](const TrainConfig& c) {
+      return std::string("checkpoint_buffer=") + enum_name(c.checkpoint_buffer) + " decides without a size limit";
+    }};
+
 struct Field {
   const char* key;
   Member member;
+  Group group;
+  KeyRange range;
+  const char* doc;
+  const Condition* applies = nullptr;  // nullptr: always
 };
 
-// One row per key; the order is the canonical order of config.json.
+// One row per key; the order is the canonical order of config.json (every run
+// folder and checkpoint embeds it: rows are appended, never reordered). Defaults
+// are the member initialisers of TrainConfig (train_config.h).
 const std::vector<Field>& fields() {
+  using G = Group;
   static const std::vector<Field> f = {
-      {"variant", &TrainConfig::variant},
-      {"blue", &TrainConfig::blue},
-      {"blue_curriculum", &TrainConfig::blue_curriculum},
-      {"self_play_every", &TrainConfig::self_play_every},
-      {"self_play_pool", &TrainConfig::self_play_pool},
-      {"episodes", &TrainConfig::episodes},
-      {"max_steps", &TrainConfig::max_steps},
-      {"seed", &TrainConfig::seed},
-      {"envs", &TrainConfig::envs},
-      {"threads", &TrainConfig::threads},
-      {"hidden", &TrainConfig::hidden},
-      {"arch", &TrainConfig::arch},
-      {"entity_width", &TrainConfig::entity_width},
-      {"update_agents", &TrainConfig::update_agents},
-      {"max_memory_gb", &TrainConfig::max_memory_gb},
-      {"actor_lr", &TrainConfig::actor_lr},
-      {"critic_lr", &TrainConfig::critic_lr},
-      {"gamma", &TrainConfig::gamma},
-      {"tau", &TrainConfig::tau},
-      {"grad_clip", &TrainConfig::grad_clip},
-      {"logit_reg", &TrainConfig::logit_reg},
-      {"gumbel_temperature", &TrainConfig::gumbel_temperature},
-      {"buffer_size", &TrainConfig::buffer_size},
-      {"batch_size", &TrainConfig::batch_size},
-      {"per_alpha", &TrainConfig::per_alpha},
-      {"per_beta0", &TrainConfig::per_beta0},
-      {"per_eps", &TrainConfig::per_eps},
-      {"priority_mode", &TrainConfig::priority_mode},
-      {"nstep", &TrainConfig::nstep},
-      {"warmup_steps", &TrainConfig::warmup_steps},
-      {"train_every", &TrainConfig::train_every},
-      {"updates_per_round", &TrainConfig::updates_per_round},
-      {"explore_noise", &TrainConfig::explore_noise},
-      {"explore_noise_final", &TrainConfig::explore_noise_final},
-      {"explore_random", &TrainConfig::explore_random},
-      {"explore_discrete", &TrainConfig::explore_discrete},
-      {"bc_source", &TrainConfig::bc_source},
-      {"bc_episodes", &TrainConfig::bc_episodes},
-      {"bc_epochs", &TrainConfig::bc_epochs},
-      {"bc_batch", &TrainConfig::bc_batch},
-      {"bc_lr", &TrainConfig::bc_lr},
-      {"bc_min_success", &TrainConfig::bc_min_success},
-      {"bc_max_steps", &TrainConfig::bc_max_steps},
-      {"bc_dagger_iters", &TrainConfig::bc_dagger_iters},
-      {"bc_dagger_episodes", &TrainConfig::bc_dagger_episodes},
-      {"bc_dagger_expert_share", &TrainConfig::bc_dagger_expert_share},
-      {"bc_checkpoint", &TrainConfig::bc_checkpoint},
-      {"critic_warmup_updates", &TrainConfig::critic_warmup_updates},
-      {"bc_reg_lr", &TrainConfig::bc_reg_lr},
-      {"bc_reg_steps", &TrainConfig::bc_reg_steps},
-      {"sil_share", &TrainConfig::sil_share},
-      {"sil_filter", &TrainConfig::sil_filter},
-      {"sil_capacity", &TrainConfig::sil_capacity},
-      {"critic_opponent_obs", &TrainConfig::critic_opponent_obs},
-      {"residual", &TrainConfig::residual},
-      {"residual_logit", &TrainConfig::residual_logit},
-      {"reward_allocation", &TrainConfig::reward_allocation},
-      {"checkpoint_every", &TrainConfig::checkpoint_every},
-      {"keep_checkpoints", &TrainConfig::keep_checkpoints},
-      {"checkpoint_buffer", &TrainConfig::checkpoint_buffer},
-      {"checkpoint_buffer_max_mb", &TrainConfig::checkpoint_buffer_max_mb},
+      {"variant", &TrainConfig::variant, G::Run, any(),
+       "The ablation variant (paper Figure 6): which of PER, n-step returns and the BC warm start run."},
+      {"blue", &TrainConfig::blue, G::Opponents, any(),
+       "Blue: idle, random, rule, maddpg (learning alongside), self (snapshots of red) or a checkpoint (frozen)."},
+      {"blue_curriculum", &TrainConfig::blue_curriculum, G::Opponents, any(),
+       "Stages NAME:EPISODES (idle, random, rule) flown before `blue`, e.g. idle:50,random:100; empty: `blue` throughout."},
+      {"self_play_every", &TrainConfig::self_play_every, G::Opponents, at_least(1),
+       "Episodes between snapshots of red's actors added to the self-play pool.", &kSelfPlay},
+      {"self_play_pool", &TrainConfig::self_play_pool, G::Opponents, within(1, 1000),
+       "Snapshots kept; blue flies one drawn per episode round.", &kSelfPlay},
+      {"episodes", &TrainConfig::episodes, G::Run, at_least(1), "Episodes of the run (paper Table 2)."},
+      {"max_steps", &TrainConfig::max_steps, G::Run, at_least(1),
+       "Steps per episode before truncation (paper Table 2); replaces the scenario's."},
+      {"seed", &TrainConfig::seed, G::Run, any(), "Seed of the run: arenas, exploration, networks."},
+      {"envs", &TrainConfig::envs, G::Run, within(1, 256), "Arenas stepped side by side (ours)."},
+      {"threads", &TrainConfig::threads, G::Run, within(1, 64), "Worker threads for rollouts and agent updates (ours)."},
+      {"hidden", &TrainConfig::hidden, G::Networks, within(1, 4096),
+       "Width of the two hidden layers (paper 4.1: 64)."},
+      {"arch", &TrainConfig::arch, G::Networks, any(),
+       "paper = per-agent MLPs of the flat observation; entity = slot encoders per unit type (ours)."},
+      {"entity_width", &TrainConfig::entity_width, G::Entity, within(1, 1024), "Width of the slot encoders.", &kEntity},
+      {"update_agents", &TrainConfig::update_agents, G::Entity, at_least(0, "0 = every agent"),
+       "Agents per unit type in one update.", &kEntity},
+      {"max_memory_gb", &TrainConfig::max_memory_gb, G::Run, at_least(0, "0 = 80 % of the available memory"),
+       "A run whose estimated memory exceeds this is refused before it allocates (--max-memory)."},
+      {"actor_lr", &TrainConfig::actor_lr, G::Networks, above(0), "Adam learning rate of the actors (paper Table 2)."},
+      {"critic_lr", &TrainConfig::critic_lr, G::Networks, above(0), "Adam learning rate of the critics (paper Table 2)."},
+      {"gamma", &TrainConfig::gamma, G::Networks, above_to(0, 1), "Discount (paper Table 2); also the reward shaping's."},
+      {"tau", &TrainConfig::tau, G::Networks, above_to(0, 1), "Soft target-update rate (paper Table 2)."},
+      {"grad_clip", &TrainConfig::grad_clip, G::Networks, at_least(0, "0 disables clipping"),
+       "Gradient norm clip (public MADDPG code: 0.5)."},
+      {"logit_reg", &TrainConfig::logit_reg, G::Networks, at_least(0),
+       "Weight of mean(logits^2) in the actor loss (public MADDPG code)."},
+      {"gumbel_temperature", &TrainConfig::gumbel_temperature, G::Networks, above(0),
+       "Temperature of the Gumbel-softmax heads (public MADDPG code: 1)."},
+      {"buffer_size", &TrainConfig::buffer_size, G::Replay, zero_or_at_least("sized for the scenario", 16),
+       "Replay slots; 0 = the paper's 5e5 unless they would pass 2 GiB (large teams)."},
+      {"batch_size", &TrainConfig::batch_size, G::Replay, at_least(1), "Transitions per update (paper Table 2); at most buffer_size."},
+      {"per_alpha", &TrainConfig::per_alpha, G::Replay, at_least(0), "Priority exponent (paper 4.1, Schaul et al.).", &kPer},
+      {"per_beta0", &TrainConfig::per_beta0, G::Replay, within(0, 1),
+       "Importance-sampling exponent at the start, annealed linearly to 1 over the run.", &kPer},
+      {"per_eps", &TrainConfig::per_eps, G::Replay, above(0), "Added to |TD error| in a priority (paper eq. priority).", &kPer},
+      {"priority_mode", &TrainConfig::priority_mode, G::Replay, any(),
+       "A transition's priority over the agents' TD errors: mean or max.", &kPer},
+      {"nstep", &TrainConfig::nstep, G::Nstep, within(1, 64), "Steps of the multi-step return (paper 4.1).", &kNstep},
+      {"warmup_steps", &TrainConfig::warmup_steps, G::Cadence, at_least(0), "Transitions stored before the first update (ours)."},
+      {"train_every", &TrainConfig::train_every, G::Cadence, at_least(1),
+       "Env steps (summed over envs) between update rounds (public MADDPG code: 100)."},
+      {"updates_per_round", &TrainConfig::updates_per_round, G::Cadence, at_least(1), "Gradient steps per agent in one round."},
+      {"explore_noise", &TrainConfig::explore_noise, G::Exploration, at_least(0),
+       "Std-dev of Gaussian noise on the tanh heads at the start."},
+      {"explore_noise_final", &TrainConfig::explore_noise_final, G::Exploration, at_least(0),
+       "The noise at the end of the run (annealed linearly)."},
+      {"explore_random", &TrainConfig::explore_random, G::Exploration, within(0, 1),
+       "Chance that a discrete head is sampled uniformly (ours)."},
+      {"explore_discrete", &TrainConfig::explore_discrete, G::Exploration, within(0, 1),
+       "Chance that a unit's discrete heads are sampled (Gumbel-softmax), else argmax (ours; 1 = public MADDPG code)."},
+      {"bc_source", &TrainConfig::bc_source, G::WarmStart, any(),
+       "The demonstrator: rule or a converged checkpoint PATH.safetensors.", &kWarmStart},
+      {"bc_episodes", &TrainConfig::bc_episodes, G::WarmStart, at_least(0),
+       "Demonstration episodes collected; 0 = no warm start.", &kBcVariant},
+      {"bc_epochs", &TrainConfig::bc_epochs, G::WarmStart, at_least(0), "Passes over the demonstrations.", &kWarmStart},
+      {"bc_batch", &TrainConfig::bc_batch, G::WarmStart, at_least(1),
+       "Batch of the cloning and of the BC term.", &kWarmStart},
+      {"bc_lr", &TrainConfig::bc_lr, G::WarmStart, above(0), "Adam learning rate of the cloning.", &kWarmStart},
+      {"bc_min_success", &TrainConfig::bc_min_success, G::WarmStart, within(0, 1),
+       "Checkpoint demonstrations kept only from episodes with at least this success (paper 2.2: 75 %).",
+       &kFromCheckpoint},
+      {"bc_max_steps", &TrainConfig::bc_max_steps, G::WarmStart, at_least(0),
+       "Steps per demonstration episode; 0 = max_steps.", &kWarmStart},
+      {"bc_dagger_iters", &TrainConfig::bc_dagger_iters, G::WarmStart, within(0, 100),
+       "DAgger iterations after the first cloning: the clone flies, the rule expert labels.", &kDaggerSource},
+      {"bc_dagger_episodes", &TrainConfig::bc_dagger_episodes, G::WarmStart, at_least(0),
+       "Episodes per DAgger iteration.", &kDagger},
+      {"bc_dagger_expert_share", &TrainConfig::bc_dagger_expert_share, G::WarmStart, within(0, 1),
+       "Iteration i lets the clone fly each unit-step with probability 1 - share^i.", &kDagger},
+      {"bc_checkpoint", &TrainConfig::bc_checkpoint, G::WarmStart, within(0, 1),
+       "1: also checkpoint right after the warm start (episode 0 = the BC-only policy).", &kBcVariant},
+      {"critic_warmup_updates", &TrainConfig::critic_warmup_updates, G::FineTuning, at_least(0),
+       "Critic-only updates after the warm start (actors frozen); without one, the first online updates leave red's "
+       "actors unchanged."},
+      {"bc_reg_lr", &TrainConfig::bc_reg_lr, G::FineTuning, at_least(0),
+       "> 0: a behaviour-cloning step on the expert's states after every update, at this rate (the BC term; not "
+       "resumable).",
+       &kWarmStart},
+      {"bc_reg_steps", &TrainConfig::bc_reg_steps, G::FineTuning, within(1, 64), "BC-term steps after every update.",
+       &kBcTerm},
+      {"sil_share", &TrainConfig::sil_share, G::SelfImitation, within(0, 1),
+       "Share of every BC-term batch drawn from red's own unit-steps of kept episodes.", &kBcTerm},
+      {"sil_filter", &TrainConfig::sil_filter, G::SelfImitation, any(), "Which episodes are kept: win or capture.",
+       &kSelfImitation},
+      {"sil_capacity", &TrainConfig::sil_capacity, G::SelfImitation, at_least(1), "Unit-steps kept per agent (a ring).",
+       &kSelfImitation},
+      {"critic_opponent_obs", &TrainConfig::critic_opponent_obs, G::Networks, within(0, 1),
+       "1: the critics also read the other side's observations (Lowe et al. 2017); actors unchanged."},
+      {"residual", &TrainConfig::residual, G::ResidualActors, any(),
+       "none, or the scripted expert red's actors correct: rule, rule-capture (no warm start needed)."},
+      {"residual_logit", &TrainConfig::residual_logit, G::ResidualActors, above_to(0, 20),
+       "Logit the expert's discrete choices get (4: about 85 % of Gumbel samples keep them).", &kResidual},
+      {"reward_allocation", &TrainConfig::reward_allocation, G::Rewards, any(),
+       "auto = dynamic for rainbow (paper 2.1.3), the scenario's otherwise; or scenario, individual, team, dynamic."},
+      {"checkpoint_every", &TrainConfig::checkpoint_every, G::Checkpoints, at_least(1),
+       "Episodes between checkpoints (and always at the end)."},
+      {"keep_checkpoints", &TrainConfig::keep_checkpoints, G::Checkpoints, at_least(1),
+       "Checkpoints kept; older ones are removed (the latest always kept)."},
+      {"checkpoint_buffer", &TrainConfig::checkpoint_buffer, G::Checkpoints, any(),
+       "Whether checkpoints include the replay buffer (bit-exact resume needs it): auto, always, never."},
+      {"checkpoint_buffer_max_mb", &TrainConfig::checkpoint_buffer_max_mb, G::Checkpoints, at_least(0),
+       "auto includes the buffer while it is at most this big.", &kBufferAuto},
   };
   return f;
 }
@@ -100,20 +265,6 @@ const Field* find_field(const std::string& key) {
   for (const auto& f : fields())
     if (key == f.key) return &f;
   return nullptr;
-}
-
-int edit_distance(const std::string& a, const std::string& b) {
-  std::vector<int> prev(b.size() + 1), cur(b.size() + 1);
-  for (size_t j = 0; j <= b.size(); ++j) prev[j] = int(j);
-  for (size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = int(i);
-    for (size_t j = 1; j <= b.size(); ++j) {
-      int sub = prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
-    }
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
 }
 
 std::string unknown_key_message(const std::string& key) {
@@ -155,56 +306,156 @@ void require(bool ok, const std::string& key, const std::string& what) {
   if (!ok) throw ConfigError("config key '" + key + "': " + what);
 }
 
+std::string format_bound(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+// ">= 1", "1..64" (integers), "(0, 1]", "0 or 1", "0 (sized for the scenario) or >= 16".
+std::string range_text(const KeyRange& r, bool integer) {
+  if (r.none) return "";
+  std::string t;
+  if (r.hi == kNoLimit)
+    t = (r.lo_open ? "> " : ">= ") + format_bound(r.lo);
+  else if (integer && r.lo == 0 && r.hi == 1)
+    t = "0 or 1";
+  else if (integer)
+    t = format_bound(r.lo) + ".." + format_bound(r.hi);
+  else
+    t = (r.lo_open ? "(" : "[") + format_bound(r.lo) + ", " + format_bound(r.hi) + "]";
+  if (r.zero) t = std::string("0 (") + r.zero + ") or " + t;
+  if (r.note) t += std::string(" (") + r.note + ")";
+  return t;
+}
+
+// "must be >= 1", "must be in 1..64", "must be 0 or 1".
+std::string range_message(const KeyRange& r, bool integer) {
+  const bool interval = r.hi != kNoLimit && !(integer && r.lo == 0 && r.hi == 1) && !r.zero;
+  return std::string("must be ") + (interval ? "in " : "") + range_text(r, integer);
+}
+
+bool in_range(const KeyRange& r, double v) {
+  if (r.none || (r.zero && v == 0)) return true;
+  return (r.lo_open ? v > r.lo : v >= r.lo) && v <= r.hi;
+}
+
+template <typename T>
+constexpr bool is_integer_key = std::is_integral_v<T>;
+
+// What a value looks like in messages and in the reference.
+template <typename T>
+std::string value_text(const T& v) {
+  if constexpr (std::is_same_v<T, std::string>)
+    return v;
+  else if constexpr (is_config_enum<T>)
+    return enum_name(v);
+  else
+    return nlohmann::json(v).dump();
+}
+
+std::string field_value_text(const TrainConfig& c, const Field& f) {
+  return std::visit([&](auto m) { return value_text(c.*m); }, f.member);
+}
+
+// The enum choices of an enum key, "" otherwise (for the reference's range column).
+std::string field_choices(const Field& f) {
+  return std::visit(
+      [](auto m) -> std::string {
+        using T = std::remove_reference_t<decltype(std::declval<TrainConfig&>().*m)>;
+        if constexpr (is_config_enum<T>)
+          return enum_choices<T>();
+        else
+          return "";
+      },
+      f.member);
+}
+
+// The range checks of every row, in table order.
+void check_ranges(const TrainConfig& c) {
+  for (const Field& f : fields())
+    std::visit(
+        [&](auto m) {
+          using T = std::remove_reference_t<decltype(c.*m)>;
+          if constexpr (std::is_arithmetic_v<T>)
+            require(in_range(f.range, double(c.*m)), f.key, range_message(f.range, is_integer_key<T>));
+        },
+        f.member);
+}
+
+// Reads one JSON value into the member of `f`; errors name `source` and the key.
+void read_json_value(TrainConfig& c, const Field& f, const nlohmann::json& v, const std::string& source) {
+  const std::string key = f.key;
+  std::visit(
+      [&](auto m) {
+        using T = std::remove_reference_t<decltype(c.*m)>;
+        if constexpr (std::is_same_v<T, std::string>) {
+          if (!v.is_string()) throw ConfigError(source + ": " + key + ": expected a string");
+          c.*m = v.get<std::string>();
+        } else if constexpr (is_config_enum<T>) {
+          if (!v.is_string()) throw ConfigError(source + ": " + key + ": expected one of " + enum_choices<T>());
+          try {
+            c.*m = parse_enum<T>(key, v.get<std::string>());
+          } catch (const ConfigError& e) {
+            throw ConfigError(source + ": " + e.what());
+          }
+        } else if constexpr (std::is_same_v<T, double>) {
+          if (!v.is_number()) throw ConfigError(source + ": " + key + ": expected a number");
+          c.*m = v.get<double>();
+        } else {
+          if (!v.is_number_integer()) throw ConfigError(source + ": " + key + ": expected an integer");
+          if constexpr (std::is_same_v<T, uint64_t>) {
+            if (v.is_number_unsigned()) {
+              c.*m = v.get<uint64_t>();
+            } else {
+              auto s = v.get<int64_t>();
+              if (s < 0) throw ConfigError(source + ": " + key + ": must be >= 0");
+              c.*m = uint64_t(s);
+            }
+          } else {
+            auto s = v.get<int64_t>();
+            if constexpr (std::is_same_v<T, int>) {
+              if (s < INT32_MIN || s > INT32_MAX) throw ConfigError(source + ": " + key + ": out of range");
+            }
+            c.*m = T(s);
+          }
+        }
+      },
+      f.member);
+}
+
+// The config's one table of names per enum (config.json and --set spell them so).
+constexpr EnumName<Variant> kVariantNames[] = {{Variant::Maddpg, "maddpg"},
+                                               {Variant::MaddpgPer, "maddpg+per"},
+                                               {Variant::MaddpgPerNstep, "maddpg+per+nstep"},
+                                               {Variant::Rainbow, "rainbow"}};
+constexpr EnumName<PriorityMode> kPriorityModeNames[] = {{PriorityMode::Mean, "mean"}, {PriorityMode::Max, "max"}};
+constexpr EnumName<AllocationChoice> kAllocationNames[] = {
+    {AllocationChoice::Auto, "auto"},   {AllocationChoice::Scenario, "scenario"}, {AllocationChoice::Individual, "individual"},
+    {AllocationChoice::Team, "team"}, {AllocationChoice::Dynamic, "dynamic"}};
+constexpr EnumName<SilFilter> kSilFilterNames[] = {{SilFilter::Win, "win"}, {SilFilter::Capture, "capture"}};
+// Besides none, each name is the scripted policy (sim::make_policy) the actors fly on.
+constexpr EnumName<Residual> kResidualNames[] = {
+    {Residual::None, "none"}, {Residual::Rule, "rule"}, {Residual::RuleCapture, "rule-capture"}};
+constexpr EnumName<Architecture> kArchitectureNames[] = {{Architecture::Paper, "paper"}, {Architecture::Entity, "entity"}};
+constexpr EnumName<CheckpointBuffer> kCheckpointBufferNames[] = {
+    {CheckpointBuffer::Auto, "auto"}, {CheckpointBuffer::Always, "always"}, {CheckpointBuffer::Never, "never"}};
+
 }  // namespace
 
-template <>
-std::span<const EnumName<Variant>> enum_names<Variant>() {
-  static constexpr EnumName<Variant> n[] = {{Variant::Maddpg, "maddpg"},
-                                            {Variant::MaddpgPer, "maddpg+per"},
-                                            {Variant::MaddpgPerNstep, "maddpg+per+nstep"},
-                                            {Variant::Rainbow, "rainbow"}};
-  return n;
-}
-template <>
-std::span<const EnumName<PriorityMode>> enum_names<PriorityMode>() {
-  static constexpr EnumName<PriorityMode> n[] = {{PriorityMode::Mean, "mean"}, {PriorityMode::Max, "max"}};
-  return n;
-}
-template <>
-std::span<const EnumName<AllocationChoice>> enum_names<AllocationChoice>() {
-  static constexpr EnumName<AllocationChoice> n[] = {{AllocationChoice::Auto, "auto"},
-                                                     {AllocationChoice::Scenario, "scenario"},
-                                                     {AllocationChoice::Individual, "individual"},
-                                                     {AllocationChoice::Team, "team"},
-                                                     {AllocationChoice::Dynamic, "dynamic"}};
-  return n;
-}
-template <>
-std::span<const EnumName<SilFilter>> enum_names<SilFilter>() {
-  static constexpr EnumName<SilFilter> n[] = {{SilFilter::Win, "win"}, {SilFilter::Capture, "capture"}};
-  return n;
-}
-template <>
-std::span<const EnumName<Residual>> enum_names<Residual>() {
-  // Besides none, each name is the scripted policy (sim::make_policy) the actors fly on.
-  static constexpr EnumName<Residual> n[] = {{Residual::None, "none"}, {Residual::Rule, "rule"}, {Residual::RuleCapture, "rule-capture"}};
-  return n;
-}
-template <>
-std::span<const EnumName<Architecture>> enum_names<Architecture>() {
-  static constexpr EnumName<Architecture> n[] = {{Architecture::Paper, "paper"}, {Architecture::Entity, "entity"}};
-  return n;
-}
-template <>
-std::span<const EnumName<CheckpointBuffer>> enum_names<CheckpointBuffer>() {
-  static constexpr EnumName<CheckpointBuffer> n[] = {
-      {CheckpointBuffer::Auto, "auto"}, {CheckpointBuffer::Always, "always"}, {CheckpointBuffer::Never, "never"}};
-  return n;
-}
+template <> std::span<const EnumName<Variant>> enum_names<Variant>() { return kVariantNames; }
+template <> std::span<const EnumName<PriorityMode>> enum_names<PriorityMode>() { return kPriorityModeNames; }
+template <> std::span<const EnumName<AllocationChoice>> enum_names<AllocationChoice>() { return kAllocationNames; }
+template <> std::span<const EnumName<SilFilter>> enum_names<SilFilter>() { return kSilFilterNames; }
+template <> std::span<const EnumName<Residual>> enum_names<Residual>() { return kResidualNames; }
+template <> std::span<const EnumName<Architecture>> enum_names<Architecture>() { return kArchitectureNames; }
+template <> std::span<const EnumName<CheckpointBuffer>> enum_names<CheckpointBuffer>() { return kCheckpointBufferNames; }
 
 bool TrainConfig::uses_per() const { return variant != Variant::Maddpg; }
 bool TrainConfig::uses_nstep() const { return variant == Variant::MaddpgPerNstep || variant == Variant::Rainbow; }
 bool TrainConfig::uses_bc() const { return variant == Variant::Rainbow; }
+
+std::string residual_expert(const TrainConfig& c) { return c.residual == Residual::None ? "" : enum_name(c.residual); }
 
 const std::vector<std::string>& config_keys() {
   static const std::vector<std::string> keys = [] {
@@ -218,7 +469,7 @@ const std::vector<std::string>& config_keys() {
 std::vector<std::string> close_keys(const std::string& key) {
   std::vector<std::pair<int, std::string>> scored;
   for (const auto& k : config_keys()) {
-    int d = edit_distance(key, k);
+    int d = int(sim::edit_distance(key, k));
     bool sub = key.size() >= 3 && (k.find(key) != std::string::npos || key.find(k) != std::string::npos);
     if (d <= 3 || sub) scored.emplace_back(sub ? std::min(d, 1) : d, k);
   }
@@ -253,6 +504,57 @@ void apply_setting(TrainConfig& c, const std::string& kv) {
   if (eq == std::string::npos || eq == 0)
     throw ConfigError("--set expects key=value, got '" + kv + "'");
   set_value(c, kv.substr(0, eq), kv.substr(eq + 1));
+}
+
+std::string config_value_text(const TrainConfig& c, const std::string& key) {
+  const Field* f = find_field(key);
+  if (!f) throw ConfigError(unknown_key_message(key));
+  return field_value_text(c, *f);
+}
+
+std::vector<std::string> ineffective_settings(const TrainConfig& c, const std::vector<std::string>& given) {
+  const TrainConfig defaults;
+  std::vector<std::string> out;
+  for (const Field& f : fields()) {
+    if (!f.applies || f.applies->on(c)) continue;
+    const std::string value = field_value_text(c, f);
+    const bool named = std::find(given.begin(), given.end(), f.key) != given.end();
+    if (named || value != field_value_text(defaults, f))
+      out.push_back(std::string(f.key) + "=" + value + " has no effect: " + f.applies->off(c));
+  }
+  return out;
+}
+
+std::string config_reference_markdown() {
+  const TrainConfig defaults;
+  std::string md =
+      "# Training config reference\n\n"
+      "Every key of a training config: `skyisle train --set KEY=VALUE`, a key of `RUN_DIR/config.json`\n"
+      "(which every checkpoint embeds) and of a recipe (`recipes/*.json`, `train --recipe NAME`;\n"
+      "docs/training.md \"Recipes\"). Generated from the key table in rl/train_config.cpp by\n"
+      "`skyisle train --config-reference > docs/train-config-reference.md`; do not edit by hand.\n\n"
+      "A key whose *applies when* is false has no effect; `train` warns when such a key is set\n"
+      "(differs from its default, or is named by `--set`, `--config`, a recipe or a flag).\n";
+  for (const GroupInfo& g : kGroups) {
+    md += std::string("\n## ") + g.name + "\n\n" + g.doc + "\n\n";
+    md += "| key | default | range | applies when | description |\n|---|---|---|---|---|\n";
+    for (const Field& f : fields()) {
+      if (f.group != g.group) continue;
+      std::string range = field_choices(f);
+      if (range.empty())
+        range = std::visit(
+            [&](auto m) {
+              using T = std::remove_reference_t<decltype(defaults.*m)>;
+              return range_text(f.range, is_integer_key<T>);
+            },
+            f.member);
+      if (range.empty()) range = "any";
+      const std::string def = field_value_text(defaults, f);
+      md += std::string("| `") + f.key + "` | " + (def.empty() ? "(empty)" : "`" + def + "`") + " | " + range + " | " +
+            (f.applies ? f.applies->when : "always") + " | " + f.doc + " |\n";
+    }
+  }
+  return md;
 }
 
 std::vector<CurriculumStage> parse_curriculum(const std::string& text) {
@@ -294,58 +596,15 @@ const std::string& curriculum_blue(const std::vector<CurriculumStage>& stages, c
 }
 
 void validate_config(const TrainConfig& c) {
+  check_ranges(c);
+  // What the table's ranges cannot say: names, and keys that refuse each other.
   parse_curriculum(c.blue_curriculum);
   require(c.blue_curriculum.empty() || c.blue == "idle" || c.blue == "random" || c.blue == "rule",
           "blue_curriculum", "needs a scripted blue (idle, random or rule) after its stages, not '" + c.blue + "'");
   require(!c.blue.empty(), "blue", "must name a policy (idle, random, rule, maddpg, self) or a checkpoint");
-  require(c.self_play_every >= 1, "self_play_every", "must be >= 1");
-  require(c.self_play_pool >= 1 && c.self_play_pool <= 1000, "self_play_pool", "must be in 1..1000");
-  require(c.episodes >= 1, "episodes", "must be >= 1");
-  require(c.max_steps >= 1, "max_steps", "must be >= 1");
-  require(c.envs >= 1 && c.envs <= 256, "envs", "must be in 1..256");
-  require(c.threads >= 1 && c.threads <= 64, "threads", "must be in 1..64");
-  require(c.hidden >= 1 && c.hidden <= 4096, "hidden", "must be in 1..4096");
-  require(c.actor_lr > 0, "actor_lr", "must be > 0");
-  require(c.critic_lr > 0, "critic_lr", "must be > 0");
-  require(c.gamma > 0 && c.gamma <= 1, "gamma", "must be in (0, 1]");
-  require(c.tau > 0 && c.tau <= 1, "tau", "must be in (0, 1]");
-  require(c.grad_clip >= 0, "grad_clip", "must be >= 0 (0 disables clipping)");
-  require(c.logit_reg >= 0, "logit_reg", "must be >= 0");
-  require(c.gumbel_temperature > 0, "gumbel_temperature", "must be > 0");
-  require(c.buffer_size == 0 || c.buffer_size >= 16, "buffer_size", "must be 0 (sized for the scenario) or >= 16");
-  require(c.batch_size >= 1 && (c.buffer_size == 0 || c.batch_size <= c.buffer_size), "batch_size",
-          "must be in 1..buffer_size");
-  require(c.per_alpha >= 0, "per_alpha", "must be >= 0");
-  require(c.per_beta0 >= 0 && c.per_beta0 <= 1, "per_beta0", "must be in [0, 1]");
-  require(c.per_eps > 0, "per_eps", "must be > 0");
-  require(c.nstep >= 1 && c.nstep <= 64, "nstep", "must be in 1..64");
-  require(c.warmup_steps >= 0, "warmup_steps", "must be >= 0");
-  require(c.train_every >= 1, "train_every", "must be >= 1");
-  require(c.updates_per_round >= 1, "updates_per_round", "must be >= 1");
-  require(c.explore_noise >= 0, "explore_noise", "must be >= 0");
-  require(c.explore_noise_final >= 0, "explore_noise_final", "must be >= 0");
-  require(c.explore_random >= 0 && c.explore_random <= 1, "explore_random", "must be in [0, 1]");
-  require(c.explore_discrete >= 0 && c.explore_discrete <= 1, "explore_discrete", "must be in [0, 1]");
-  require(c.critic_warmup_updates >= 0, "critic_warmup_updates", "must be >= 0");
-  require(c.bc_reg_lr >= 0, "bc_reg_lr", "must be >= 0");
-  require(c.bc_reg_steps >= 1 && c.bc_reg_steps <= 64, "bc_reg_steps", "must be in 1..64");
-  require(c.sil_share >= 0 && c.sil_share <= 1, "sil_share", "must be in [0, 1]");
-  require(c.sil_share == 0 || c.bc_reg_lr > 0, "sil_share", "needs bc_reg_lr > 0 (self-imitation is part of the BC term)");
-  require(c.sil_capacity >= 1, "sil_capacity", "must be >= 1");
   require(!c.bc_source.empty(), "bc_source", "must be rule or a checkpoint path");
-  require(c.bc_episodes >= 0, "bc_episodes", "must be >= 0");
-  require(c.bc_epochs >= 0, "bc_epochs", "must be >= 0");
-  require(c.bc_batch >= 1, "bc_batch", "must be >= 1");
-  require(c.bc_lr > 0, "bc_lr", "must be > 0");
-  require(c.bc_min_success >= 0 && c.bc_min_success <= 1, "bc_min_success", "must be in [0, 1]");
-  require(c.bc_max_steps >= 0, "bc_max_steps", "must be >= 0");
-  require(c.bc_dagger_iters >= 0 && c.bc_dagger_iters <= 100, "bc_dagger_iters", "must be in [0, 100]");
-  require(c.bc_checkpoint == 0 || c.bc_checkpoint == 1, "bc_checkpoint", "must be 0 or 1");
-  require(c.bc_dagger_episodes >= 0, "bc_dagger_episodes", "must be >= 0");
-  require(c.bc_dagger_expert_share >= 0 && c.bc_dagger_expert_share <= 1, "bc_dagger_expert_share",
-          "must be in [0, 1]");
-  require(c.critic_opponent_obs == 0 || c.critic_opponent_obs == 1, "critic_opponent_obs", "must be 0 or 1");
-  require(c.residual_logit > 0 && c.residual_logit <= 20, "residual_logit", "must be in (0, 20]");
+  require(c.buffer_size == 0 || c.batch_size <= c.buffer_size, "batch_size", "must be in 1..buffer_size");
+  require(c.sil_share == 0 || c.bc_reg_lr > 0, "sil_share", "needs bc_reg_lr > 0 (self-imitation is part of the BC term)");
   if (c.residual != Residual::None) {
     // The expert is the starting point: cloning it (or a BC term toward it) is
     // moot, and a blue side flying red's actors would need its own expert.
@@ -353,9 +612,6 @@ void validate_config(const TrainConfig& c) {
     require(c.bc_reg_lr == 0, "residual", "has no BC term: set bc_reg_lr=0");
     require(c.blue != "self", "residual", "cannot fly blue = self (blue would need an expert of its own)");
   }
-  require(c.entity_width >= 1 && c.entity_width <= 1024, "entity_width", "must be in [1, 1024]");
-  require(c.update_agents >= 0, "update_agents", "must be >= 0 (0 = every agent)");
-  require(c.max_memory_gb >= 0, "max_memory_gb", "must be >= 0 (0 = 80 % of the available memory)");
   if (c.arch == Architecture::Entity) {
     // Shared per-type tensors are stepped by the MADDPG update and the warm-start
     // clone only; the per-unit imitation terms and experts during RL would move one
@@ -366,9 +622,6 @@ void validate_config(const TrainConfig& c) {
     require(c.critic_opponent_obs == 0, "arch", "entity critics do not read the opponents' block: set critic_opponent_obs=0");
     require(c.blue != "self", "arch", "entity networks cannot fly blue = self");
   }
-  require(c.checkpoint_every >= 1, "checkpoint_every", "must be >= 1");
-  require(c.keep_checkpoints >= 1, "keep_checkpoints", "must be >= 1");
-  require(c.checkpoint_buffer_max_mb >= 0, "checkpoint_buffer_max_mb", "must be >= 0");
 }
 
 std::string config_to_json(const TrainConfig& c) {
@@ -388,7 +641,8 @@ std::string config_to_json(const TrainConfig& c) {
   return j.dump(2) + "\n";
 }
 
-TrainConfig config_from_json(const std::string& text, const std::string& source) {
+void apply_config_json(TrainConfig& c, const std::string& text, const std::string& source,
+                       std::vector<std::string>* given, std::string* description) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
@@ -396,52 +650,24 @@ TrainConfig config_from_json(const std::string& text, const std::string& source)
     throw ConfigError(source + ": not valid JSON: " + e.what());
   }
   if (!j.is_object()) throw ConfigError(source + ": expected a JSON object");
-  TrainConfig c;
   for (auto it = j.begin(); it != j.end(); ++it) {
     const std::string& key = it.key();
     if (key == "format" || key == "version") continue;
+    if (description && key == "description") {
+      if (!it.value().is_string()) throw ConfigError(source + ": description: expected a string");
+      *description = it.value().get<std::string>();
+      continue;
+    }
     const Field* f = find_field(key);
     if (!f) throw ConfigError(source + ": " + unknown_key_message(key));
-    const auto& v = it.value();
-    std::visit(
-        [&](auto m) {
-          using T = std::remove_reference_t<decltype(c.*m)>;
-          if constexpr (std::is_same_v<T, std::string>) {
-            if (!v.is_string()) throw ConfigError(source + ": " + key + ": expected a string");
-            c.*m = v.get<std::string>();
-          } else if constexpr (is_config_enum<T>) {
-            if (!v.is_string()) throw ConfigError(source + ": " + key + ": expected one of " + enum_choices<T>());
-            try {
-              c.*m = parse_enum<T>(key, v.get<std::string>());
-            } catch (const ConfigError& e) {
-              throw ConfigError(source + ": " + e.what());
-            }
-          } else if constexpr (std::is_same_v<T, double>) {
-            if (!v.is_number()) throw ConfigError(source + ": " + key + ": expected a number");
-            c.*m = v.get<double>();
-          } else {
-            if (!v.is_number_integer())
-              throw ConfigError(source + ": " + key + ": expected an integer");
-            if constexpr (std::is_same_v<T, uint64_t>) {
-              if (v.is_number_unsigned()) {
-                c.*m = v.get<uint64_t>();
-              } else {
-                auto s = v.get<int64_t>();
-                if (s < 0) throw ConfigError(source + ": " + key + ": must be >= 0");
-                c.*m = uint64_t(s);
-              }
-            } else {
-              auto s = v.get<int64_t>();
-              if constexpr (std::is_same_v<T, int>) {
-                if (s < INT32_MIN || s > INT32_MAX)
-                  throw ConfigError(source + ": " + key + ": out of range");
-              }
-              c.*m = T(s);
-            }
-          }
-        },
-        f->member);
+    read_json_value(c, *f, it.value(), source);
+    if (given) given->push_back(key);
   }
+}
+
+TrainConfig config_from_json(const std::string& text, const std::string& source) {
+  TrainConfig c;
+  apply_config_json(c, text, source);
   try {
     validate_config(c);
   } catch (const ConfigError& e) {
@@ -450,12 +676,14 @@ TrainConfig config_from_json(const std::string& text, const std::string& source)
   return c;
 }
 
-TrainConfig load_config_file(const std::string& path) {
+std::string read_config_text(const std::string& path, const std::string& what) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(path + ": cannot open config file");
+  if (!in) throw ConfigError(path + ": cannot open " + what);
   std::stringstream ss;
   ss << in.rdbuf();
-  return config_from_json(ss.str(), path);
+  return ss.str();
 }
+
+TrainConfig load_config_file(const std::string& path) { return config_from_json(read_config_text(path), path); }
 
 }  // namespace skyisle::rl

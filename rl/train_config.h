@@ -3,6 +3,13 @@
 // `--set key=value` overrides of `skyisle train`. Where the paper is silent the
 // defaults follow the public MADDPG code (Lowe et al. 2017: gradient clip 0.5,
 // logit regulariser 1e-3) or are ours and say so.
+//
+// rl/train_config.cpp holds the one table of keys: each row gives a key's member,
+// group, range, one-line doc and the condition under which it has an effect.
+// --set, the JSON reader and writer, the range checks, the "did you mean"
+// suggestions, the warnings about keys that have no effect and the generated
+// docs/train-config-reference.md all walk it, so adding a key is one member here
+// plus one row there (and its use).
 #pragma once
 #include <cstdint>
 #include <span>
@@ -198,6 +205,25 @@ struct TrainConfig {
 // Key names accepted by --set and the JSON form, in their canonical order.
 const std::vector<std::string>& config_keys();
 
+// The expert red's residual actors fly on, as a scripted policy name
+// (sim::make_policy): "rule", "rule-capture", or "" without residual actors.
+// The one reading of the `residual` key (docs/training.md "Residual on the expert").
+std::string residual_expert(const TrainConfig& c);
+
+// The value of `key` as --set spells it (numbers as config.json writes them,
+// enums by name, strings as they are); throws ConfigError for an unknown key.
+std::string config_value_text(const TrainConfig& c, const std::string& key);
+
+// "KEY=VALUE has no effect: WHY" for every key whose condition (the "applies
+// when" column of docs/train-config-reference.md) is false while the key is set:
+// its value differs from the default or the key is in `given` (named by --set,
+// --config, a recipe or a flag). Not errors: `train` prints them as warnings.
+std::vector<std::string> ineffective_settings(const TrainConfig& c, const std::vector<std::string>& given);
+
+// docs/train-config-reference.md: every key by group, with its default, range,
+// condition and doc (`skyisle train --config-reference`).
+std::string config_reference_markdown();
+
 // Applies "key=value"; throws ConfigError for an unknown key (with close matches)
 // or a value of the wrong type or range.
 void apply_setting(TrainConfig& c, const std::string& key_equals_value);
@@ -220,6 +246,15 @@ std::string config_to_json(const TrainConfig& c);   // canonical, every key
 // Parses a JSON object; unknown keys and wrong types are errors naming `source`.
 TrainConfig config_from_json(const std::string& text, const std::string& source);
 TrainConfig load_config_file(const std::string& path);
+// The text of a config or recipe file; throws ConfigError "PATH: cannot open WHAT".
+std::string read_config_text(const std::string& path, const std::string& what = "config file");
+// Sets the keys present in the JSON object `text` on `c` (a partial config is
+// fine: the other keys keep their values), without validating the result; the
+// keys set are appended to `given` when it is not null. With `description` not
+// null a top-level string "description" is accepted and stored there (a
+// recipe's, rl/train_recipe.h). Errors name `source` and the key.
+void apply_config_json(TrainConfig& c, const std::string& text, const std::string& source,
+                       std::vector<std::string>* given = nullptr, std::string* description = nullptr);
 
 // Keys within edit distance 3 or sharing a substring with `key` (for messages).
 std::vector<std::string> close_keys(const std::string& key);

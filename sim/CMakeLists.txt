@@ -9,6 +9,7 @@ set(SIM_SCENARIO_SOURCES
   geometry.cpp
   spawn.cpp
   atomic_file.cpp
+  close_names.cpp
 )
 
 # The Box2D arena and battle rules.

@@ -20,6 +20,7 @@
 #include <variant>
 
 #include "sim/atomic_file.h"
+#include "sim/close_names.h"
 #include "sim/geometry.h"
 #include "sim/scenario.h"
 #include "sim/scenario_fields.h"
@@ -33,18 +34,6 @@ using Json = nlohmann::ordered_json;  // ordered: canonical key order on save, f
 constexpr const char* kFormat = "skyisle.scenario";
 constexpr int kVersion = 1;
 constexpr std::uintmax_t kMaxFileBytes = 64u << 20;  // a scenario is kilobytes; refuse to slurp a disk image
-
-size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (size_t j = 1; j <= b.size(); ++j)
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
-}
 
 std::string join_path(const std::string& base, const std::string& key) {
   return base.empty() ? key : base + "." + key;
