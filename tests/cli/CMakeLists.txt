@@ -15,6 +15,13 @@ if(TARGET skyisle)
                      ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/scenario_${case} ${case})
     set_tests_properties(cli_scenario_${case} PROPERTIES TIMEOUT 300)
   endforeach()
+  # `train`: recipes, warnings for keys without effect, the config reference (tests/cli/train_cli_test.sh).
+  foreach(case recipe recipe_errors warning config_reference)
+    add_test(NAME cli_train_${case}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/train_cli_test.sh $<TARGET_FILE:skyisle>
+                     ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/train_${case} ${case})
+    set_tests_properties(cli_train_${case} PROPERTIES TIMEOUT 300)
+  endforeach()
   # Every command's --help shows an example and cites only the repository's own documents.
   add_test(NAME cli_help_examples COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/help_cli_test.sh $<TARGET_FILE:skyisle>)
 endif()

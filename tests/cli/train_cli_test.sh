@@ -1,0 +1,77 @@
+#!/usr/bin/env bash
+# tests/cli/train_cli_test.sh — `skyisle train` config handling end to end:
+# recipes (--recipe NAME or PATH), warnings for keys without effect, and the
+# generated docs/train-config-reference.md (docs/training.md "Recipes").
+# usage: train_cli_test.sh SKYISLE_BIN SOURCE_DIR WORKDIR CASE
+set -uo pipefail
+bin=$1; src=$2; work=$3; case=$4
+rm -rf "$work"; mkdir -p "$work"; cd "$work" || exit 1
+fail() { echo "FAIL ($case): $*"; exit 1; }
+# run CODE -- command...: the exit status must be CODE.
+run() {
+  local want=$1; shift
+  "$@" > out.txt 2> err.txt
+  local rc=$?
+  [ "$rc" = "$want" ] || fail "exit $rc (want $want) for: $* ($(cat err.txt) $(cat out.txt))"
+}
+S5=$src/scenarios/5v5_rectangle.json
+# Tiny runs: two short episodes, a small buffer.
+small_buffer="--set buffer_size=1000 --set batch_size=32"
+tiny="--episodes 2 --max-steps 20 $small_buffer"
+
+case $case in
+  recipe)
+    # The recipe is the long command of assets/policies/README.md.
+    run 0 "$bin" train "$S5" --recipe residual-capture-5v5 --seed 12 --out by_recipe $tiny
+    ! grep -q "^warning:" err.txt || fail "a shipped recipe drew a warning: $(cat err.txt)"
+    # (its --episodes 1500 --max-steps 1000 shrunk to the tiny run's)
+    run 0 "$bin" train "$S5" --variant rainbow --blue rule --episodes 2 --max-steps 20 --seed 12 --threads 1 \
+        --out by_set --set envs=2 --set gamma=0.999 --set nstep=5 --set train_every=10 \
+        --set residual=rule-capture --set residual_logit=20 --set bc_episodes=0 --set warmup_steps=5000 \
+        --set critic_warmup_updates=3000 --set explore_noise=0.1 --set actor_lr=1e-5 --set checkpoint_every=125 \
+        --set keep_checkpoints=20 $small_buffer
+    cmp -s by_recipe/config.json by_set/config.json || fail "recipe and --set line give different configs"
+    grep -q '"episodes": 2,' by_recipe/config.json || fail "--episodes did not override the recipe"
+    # A recipe file by path; --set wins over it.
+    printf '{"description": "mine", "variant": "maddpg", "nstep": 4}\n' > mine.json
+    run 0 "$bin" train "$S5" --recipe ./mine.json --set nstep=2 --out by_path $tiny
+    grep -q '"variant": "maddpg",' by_path/config.json || fail "recipe file not applied"
+    grep -q '"nstep": 2,' by_path/config.json || fail "--set did not win over the recipe"
+    grep -q "warning: nstep=2 has no effect: n-step returns are off for variant maddpg" err.txt ||
+      fail "no warning for nstep under maddpg: $(cat err.txt)"
+    ;;
+  recipe_errors)
+    run 2 "$bin" train "$S5" --recipe no-such-recipe --out x
+    grep -q "unknown recipe 'no-such-recipe' (shipped: entity-50v50, paper-table2, residual-capture-5v5" err.txt ||
+      fail "$(cat err.txt)"
+    printf '{"description": "bad", "gama": 0.9}\n' > bad.json
+    run 2 "$bin" train "$S5" --recipe bad.json --out x
+    grep -q "bad.json: unknown config key 'gama' (did you mean: gamma" err.txt || fail "$(cat err.txt)"
+    printf '{"residual": "rule"}\n' > clash.json
+    run 2 "$bin" train "$S5" --recipe clash.json --out x
+    grep -q "clash.json: config key 'residual': flies the expert from the start: set bc_episodes=0" err.txt ||
+      fail "$(cat err.txt)"
+    [ ! -e x ] || fail "a refused run wrote its folder"
+    ;;
+  warning)
+    run 0 "$bin" train "$S5" --variant maddpg --set nstep=5 --set per_alpha=0.7 --out w $tiny
+    grep -q "^warning: nstep=5 has no effect: n-step returns are off for variant maddpg$" err.txt || fail "$(cat err.txt)"
+    grep -q "^warning: per_alpha=0.7 has no effect: prioritized replay is off for variant maddpg$" err.txt ||
+      fail "$(cat err.txt)"
+    run 0 "$bin" train "$S5" --variant rainbow --set nstep=5 --out q $tiny --set bc_episodes=1 --set bc_epochs=1
+    ! grep -q "^warning:" err.txt || fail "warning for keys that apply: $(cat err.txt)"
+    ;;
+  config_reference)
+    run 0 "$bin" train --config-reference
+    cmp -s out.txt "$src/docs/train-config-reference.md" ||
+      fail "docs/train-config-reference.md differs from train --config-reference"
+    run 2 "$bin" train
+    grep -q "no scenario file given" err.txt || fail "train without a scenario: $(cat err.txt)"
+    run 0 "$bin" train --help
+    for r in paper-table2 residual-capture-5v5 residual-capture-7v7 entity-50v50; do
+      grep -q "^  $r  " out.txt || fail "train --help does not list recipe $r"
+    done
+    ;;
+  *) fail "unknown case" ;;
+esac
+echo "ok ($case)"
