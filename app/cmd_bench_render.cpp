@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "app/frame_options.h"
 #include "app/size_arg.h"
 #include "app/scenario_arg.h"
 #include "app/statistics.h"
@@ -142,11 +143,7 @@ void bench_replay_case(const std::string& label, const BenchRenderOptions& o, co
 
 void run_bench_replay(const BenchRenderOptions& o, int w, int h) {
   namespace fs = std::filesystem;
-  render::RenderOptions ro;
-  ro.width = w;
-  ro.height = h;
-  ro.every = o.every;
-  ro.fps = o.fps;
+  render::RenderOptions ro = frame_options(w, h, o.every, o.fps);
   ro.encode_threads = o.threads;
   if (o.png_level >= 0) ro.png.zlib_level = o.png_level;
   if (!o.preset.empty()) ro.x264_preset = o.preset;

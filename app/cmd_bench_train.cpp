@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "app/config_flags.h"
 #include "app/scenario_arg.h"
 #include "app/statistics.h"
 #include "rl/actor_policy.h"
@@ -36,12 +37,24 @@
 namespace skyisle::app {
 namespace {
 
+// The flags that are training config keys (app/config_flags.h): the benchmark
+// measures the update `train` would run with the same keys and defaults.
+constexpr ConfigFlag kKeyFlags[] = {
+    {"--batch", "batch_size", "N", "Batch size (default 256)"},
+    {"--threads", "threads", "N", "Worker threads (default 2)"},
+    {"--buffer", "buffer_size", "N",
+     "Replay capacity allocated (default 0: as `train` sizes it, 5e5 slots or as many as fit in 2 GiB)"},
+    {"--arch", "arch", "A", "Networks: paper (per-agent MLPs) or entity (docs/training.md \"Entity networks\")"},
+    {"--entity-width", "entity_width", "W", "Entity networks: slot encoder width (default 32)"},
+    {"--update-agents", "update_agents", "N", "Entity networks: agents per type per update, 0 = all (default)"},
+    {"--train-every", "train_every", "T", "Env steps per update round for the projection (default 100)"},
+};
+
 struct BenchTrainArgs {
-  int agents = 7, batch = 256, repeats = 5, threads = 2, updates = 40, train_every = 100;
-  long long buffer = 0;  // 0: as training sizes it (rl::auto_buffer_slots)
-  std::string scenario, arch = "paper";
-  int entity_width = 32, update_agents = 0;
+  int agents = 7, repeats = 5, updates = 40;
+  std::string scenario;
   bool peer = false;
+  std::unique_ptr<ConfigFlags> flags;
 };
 
 double peak_rss_mb() {
@@ -98,28 +111,38 @@ double run_peer(const std::string& dims_o, const std::string& dims_a, int batch)
   return rc == 0 ? best : 0;
 }
 
+// The config keys the benchmark reads, from its flags, range-checked as `train` checks them.
+rl::TrainConfig bench_config(const BenchTrainArgs& a) {
+  rl::TrainConfig cfg;
+  try {
+    a.flags->apply(cfg);
+    rl::validate_config(cfg);
+  } catch (const rl::ConfigError& e) {
+    throw CliError(std::string("bench train: ") + e.what(), 2);
+  }
+  return cfg;
+}
+
 void run_bench_train(const BenchTrainArgs& a) {
   std::string path = a.scenario.empty() ? std::string(SKYISLE_SOURCE_DIR) + "/scenarios/" + std::to_string(a.agents) +
                                               "v" + std::to_string(a.agents) + "_rectangle.json"
                                         : a.scenario;
   sim::Scenario s = load_scenario_or_throw(path);
-  if (a.batch < 1 || a.repeats < 1 || a.updates < 1 || (a.buffer != 0 && a.buffer < a.batch))
-    throw CliError("bench train: --batch, --repeat, --updates must be >= 1 and --buffer 0 or >= --batch", 2);
-  if (a.arch != "paper" && a.arch != "entity")
-    throw CliError("bench train: --arch must be paper or entity, got '" + a.arch + "'", 2);
-  if (a.entity_width < 1 || a.update_agents < 0)
-    throw CliError("bench train: --entity-width must be >= 1 and --update-agents >= 0", 2);
+  if (a.repeats < 1 || a.updates < 1) throw CliError("bench train: --repeat and --updates must be >= 1", 2);
+  const rl::TrainConfig cfg = bench_config(a);
+  const int batch_size = cfg.batch_size, threads = cfg.threads;
   sim::Arena arena(s);
   rl::TeamSpec spec = rl::make_team_spec(arena, 0);
-  rl::WorkerPool pool(a.threads);
+  rl::WorkerPool pool(threads);
   rl::MaddpgConfig mc;
-  mc.max_batch = a.batch;
-  const bool entity = a.arch == "entity";
-  mc.arch = entity ? rl::Architecture::Entity : rl::Architecture::Paper;
-  mc.entity_width = a.entity_width;
-  mc.update_agents = a.update_agents;
+  mc.max_batch = batch_size;
+  const bool entity = cfg.arch == rl::Architecture::Entity;
+  mc.arch = cfg.arch;
+  mc.entity_width = cfg.entity_width;
+  mc.update_agents = cfg.update_agents;
   rl::Maddpg m(spec.agents, mc, &pool, entity ? rl::make_entity_team(spec) : rl::EntityTeam{});
-  const long long buffer = a.buffer != 0 ? a.buffer : std::max<long long>(a.batch, rl::auto_buffer_slots(spec.agents, true));
+  const long long buffer =
+      cfg.buffer_size != 0 ? cfg.buffer_size : std::max<long long>(batch_size, rl::auto_buffer_slots(spec.agents, true));
   size_t net_params = 0;
   for (const auto& g : m.network_groups())
     net_params += m.nets(g.front()).actor->num_params() + m.nets(g.front()).critic->num_params();
@@ -129,8 +152,8 @@ void run_bench_train(const BenchTrainArgs& a) {
   rl::PrioritizedReplay replay(rc);
   std::printf("bench train: %s (%d v %d), %d learning agents, %s networks, critic input %d, batch %d, buffer %lld, "
               "%d threads\n",
-              s.name.c_str(), s.red.size, s.blue.size, m.num_agents(), a.arch.c_str(), m.critic_input(), a.batch,
-              buffer, a.threads);
+              s.name.c_str(), s.red.size, s.blue.size, m.num_agents(), rl::enum_name(cfg.arch), m.critic_input(), batch_size,
+              buffer, threads);
   std::printf("  network parameters (actors and critics%s): %zu\n", entity ? ", one set per unit type" : "", net_params);
 
   // Rollouts: the actors act for red (deterministic heads are as costly as
@@ -176,18 +199,18 @@ void run_bench_train(const BenchTrainArgs& a) {
     step_rates.push_back(steps / std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
   // Updates: sample (PER, n = 3), update every agent, write priorities back.
-  rl::ReplayBatchStorage batch(a.batch, replay.total_obs(), replay.total_act(), m.num_agents());
+  rl::ReplayBatchStorage batch(batch_size, replay.total_obs(), replay.total_act(), m.num_agents());
   rl::ReplayBatch view = batch.view();
-  std::vector<float> prio(size_t(a.batch));
+  std::vector<float> prio(static_cast<size_t>(batch_size));
   sim::Rng rng(1);
   std::vector<double> upd_rates;
   for (int r = 0; r < a.repeats + 1; ++r) {
     auto t0 = std::chrono::steady_clock::now();
     for (int u = 0; u < a.updates; ++u) {
-      replay.sample(a.batch, 0.4, rng, view);
-      rl::MaddpgBatch mb{a.batch, view.obs, view.actions, view.returns, view.next_obs, view.discount, view.weights};
+      replay.sample(batch_size, 0.4, rng, view);
+      rl::MaddpgBatch mb{batch_size, view.obs, view.actions, view.returns, view.next_obs, view.discount, view.weights};
       m.update(mb, prio.data());
-      replay.update_priorities(view.indices, prio.data(), a.batch);
+      replay.update_priorities(view.indices, prio.data(), batch_size);
     }
     double rate = a.updates / std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (r > 0) upd_rates.push_back(rate);  // the first repeat warms caches and pages
@@ -195,30 +218,30 @@ void run_bench_train(const BenchTrainArgs& a) {
   const double ups = median(upd_rates), sps = median(step_rates);
   // Peak probe right after the updates, so both see the same machine load.
   const double peak1 = sgemm_probe(pool, 1, 1024, a.repeats);
-  const double peakN = a.threads > 1 ? sgemm_probe(pool, a.threads, 1024, a.repeats) : peak1;
-  const double gflop = 2.0 * m.update_macs(a.batch) / 1e9;
+  const double peakN = threads > 1 ? sgemm_probe(pool, threads, 1024, a.repeats) : peak1;
+  const double gflop = 2.0 * m.update_macs(batch_size) / 1e9;
   const double budget_steps = 100.0 * 13000.0;
-  const double projected = budget_steps / sps + budget_steps / a.train_every / ups;
-  std::printf("  gradient updates/s (batch %d): %.1f  (median of %d repeats of %d updates)\n", a.batch, ups,
+  const double projected = budget_steps / sps + budget_steps / cfg.train_every / ups;
+  std::printf("  gradient updates/s (batch %d): %.1f  (median of %d repeats of %d updates)\n", batch_size, ups,
               a.repeats, a.updates);
   // Agents whose gradients one update computes (entity networks: update_agents per type).
   int updated = 0;
   for (const auto& g : m.network_groups())
-    updated += entity && a.update_agents > 0 ? std::min(a.update_agents, int(g.size())) : int(g.size());
+    updated += entity && cfg.update_agents > 0 ? std::min(cfg.update_agents, int(g.size())) : int(g.size());
   std::printf("  agent-updates/s:               %.1f  (%d agents per update)\n", ups * updated, updated);
   if (gflop > 0)
     std::printf("  update work: %.4f GFLOP (2 x multiply-adds of its network passes) -> %.1f GFLOP/s\n", gflop,
                 gflop * ups);
   std::printf("  fp32 SGEMM peak (Eigen 1024^3): %.1f GFLOP/s on 1 thread, %.1f GFLOP/s on %d threads at once\n",
-              peak1, peakN, a.threads);
-  if (gflop > 0) std::printf("  update / SGEMM peak at %d threads: %.1f %%\n", a.threads, 100.0 * gflop * ups / peakN);
+              peak1, peakN, threads);
+  if (gflop > 0) std::printf("  update / SGEMM peak at %d threads: %.1f %%\n", threads, 100.0 * gflop * ups / peakN);
   std::printf("  env steps/s with actors acting: %.0f (median of %d repeats)\n", sps, a.repeats);
-  std::printf("  paper budget 100 x 13000 steps, one update every %d steps: %.1f min projected\n", a.train_every,
+  std::printf("  paper budget 100 x 13000 steps, one update every %d steps: %.1f min projected\n", cfg.train_every,
               projected / 60.0);
   std::printf("  replay memory %.1f MB, peak RSS %.1f MB\n", replay.memory_bytes() / 1048576.0, peak_rss_mb());
   if (a.peer) {
     std::fflush(stdout);
-    const double peer = run_peer(dims_o, dims_a, a.batch);
+    const double peer = run_peer(dims_o, dims_a, batch_size);
     if (peer > 0)
       std::printf("  skyisle %.1f updates/s vs PyTorch peer %.2f updates/s (best thread count): %.1f x\n", ups, peer,
                   ups / peer);
@@ -234,20 +257,13 @@ void add_bench_train_command(CLI::App& bench, CommandResult&) {
   CLI::App* c = bench.add_subcommand("train", "MADDPG update throughput and GFLOP/s beside an SGEMM peak, rollout speed, memory (README: Performance)");
   c->footer("Example: skyisle bench train --agents 7 --batch 256 --peer");
   c->add_option("--agents", a->agents, "Team size N of the N v N rectangle scenario (default 7)");
-  c->add_option("--batch", a->batch, "Batch size (default 256)");
   c->add_option("--scenario", a->scenario, "Scenario file instead of --agents");
   c->add_option("--repeat", a->repeats, "Repeats for the medians (default 5)");
   c->add_option("--repeats", a->repeats)->group("");  // older spelling, hidden
   c->add_flag("--peer", a->peer,
               "Also run the PyTorch peer (bench/peer/run-peer.sh, OpenBLAS) on the same shapes and print the ratio");
   c->add_option("--updates", a->updates, "Updates per repeat (default 40)");
-  c->add_option("--threads", a->threads, "Worker threads (default 2)");
-  c->add_option("--buffer", a->buffer,
-                "Replay capacity allocated (default 0: as `train` sizes it, 5e5 slots or as many as fit in 2 GiB)");
-  c->add_option("--arch", a->arch, "Networks: paper (per-agent MLPs) or entity (docs/training.md \"Entity networks\")");
-  c->add_option("--entity-width", a->entity_width, "Entity networks: slot encoder width (default 32)");
-  c->add_option("--update-agents", a->update_agents, "Entity networks: agents per type per update, 0 = all (default)");
-  c->add_option("--train-every", a->train_every, "Env steps per update round for the projection (default 100)");
+  a->flags = std::make_unique<ConfigFlags>(*c, kKeyFlags);
   c->callback([a] { run_bench_train(*a); });
 }
 

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "app/commands.h"
+#include "app/frame_options.h"
 #include "app/size_arg.h"
 #include "app/scenario_arg.h"
 #include "render/camera.h"
@@ -86,16 +87,12 @@ void run_render(const RenderCliOptions& o) {
   } catch (const sim::ReplayError& e) {
     throw CliError(e.what());
   }
-  render::RenderOptions ro;
-  ro.width = w;
-  ro.height = h;
-  ro.every = o.every;
+  render::RenderOptions ro = frame_options(w, h, o.every, o.fps);
   ro.from = o.from;
   ro.to = o.to;
   ro.zoom = zoom;
   ro.frames_dir = o.out;
   ro.video_path = o.video;
-  ro.fps = o.fps;
   render::RenderReport rep;
   try {
     rep = render::render_replay_to_frames(replay, ro, progress_printer());

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "app/config_flags.h"
 #include "app/scenario_arg.h"
 #include "rl/checkpoint.h"
 #include "rl/train_config.h"
@@ -21,15 +22,8 @@
 namespace skyisle::app {
 namespace {
 
-// The flags that are config keys, one row each: each sets its key through the
-// config table (rl/train_config.cpp), like --set (docs/train-config-reference.md).
-struct KeyFlag {
-  const char* flag;
-  const char* key;
-  const char* value;  // shown in --help
-  const char* help;
-};
-constexpr KeyFlag kKeyFlags[] = {
+// The flags that are config keys (app/config_flags.h).
+constexpr ConfigFlag kKeyFlags[] = {
     {"--variant", "variant", "V",
      "The paper's ablation (Figure 6), one config key: maddpg | maddpg+per (adds PER) | maddpg+per+nstep "
      "(adds n-step returns) | rainbow (adds the BC warm start and dynamic reward allocation)"},
@@ -44,21 +38,12 @@ constexpr KeyFlag kKeyFlags[] = {
      "Refuse to start when the run's estimated memory (printed at start) exceeds this many GB "
      "(config key max_memory_gb; default: 80 % of the memory available)"},
 };
-constexpr size_t kNumKeyFlags = sizeof kKeyFlags / sizeof kKeyFlags[0];
 
 struct TrainArgs {
   std::string scenario, recipe, config_file, out;
-  std::string flag_values[kNumKeyFlags];
-  CLI::Option* flag_options[kNumKeyFlags] = {};
+  std::unique_ptr<ConfigFlags> flags;
   std::vector<std::string> sets;
   bool resume = false, config_reference = false;
-
-  // The value of a key flag when it was given on the command line.
-  const std::string* flag(const char* key) const {
-    for (size_t i = 0; i < kNumKeyFlags; ++i)
-      if (std::string(kKeyFlags[i].key) == key && flag_options[i]->count()) return &flag_values[i];
-    return nullptr;
-  }
 };
 
 // Set by SIGINT/SIGTERM; the trainer stops after the current round, checkpoints
@@ -111,7 +96,7 @@ rl::TrainConfig resolve_config(const TrainArgs& a, const sim::Scenario& scenario
     validate_layer(cfg, a.config_file);
   }
   if (out.empty()) {
-    const std::string* flag_variant = a.flag("variant");
+    const std::string* flag_variant = a.flags->given("variant");
     std::string variant = flag_variant ? *flag_variant : std::string(rl::variant_name(cfg.variant));
     for (char& c : variant)
       if (c == '+') c = '-';
@@ -122,11 +107,7 @@ rl::TrainConfig resolve_config(const TrainArgs& a, const sim::Scenario& scenario
     cfg = rl::load_config_file((fs::path(out) / "config.json").string());
     given.clear();
   }
-  for (size_t i = 0; i < kNumKeyFlags; ++i)
-    if (a.flag_options[i]->count()) {
-      rl::set_value(cfg, kKeyFlags[i].key, a.flag_values[i]);
-      given.emplace_back(kKeyFlags[i].key);
-    }
+  a.flags->apply(cfg, &given);
   for (const auto& kv : a.sets) {
     rl::apply_setting(cfg, kv);
     given.push_back(kv.substr(0, kv.find('=')));
@@ -223,9 +204,7 @@ void add_train_command(CLI::App& app, CommandResult&) {
   c->footer(train_footer());
   c->add_option("scenario", a->scenario, "Scenario JSON file (required unless --config-reference)");
   c->add_option("--recipe", a->recipe, "Start from a named config (listed below) or a recipe file");
-  for (size_t i = 0; i < kNumKeyFlags; ++i)
-    a->flag_options[i] =
-        c->add_option(kKeyFlags[i].flag, a->flag_values[i], kKeyFlags[i].help)->type_name(kKeyFlags[i].value);
+  a->flags = std::make_unique<ConfigFlags>(*c, kKeyFlags);
   c->add_option("--set", a->sets, "Override a config key: --set key=value (repeatable)");
   c->add_option("--config", a->config_file,
                 "A JSON config (as written to RUN_DIR/config.json; a partial one sets only its keys)");
