@@ -81,7 +81,8 @@ void validate_layer(const rl::TrainConfig& cfg, const std::string& source) {
 // The run's config, layered (docs/training.md "Recipes"): defaults < --recipe <
 // --config (or, on --resume without --config, the run folder's config.json in
 // place of both) < the key flags < --set. Sets `out` when it is empty and
-// collects in `given` the keys named by a recipe, a file or the command line.
+// collects in `given` the keys named by a recipe, a partial config file or the
+// command line.
 rl::TrainConfig resolve_config(const TrainArgs& a, const sim::Scenario& scenario, std::string& out,
                                std::vector<std::string>& given) {
   namespace fs = std::filesystem;
@@ -92,7 +93,11 @@ rl::TrainConfig resolve_config(const TrainArgs& a, const sim::Scenario& scenario
     validate_layer(cfg, r.name);
   }
   if (!a.config_file.empty()) {
-    rl::apply_config_json(cfg, rl::read_config_text(a.config_file), a.config_file, &given);
+    std::vector<std::string> file_keys;
+    rl::apply_config_json(cfg, rl::read_config_text(a.config_file), a.config_file, &file_keys);
+    // A run's config.json sets every key: only its values that differ from the
+    // defaults count then; a partial file names the keys it means.
+    if (file_keys.size() < rl::config_keys().size()) given.insert(given.end(), file_keys.begin(), file_keys.end());
     validate_layer(cfg, a.config_file);
   }
   if (out.empty()) {

@@ -534,7 +534,7 @@ std::string config_reference_markdown() {
       "docs/training.md \"Recipes\"). Generated from the key table in rl/train_config.cpp by\n"
       "`skyisle train --config-reference > docs/train-config-reference.md`; do not edit by hand.\n\n"
       "A key whose *applies when* is false has no effect; `train` warns when such a key is set\n"
-      "(differs from its default, or is named by `--set`, `--config`, a recipe or a flag).\n";
+      "(differs from its default, or is named by `--set`, a recipe, a partial `--config` file or a flag).\n";
   for (const GroupInfo& g : kGroups) {
     md += std::string("\n## ") + g.name + "\n\n" + g.doc + "\n\n";
     md += "| key | default | range | applies when | description |\n|---|---|---|---|---|\n";

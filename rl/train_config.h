@@ -217,7 +217,8 @@ std::string config_value_text(const TrainConfig& c, const std::string& key);
 // "KEY=VALUE has no effect: WHY" for every key whose condition (the "applies
 // when" column of docs/train-config-reference.md) is false while the key is set:
 // its value differs from the default or the key is in `given` (named by --set,
-// --config, a recipe or a flag). Not errors: `train` prints them as warnings.
+// a recipe, a partial --config file or a flag). Not errors: `train` prints them
+// as warnings.
 std::vector<std::string> ineffective_settings(const TrainConfig& c, const std::vector<std::string>& given);
 
 // docs/train-config-reference.md: every key by group, with its default, range,

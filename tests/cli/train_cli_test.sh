@@ -60,6 +60,13 @@ case $case in
       fail "$(cat err.txt)"
     run 0 "$bin" train "$S5" --variant rainbow --set nstep=5 --out q $tiny --set bc_episodes=1 --set bc_epochs=1
     ! grep -q "^warning:" err.txt || fail "warning for keys that apply: $(cat err.txt)"
+    # A run's whole config.json names every key; only values off the defaults count.
+    run 0 "$bin" train "$S5" --config q/config.json --out q2 $tiny
+    ! grep -q "^warning:" err.txt || fail "warnings for a whole config.json: $(cat err.txt)"
+    printf '{"variant": "maddpg", "nstep": 3}\n' > part.json
+    run 0 "$bin" train "$S5" --config part.json --out q3 $tiny
+    grep -q "^warning: nstep=3 has no effect: n-step returns are off for variant maddpg$" err.txt ||
+      fail "no warning for a key a partial --config names: $(cat err.txt)"
     ;;
   config_reference)
     run 0 "$bin" train --config-reference
