@@ -1,17 +1,8 @@
 #!/usr/bin/env bash
 # tests/cli/scenario_cli_test.sh — `skyisle validate` and `skyisle edit` end to end.
 # usage: scenario_cli_test.sh SKYISLE_BIN SOURCE_DIR WORKDIR CASE
-set -uo pipefail
-bin=$1; src=$2; work=$3; case=$4
-rm -rf "$work"; mkdir -p "$work"; cd "$work" || exit 1
-fail() { echo "FAIL ($case): $*"; exit 1; }
-# run CODE -- command...: the exit status must be CODE.
-run() {
-  local want=$1; shift
-  "$@" > out.txt 2> err.txt
-  local rc=$?
-  [ "$rc" = "$want" ] || fail "exit $rc (want $want) for: $* ($(cat err.txt) $(cat out.txt))"
-}
+# shellcheck source=tests/cli/cli_lib.sh
+source "$(dirname "$0")/cli_lib.sh"
 
 case $case in
   validate_ranges)

@@ -3,17 +3,8 @@
 # recipes (--recipe NAME or PATH), warnings for keys without effect, and the
 # generated docs/train-config-reference.md (docs/training.md "Recipes").
 # usage: train_cli_test.sh SKYISLE_BIN SOURCE_DIR WORKDIR CASE
-set -uo pipefail
-bin=$1; src=$2; work=$3; case=$4
-rm -rf "$work"; mkdir -p "$work"; cd "$work" || exit 1
-fail() { echo "FAIL ($case): $*"; exit 1; }
-# run CODE -- command...: the exit status must be CODE.
-run() {
-  local want=$1; shift
-  "$@" > out.txt 2> err.txt
-  local rc=$?
-  [ "$rc" = "$want" ] || fail "exit $rc (want $want) for: $* ($(cat err.txt) $(cat out.txt))"
-}
+# shellcheck source=tests/cli/cli_lib.sh
+source "$(dirname "$0")/cli_lib.sh"
 S5=$src/scenarios/5v5_rectangle.json
 # Tiny runs: two short episodes, a small buffer.
 small_buffer="--set buffer_size=1000 --set batch_size=32"
