@@ -120,7 +120,7 @@ struct TrainConfig {
   double gumbel_temperature = 1.0;  // public MADDPG code samples Gumbel-softmax at T = 1
   // --- replay (paper Table 2 and section 2.2) ---
   // Replay slots; 0 = sized for the scenario when the run starts: the paper's 5e5
-  // (Table 2) unless its slots need more than 2 GiB (large teams; rl/trainer.cpp).
+  // (Table 2) unless its slots need more than 2 GiB (large teams; rl/memory_plan.cpp).
   int64_t buffer_size = 0;
   int batch_size = 256;
   double per_alpha = 0.6;           // paper 4.1 (Schaul et al.)

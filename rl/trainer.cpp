@@ -42,14 +42,10 @@ sim::RewardAllocation allocation_for(const TrainConfig& c, sim::RewardAllocation
   return scenario_alloc;
 }
 
-// The expert red's residual actors correct ("" for plain actors).
-// The residual key's names are the experts' policy names (rl/train_config.cpp).
-std::string red_expert(const TrainConfig& cfg) { return cfg.residual == Residual::None ? "" : enum_name(cfg.residual); }
-
 // The learner of the config's variant (rl/learner.h): every variant of the paper
 // is Rainbow-MADDPG with some parts on; a new algorithm is one more branch here.
 std::unique_ptr<Learner> make_red_learner(const TrainConfig& cfg, const sim::Arena& arena, WorkerPool* pool) {
-  return std::make_unique<MaddpgLearner>(cfg, 0, cfg.variant, 101, arena, pool, red_expert(cfg));
+  return std::make_unique<MaddpgLearner>(cfg, 0, cfg.variant, 101, arena, pool, residual_expert(cfg));
 }
 
 using Clock = std::chrono::steady_clock;
@@ -99,8 +95,8 @@ struct Trainer::Impl {
     envs = std::make_unique<sim::VecEnv>(scenario, cfg.envs, cfg.seed, *pool,
                                          sim::VecEnvOptions{sim::Episodes::ByCaller, cfg.envs >= 8 ? 0 : 1});
     const sim::Arena& arena = envs->arena(0);
-    resolve_buffer_size(cfg, arena, red_expert(cfg));
-    memory_line = check_memory(cfg, arena, red_expert(cfg));
+    resolve_buffer_size(cfg, arena, residual_expert(cfg));
+    memory_line = check_memory(cfg, arena, residual_expert(cfg));
     red = make_red_learner(cfg, arena, pool.get());
     blue = make_blue_side(cfg, *red, arena, pool.get());
     learners.push_back(red.get());
