@@ -42,6 +42,14 @@ WorkerPool::~WorkerPool() {
   for (auto& t : workers_) t.join();
 }
 
+// The first exception a task threw during the job just finished, rethrown on the caller.
+void WorkerPool::rethrow_worker_error() {
+  if (!error_) return;
+  auto e = error_;
+  error_ = nullptr;
+  std::rethrow_exception(e);
+}
+
 uint32_t WorkerPool::next_generation(bool stealable) {
   ++jobs_;
   if (jobs_ == 0 || 2 * jobs_ == 0) jobs_ = 1;  // never 0: 0 marks a taken claim
@@ -137,11 +145,7 @@ void WorkerPool::run(int n, bool per_worker, Trampoline fn, void* ctx) {
     pending_.wait(left, std::memory_order_acquire);
     left = pending_.load(std::memory_order_acquire);
   }
-  if (error_) {
-    auto e = error_;
-    error_ = nullptr;
-    std::rethrow_exception(e);
-  }
+  rethrow_worker_error();
 }
 
 void WorkerPool::run_task(int t) {
@@ -211,11 +215,7 @@ void WorkerPool::run_stealing(int n, int parts, Trampoline fn, void* ctx) {
     tasks_done_.wait(done, std::memory_order_acquire);
     done = tasks_done_.load(std::memory_order_acquire);
   }
-  if (error_) {
-    auto e = error_;
-    error_ = nullptr;
-    std::rethrow_exception(e);
-  }
+  rethrow_worker_error();
 }
 
 }  // namespace skyisle::sim

@@ -91,6 +91,7 @@ class WorkerPool {
   void run_task(int t);
   uint32_t wait_for_job(uint32_t seen) const;
   uint32_t next_generation(bool stealable);
+  void rethrow_worker_error();
 
   int threads_ = 1;
   int spin_us_ = 0;
