@@ -32,7 +32,7 @@
 #include "render/frame_renderer.h"
 #include "render/replay_renderer.h"
 #include "render/video_writer.h"
-#include "sim/replay.h"
+#include "sim/recording.h"
 #include "sim/arena.h"
 #include "sim/policy.h"
 
@@ -70,10 +70,10 @@ double cpu_seconds_used() {
 ReplayRun run_replay_job(const std::string& replay_path, const render::RenderOptions& base) {
   auto t0 = std::chrono::steady_clock::now();
   const double cpu0 = cpu_seconds_used();
-  sim::Replay replay;
+  sim::Recording replay;
   try {
-    replay = sim::read_replay(replay_path);
-  } catch (const sim::ReplayError& e) {
+    replay = sim::read_recording(replay_path);
+  } catch (const sim::RecordingError& e) {
     throw CliError(e.what());
   }
   ReplayRun r;

@@ -20,7 +20,7 @@
 #include "rl/checkpoint.h"
 #include "sim/arena.h"
 #include "sim/episode.h"
-#include "sim/replay.h"
+#include "sim/recording.h"
 
 namespace skyisle::app {
 namespace {
@@ -74,7 +74,7 @@ void run_eval(const EvalArgs& a) {
   int wins = 0, captures = 0, defeats = 0, draws = 0;
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   for (int e = 0; e < a.episodes; ++e) {
-    sim::ReplayWriter rec;
+    sim::RecordingWriter rec;
     const std::string path = a.record.empty() ? std::string() : record_path(a.record, e, a.episodes);
     sim::EpisodeObserver observer;
     if (!path.empty())

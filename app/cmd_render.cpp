@@ -19,7 +19,7 @@
 #include "render/camera.h"
 #include "render/png_writer.h"
 #include "render/replay_renderer.h"
-#include "sim/replay.h"
+#include "sim/recording.h"
 
 namespace skyisle::app {
 namespace {
@@ -80,10 +80,10 @@ void run_render(const RenderCliOptions& o) {
     return;
   }
   if (o.out.empty() && o.video.empty()) throw CliError("--out: give a frames folder (and/or --video OUT.mp4)");
-  sim::Replay replay;
+  sim::Recording replay;
   try {
-    replay = sim::read_replay(o.input);
-  } catch (const sim::ReplayError& e) {
+    replay = sim::read_recording(o.input);
+  } catch (const sim::RecordingError& e) {
     throw CliError(e.what());
   }
   render::RenderOptions ro;

@@ -1,4 +1,4 @@
-// app/cmd_replay.cpp — `skyisle replay info|verify|export FILE` (format: sim/replay.h).
+// app/cmd_replay.cpp — `skyisle replay info|verify|export FILE` (format: sim/recording.h).
 // Every failure (missing, truncated, corrupted file; a re-simulation mismatch; an
 // unwritable output) becomes a CliError: one clear line on stderr and exit 1.
 #include <CLI/CLI.hpp>
@@ -13,7 +13,7 @@
 #include "app/battle_output.h"
 #include "app/commands.h"
 #include "sim/atomic_file.h"
-#include "sim/replay.h"
+#include "sim/recording.h"
 
 namespace skyisle::app {
 namespace {
@@ -25,10 +25,10 @@ struct ReplayOptions {
   bool json = false;
 };
 
-sim::Replay load(const std::string& path) {
+sim::Recording load(const std::string& path) {
   try {
-    return sim::read_replay(path);
-  } catch (const sim::ReplayError& e) {
+    return sim::read_recording(path);
+  } catch (const sim::RecordingError& e) {
     throw CliError(e.what());
   }
 }
@@ -54,8 +54,8 @@ nlohmann::ordered_json metrics_json(const sim::EpisodeMetrics& m) {
 }
 
 void run_info(const ReplayOptions& o) {
-  const sim::Replay r = load(o.file);
-  const sim::ReplayHeader& h = r.header;
+  const sim::Recording r = load(o.file);
+  const sim::RecordingHeader& h = r.header;
   const size_t frames = r.frames.size();
   const int last_step = r.frames.empty() ? 0 : r.frames.back().step;
   const char* ended = r.terminated ? "terminated" : r.truncated ? "truncated" : "cut short";
@@ -100,8 +100,8 @@ void run_info(const ReplayOptions& o) {
 }
 
 void run_verify(const ReplayOptions& o, CommandResult& result) {
-  const sim::Replay r = load(o.file);
-  const std::string mismatch = sim::verify_replay(r);
+  const sim::Recording r = load(o.file);
+  const std::string mismatch = sim::verify_recording(r);
   if (!mismatch.empty()) throw CliError(o.file + ": re-simulation differs: " + mismatch);
   std::printf("%s: verified %zu frames\n", o.file.c_str(), r.frames.size());
   result.exit_code = 0;
@@ -117,8 +117,8 @@ void write_atomically(const std::string& path, const std::string& text) {
 }
 
 void run_export(const ReplayOptions& o) {
-  const sim::Replay r = load(o.file);
-  const std::string text = o.format == "csv" ? sim::replay_to_csv(r) : sim::replay_to_json(r);
+  const sim::Recording r = load(o.file);
+  const std::string text = o.format == "csv" ? sim::recording_to_csv(r) : sim::recording_to_json(r);
   if (o.out.empty() || o.out == "-") {
     if (std::fwrite(text.data(), 1, text.size(), stdout) != text.size())
       throw CliError("stdout: write failed");

@@ -18,7 +18,7 @@
 #include "sim/arena.h"
 #include "sim/episode.h"
 #include "sim/policy.h"
-#include "sim/replay.h"
+#include "sim/recording.h"
 
 namespace skyisle::app {
 namespace {
@@ -65,7 +65,7 @@ void run_simulate(const SimulateOptions& o, CommandResult& result) {
   nlohmann::ordered_json all = nlohmann::ordered_json::array();
 
   for (int e = 0; e < o.episodes; ++e) {
-    sim::ReplayWriter writer;
+    sim::RecordingWriter writer;
     const std::string path = record.empty() ? std::string() : record_path(record, e, o.episodes);
     sim::EpisodeObserver rec;
     if (!path.empty())
@@ -86,7 +86,7 @@ void run_simulate(const SimulateOptions& o, CommandResult& result) {
         ro.frames_dir = o.episodes == 1 ? o.render_dir : numbered_path(o.render_dir + "/episode", e);
       if (!o.video.empty()) ro.video_path = o.episodes == 1 ? o.video : numbered_path(o.video, e);
       try {
-        const render::RenderReport rep = render::render_replay_to_frames(sim::read_replay(path), ro);
+        const render::RenderReport rep = render::render_replay_to_frames(sim::read_recording(path), ro);
         rendered = " | rendered " + std::to_string(rep.frames) + " frames" +
                    (ro.frames_dir.empty() ? "" : " to " + ro.frames_dir) +
                    (ro.video_path.empty() ? "" : " and " + ro.video_path);

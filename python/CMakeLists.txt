@@ -32,7 +32,7 @@ pybind11_add_module(skyisle_core MODULE NO_EXTRAS  # no LTO: the static librarie
   src/bind_scenario.cpp
   src/bind_battle.cpp
   src/bind_vec_env.cpp
-  src/bind_replay.cpp
+  src/bind_recording.cpp
   src/bind_policy.cpp
   src/bind_render.cpp
   src/convert.cpp

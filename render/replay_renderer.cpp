@@ -20,10 +20,10 @@
 namespace skyisle::render {
 
 namespace {
-// View of frame i; adds the rewards received arriving at it (sim/replay.h) to the
+// View of frame i; adds the rewards received arriving at it (sim/recording.h) to the
 // running per-side score. Frames must be visited in order from 0.
-FrameView replay_view(const sim::Replay& replay, int i, double score[2]) {
-  const sim::ReplayFrame& f = replay.frames[size_t(i)];
+FrameView replay_view(const sim::Recording& replay, int i, double score[2]) {
+  const sim::RecordingFrame& f = replay.frames[size_t(i)];
   for (size_t u = 0; u < f.rewards.size() && u < f.uavs.size(); ++u) score[f.uavs[u].team & 1] += f.rewards[u];
   FrameView v = view_of(f, replay.header.team_size, score);
   if (i == int(replay.frames.size()) - 1 && (replay.terminated || replay.truncated)) {
@@ -46,7 +46,7 @@ void ensure_output_dir(const std::string& dir) {
   if (::access(dir.c_str(), W_OK | X_OK) != 0) throw std::runtime_error(dir + ": output folder is not writable");
 }
 
-RenderReport render_replay_to_frames(const sim::Replay& replay, const RenderOptions& opt,
+RenderReport render_replay_to_frames(const sim::Recording& replay, const RenderOptions& opt,
                                      const RenderProgress& progress) {
   auto t0 = std::chrono::steady_clock::now();
   const int n = int(replay.frames.size());
@@ -100,7 +100,7 @@ RenderReport render_replay_to_frames(const sim::Replay& replay, const RenderOpti
   using clock = std::chrono::steady_clock;
   auto seconds_since = [](clock::time_point t) { return std::chrono::duration<double>(clock::now() - t).count(); };
   for (int i = 0; i <= last; ++i) {
-    const sim::ReplayFrame& f = replay.frames[size_t(i)];
+    const sim::RecordingFrame& f = replay.frames[size_t(i)];
     FrameView v = replay_view(replay, i, score);
     if (i < opt.from - trail) continue;  // trails need only the last few frames before `from`
     scene.observe(v);
@@ -144,7 +144,7 @@ RenderReport render_replay_to_frames(const sim::Replay& replay, const RenderOpti
   return rep;
 }
 
-Image render_replay_frame(const sim::Replay& replay, int index, int width, int height,
+Image render_replay_frame(const sim::Recording& replay, int index, int width, int height,
                           const std::optional<Region>& zoom, const Palette& palette) {
   if (index < 0 || index >= int(replay.frames.size()))
     throw std::runtime_error("frame " + std::to_string(index) + " outside the replay's 0.." +

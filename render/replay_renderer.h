@@ -11,7 +11,7 @@
 #include "render/palette.h"
 #include "render/png_writer.h"
 #include "render/video_writer.h"
-#include "sim/replay.h"
+#include "sim/recording.h"
 
 namespace skyisle::render {
 
@@ -52,7 +52,7 @@ using RenderProgress = std::function<void(int, int)>;
 // Validates the options against the replay (bad range, folder not writable,
 // ffmpeg absent when a video is asked for) before drawing anything; throws
 // std::runtime_error with a message naming the option or path.
-RenderReport render_replay_to_frames(const sim::Replay& replay, const RenderOptions& options,
+RenderReport render_replay_to_frames(const sim::Recording& replay, const RenderOptions& options,
                                      const RenderProgress& progress = {});
 
 // Creates `dir` if needed and checks it is writable; throws naming the folder.
@@ -60,7 +60,7 @@ void ensure_output_dir(const std::string& dir);
 
 // One frame of a replay as `render` draws it: trails from the preceding frames,
 // the score summed up to it, the outcome on the last frame.
-Image render_replay_frame(const sim::Replay& replay, int index, int width, int height,
+Image render_replay_frame(const sim::Recording& replay, int index, int width, int height,
                           const std::optional<Region>& zoom = std::nullopt,
                           const Palette& palette = default_palette());
 

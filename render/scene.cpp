@@ -21,7 +21,7 @@ namespace skyisle::render {
 using sim::Vec2;
 
 namespace {
-// The fields a live world and a recorded frame share (sim::ReplayFrame records
+// The fields a live world and a recorded frame share (sim::RecordingFrame records
 // exactly these of sim::WorldState).
 template <typename Source>
 FrameView common_view(const Source& src, const int team_size[2]) {
@@ -51,7 +51,7 @@ FrameView view_of(const sim::WorldState& w) {
   return v;
 }
 
-FrameView view_of(const sim::ReplayFrame& f, const int team_size[2], const double score[2]) {
+FrameView view_of(const sim::RecordingFrame& f, const int team_size[2], const double score[2]) {
   FrameView v = common_view(f, team_size);
   v.score[0] = score[0];
   v.score[1] = score[1];

@@ -11,13 +11,13 @@
 #include "render/draw_list.h"
 #include "render/palette.h"
 #include "render/text.h"
-#include "sim/replay.h"
+#include "sim/recording.h"
 #include "sim/scenario.h"
 #include "sim/world.h"
 
 namespace skyisle::render {
 
-// A read-only view of one state, from a live WorldState or a ReplayFrame.
+// A read-only view of one state, from a live WorldState or a RecordingFrame.
 struct FrameView {
   int step = 0;
   int team_size[2] = {0, 0};
@@ -42,7 +42,7 @@ struct FrameView {
 
 FrameView view_of(const sim::WorldState& w);
 // `score` is the running sum of rewards up to this frame (the replay renderer keeps it).
-FrameView view_of(const sim::ReplayFrame& f, const int team_size[2], const double score[2]);
+FrameView view_of(const sim::RecordingFrame& f, const int team_size[2], const double score[2]);
 
 class SceneBuilder {
  public:

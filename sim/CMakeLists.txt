@@ -37,14 +37,14 @@ set(SIM_POLICY_SOURCES
   steering.cpp
 )
 
-# Recorder and .skyrep replays.
-set(SIM_REPLAY_SOURCES
-  replay.cpp
+# Recorder and .skyrep recordings (the files users call replays).
+set(SIM_RECORDING_SOURCES
+  recording.cpp
   crc32.cpp
 )
 
 add_library(skyisle_sim STATIC
-  ${SIM_SCENARIO_SOURCES} ${SIM_WORLD_SOURCES} ${SIM_POLICY_SOURCES} ${SIM_REPLAY_SOURCES})
+  ${SIM_SCENARIO_SOURCES} ${SIM_WORLD_SOURCES} ${SIM_POLICY_SOURCES} ${SIM_RECORDING_SOURCES})
 target_compile_options(skyisle_sim PRIVATE ${SKYISLE_WARNINGS})
 target_link_libraries(skyisle_sim PUBLIC box2d::box2d glm::glm nlohmann_json::nlohmann_json Threads::Threads)
 

@@ -1,5 +1,5 @@
 // sim/binary_io.h — explicit little-endian (de)serialisation for binary files
-// (the `.skyrep` replay, sim/replay.h). Every field is written byte by byte, never by
+// (the `.skyrep` replay, sim/recording.h). Every field is written byte by byte, never by
 // memcpy of a struct, so padding and host byte order never reach a file and a
 // file written on one machine reads identically on another.
 #pragma once

@@ -1,5 +1,5 @@
 // sim/crc32.h — CRC-32 (IEEE 802.3 / zlib polynomial, reflected 0xEDB88320),
-// the checksum of the `.skyrep` trailer (sim/replay.h). Incremental so the recorder can
+// the checksum of the `.skyrep` trailer (sim/recording.h). Incremental so the recorder can
 // checksum its stream as it writes it; crc32("123456789") == 0xCBF43926.
 #pragma once
 #include <cstddef>

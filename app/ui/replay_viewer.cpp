@@ -36,9 +36,9 @@ bool ReplayViewer::open(const std::string& file) {
     status_is_error_ = true;
     return false;
   }
-  sim::Replay r;
+  sim::Recording r;
   try {
-    r = sim::read_replay(file);
+    r = sim::read_recording(file);
   } catch (const std::exception& e) {
     status_ = std::string("cannot open replay: ") + e.what();
     status_is_error_ = true;
@@ -119,8 +119,8 @@ bool ReplayViewer::export_range(int from, int to, const std::string& out, std::s
 }
 
 void ReplayViewer::draw_scene(ImDrawList* dl, ImVec2 at, ImVec2 size) {
-  const sim::Replay& r = *replay_;
-  const sim::ReplayFrame& f = r.frames[size_t(frame_)];
+  const sim::Recording& r = *replay_;
+  const sim::RecordingFrame& f = r.frames[size_t(frame_)];
   const size_t n = f.uavs.size();
   double score[2] = {0, 0};
   for (size_t u = 0; u < n; ++u) score[u < size_t(r.header.team_size[0]) ? 0 : 1] += reward_so_far(frame_, int(u));
@@ -202,7 +202,7 @@ void ReplayViewer::draw_timeline() {
 }
 
 void ReplayViewer::draw_units() {
-  const sim::ReplayFrame& f = replay_->frames[size_t(frame_)];
+  const sim::RecordingFrame& f = replay_->frames[size_t(frame_)];
   const int n0 = replay_->header.team_size[0];
   if (ImGui::BeginTable("units", 7, ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY | ImGuiTableFlags_SizingStretchProp,
                         ImVec2(0, 260))) {
@@ -275,7 +275,7 @@ void ReplayViewer::draw(const Layout& layout) {
   }
   if (replay_) {
     ImGui::Separator();
-    const sim::ReplayHeader& h = replay_->header;
+    const sim::RecordingHeader& h = replay_->header;
     ImGui::Text("scenario: %s", h.scenario.name.c_str());
     ImGui::Text("seed %llu   %d v %d", static_cast<unsigned long long>(h.seed), h.team_size[0], h.team_size[1]);
     ImGui::Text("red: %s   blue: %s", h.red_policy.c_str(), h.blue_policy.c_str());

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "app/ui/layout.h"
-#include "sim/replay.h"
+#include "sim/recording.h"
 
 namespace skyisle::render {
 class SceneBuilder;
@@ -34,7 +34,7 @@ class ReplayViewer {
   // and whatever was open stays open.
   bool open(const std::string& file);
   bool loaded() const { return replay_.has_value(); }
-  const sim::Replay* replay() const { return replay_ ? &*replay_ : nullptr; }
+  const sim::Recording* replay() const { return replay_ ? &*replay_ : nullptr; }
   int frame() const { return frame_; }
   void seek(int frame);
   void set_playing(bool p) { playing_ = p; }
@@ -53,7 +53,7 @@ class ReplayViewer {
   double reward_so_far(int frame, int u) const;
 
  private:
-  std::optional<sim::Replay> replay_;
+  std::optional<sim::Recording> replay_;
   std::string path_;
   int frame_ = 0;
   bool playing_ = false;

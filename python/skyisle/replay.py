@@ -1,4 +1,4 @@
-"""``.skyrep`` replays (sim/replay.h; README "Replays") as numpy arrays.
+"""``.skyrep`` replays (sim/recording.h; README "Replays") as numpy arrays.
 
 ``Replay(path)``: ``header`` (dict; ``header["scenario"]`` the embedded scenario as a
 dict), ``num_frames``, ``step`` (frames,), ``uavs[field]`` (frames, uavs) for x, y,
@@ -23,7 +23,7 @@ class Replay:
         self.path = os.fspath(path)
         if not os.path.exists(self.path):
             raise ValueError(f"{self.path}: replay file not found")
-        self._handle = _core.read_replay(self.path)
+        self._handle = _core.read_recording(self.path)
         a = self._handle.arrays()
         self.header = dict(a["header"])
         self.header["scenario"] = json.loads(self.header["scenario_json"])

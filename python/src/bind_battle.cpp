@@ -20,7 +20,7 @@
 #include "sim/arena.h"
 #include "sim/episode.h"
 #include "sim/policy.h"
-#include "sim/replay.h"
+#include "sim/recording.h"
 
 namespace skyisle::py {
 namespace {
@@ -238,7 +238,7 @@ class Battle {
   std::string blue_name_;
   std::vector<sim::UavAction> actions_;
   double score_[2] = {0, 0};
-  sim::ReplayWriter writer_;
+  sim::RecordingWriter writer_;
   std::unique_ptr<render::FrameRenderer> renderer_;
 };
 

@@ -13,7 +13,7 @@
 
 namespace skyisle::py {
 
-std::shared_ptr<sim::Replay> replay_of(const pyb::object& handle);
+std::shared_ptr<sim::Recording> recording_of(const pyb::object& handle);
 
 namespace {
 
@@ -44,7 +44,7 @@ void bind_render(pybind11::module_& m) {
   m.def("render_replay_frame",
         [](const pyb::object& handle, int index, int width, int height, std::optional<std::vector<double>> zoom) {
           check_size(width, height);
-          auto r = replay_of(handle);
+          auto r = recording_of(handle);
           const auto region = region_of(zoom);
           if (index < 0 || index >= int(r->frames.size()))
             throw pyb::value_error("frame " + std::to_string(index) + " outside the replay's 0.." +

@@ -6,7 +6,7 @@ namespace skyisle::py {
 void bind_scenario(pybind11::module_& m);
 void bind_battle(pybind11::module_& m);
 void bind_vec_env(pybind11::module_& m);
-void bind_replay(pybind11::module_& m);
+void bind_recording(pybind11::module_& m);
 void bind_policy(pybind11::module_& m);
 void bind_render(pybind11::module_& m);
 }  // namespace skyisle::py

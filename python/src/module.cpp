@@ -5,7 +5,7 @@
 #include "python/src/bindings.h"
 #include "python/src/convert.h"
 #include "rl/checkpoint.h"
-#include "sim/replay.h"
+#include "sim/recording.h"
 
 PYBIND11_MODULE(_core, m) {
   namespace py = skyisle::py;
@@ -17,7 +17,7 @@ PYBIND11_MODULE(_core, m) {
   pybind11::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
-    } catch (const skyisle::sim::ReplayError& e) {
+    } catch (const skyisle::sim::RecordingError& e) {
       PyErr_SetString(PyExc_ValueError, e.what());
     } catch (const skyisle::rl::CheckpointError& e) {
       PyErr_SetString(PyExc_ValueError, e.what());
@@ -26,7 +26,7 @@ PYBIND11_MODULE(_core, m) {
   py::bind_scenario(m);
   py::bind_battle(m);
   py::bind_vec_env(m);
-  py::bind_replay(m);
+  py::bind_recording(m);
   py::bind_policy(m);
   py::bind_render(m);
 }

@@ -11,7 +11,7 @@
 
 #include "sim/arena.h"
 #include "sim/policy.h"
-#include "sim/replay.h"
+#include "sim/recording.h"
 #include "sim/scenario.h"
 
 using namespace skyisle::sim;
@@ -38,7 +38,7 @@ void battle(const std::string& scenarios, const std::string& out) {
   blue->reset(arena, 1, 202);
   std::vector<UavAction> a(size_t(arena.num_uavs()));
   std::span<UavAction> all(a);
-  ReplayWriter w;
+  RecordingWriter w;
   w.open(out, arena, "rule", "rule");
   while (!arena.state().done()) {
     red->act(arena, 0, all.first(size_t(arena.team_size(0))));
@@ -59,7 +59,7 @@ void capture(const std::string& scenarios, const std::string& out) {
   Vec2 c = s.islands[size_t(s.objective_index())].center;
   std::vector<UavAction> a(size_t(arena.num_uavs()));
   std::span<UavAction> all(a);
-  ReplayWriter w;
+  RecordingWriter w;
   auto place_red = [&](int step) {
     for (int i = 0; i < arena.team_size(0); ++i) {
       double ang = 2 * kPi * i / arena.team_size(0) + 0.03 * step;

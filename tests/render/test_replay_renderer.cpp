@@ -18,13 +18,13 @@ namespace {
 namespace fs = std::filesystem;
 
 // Six frames of two formations closing in, in memory (no replay file needed).
-sim::Replay tiny_replay() {
-  sim::Replay r;
+sim::Recording tiny_replay() {
+  sim::Recording r;
   r.header.scenario = testing::one_island_scenario(3);
   r.header.team_size[0] = r.header.team_size[1] = 3;
   sim::WorldState w = testing::battle_state(3);
   for (int k = 0; k < 6; ++k) {
-    sim::ReplayFrame f;
+    sim::RecordingFrame f;
     f.step = k;
     for (auto& u : w.uavs) u.x += (u.team == 0 ? 10.0f : -10.0f);
     f.uavs = w.uavs;
@@ -77,7 +77,7 @@ TEST(ReplayRenderer, FromToSelectsARange) {
 }
 
 TEST(ReplayRenderer, SameFrameGivesIdenticalPixels) {
-  sim::Replay r = tiny_replay();
+  sim::Recording r = tiny_replay();
   Image a = render_replay_frame(r, 4, 320, 200), b = render_replay_frame(r, 4, 320, 200);
   EXPECT_EQ(a.rgba, b.rgba);
   Image c = render_replay_frame(r, 5, 320, 200);
@@ -108,7 +108,7 @@ std::string file_bytes(const std::string& path) {
 // Encoders on other threads must not change a byte: two pipelined renders and
 // one on the GL thread alone give identical PNG files.
 TEST(ReplayRenderer, TwoRendersGiveIdenticalPngBytes) {
-  const sim::Replay r = tiny_replay();
+  const sim::Recording r = tiny_replay();
   std::vector<std::string> dirs;
   for (int threads : {3, 3, 0, 1}) {
     RenderOptions o;
@@ -134,7 +134,7 @@ TEST(ReplayRenderer, TwoRendersGiveIdenticalPngBytes) {
 // input frames in the same order), and has every frame.
 TEST(ReplayRenderer, PipelinedVideoIsTheSerialVideo) {
   if (find_on_path("ffmpeg").empty()) GTEST_SKIP() << "ffmpeg not on PATH";
-  const sim::Replay r = tiny_replay();
+  const sim::Recording r = tiny_replay();
   std::string dir = fresh_dir("video_order");
   std::vector<std::string> bytes;
   for (int threads : {0, 3}) {
@@ -167,7 +167,7 @@ TEST(ReplayRenderer, EncoderThreadErrorsReachTheCaller) {
 }
 
 TEST(ReplayRenderer, BadOptionsAreClearErrorsBeforeAnythingIsWritten) {
-  sim::Replay r = tiny_replay();
+  sim::Recording r = tiny_replay();
   RenderOptions o;
   o.frames_dir = "/proc/skyisle_not_writable/frames";
   try {

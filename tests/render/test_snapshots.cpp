@@ -12,7 +12,7 @@
 #include "render/image_compare.h"
 #include "render/png_writer.h"
 #include "render/replay_renderer.h"
-#include "sim/replay.h"
+#include "sim/recording.h"
 
 namespace skyisle::render {
 namespace {
@@ -31,14 +31,14 @@ sim::Scenario scenario(const std::string& path) {
   return *l.scenario;
 }
 
-const sim::Replay& battle() {
-  static const sim::Replay r = sim::read_replay(std::string(SKYISLE_TEST_DATA) + "/replays/render_battle_7v7.skyrep");
+const sim::Recording& battle() {
+  static const sim::Recording r = sim::read_recording(std::string(SKYISLE_TEST_DATA) + "/replays/render_battle_7v7.skyrep");
   return r;
 }
 
 // The first frame with a missile shot while some fighter jams (deterministic
 // for the committed fixture).
-int shot_and_jam_frame(const sim::Replay& r) {
+int shot_and_jam_frame(const sim::Recording& r) {
   for (size_t i = 0; i < r.frames.size(); ++i) {
     bool shot = false, jam = false;
     for (const auto& e : r.frames[i].events) shot |= e.type == sim::EventType::Shot;
@@ -93,8 +93,8 @@ TEST(Snapshot, ZoomedView) {
 }
 
 TEST(Snapshot, CaptureInProgress) {
-  sim::Replay r = sim::read_replay(std::string(SKYISLE_TEST_DATA) + "/replays/render_capture_7v7.skyrep");
-  const sim::ReplayFrame& last = r.frames.back();
+  sim::Recording r = sim::read_recording(std::string(SKYISLE_TEST_DATA) + "/replays/render_capture_7v7.skyrep");
+  const sim::RecordingFrame& last = r.frames.back();
   ASSERT_EQ(last.capture_holder, 0);
   ASSERT_GT(last.capture_progress, 0.2f);
   ASSERT_LT(last.capture_progress, 1.0f);

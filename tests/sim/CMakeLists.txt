@@ -1,4 +1,4 @@
-# Tests for sim/. One block per area (scenario, world, policy, replay).
+# Tests for sim/. One block per area (scenario, world, policy, recording).
 
 set(SIM_SCENARIO_TESTS
   test_geometry.cpp
@@ -25,12 +25,12 @@ set(SIM_POLICY_TESTS
   test_policy_assignment.cpp
   test_policy.cpp
 )
-set(SIM_REPLAY_TESTS
-  test_replay_format.cpp
-  test_replay.cpp
+set(SIM_RECORDING_TESTS
+  test_recording_format.cpp
+  test_recording.cpp
 )
 
-set(SIM_TESTS ${SIM_SCENARIO_TESTS} ${SIM_WORLD_TESTS} ${SIM_POLICY_TESTS} ${SIM_REPLAY_TESTS})
+set(SIM_TESTS ${SIM_SCENARIO_TESTS} ${SIM_WORLD_TESTS} ${SIM_POLICY_TESTS} ${SIM_RECORDING_TESTS})
 if(SIM_TESTS)
   add_executable(sim_tests ${SIM_TESTS})
   target_compile_options(sim_tests PRIVATE ${SKYISLE_WARNINGS})

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "sim/episode.h"
-#include "sim/replay.h"
+#include "sim/recording.h"
 
 namespace skyisle::sim {
 namespace {
@@ -70,7 +70,7 @@ TEST(Episode, ReproducesTheSimulateReplayFixture) {
   Arena arena(sc);
   auto red = make_policy("rule"), blue = make_policy("rule");
   const std::string out = (std::filesystem::temp_directory_path() / "skyisle_test_episode.skyrep").string();
-  ReplayWriter w;
+  RecordingWriter w;
   run_episode(arena, *red, *blue, episode_seeds(1, 0), [&](const Arena& a, int step, std::span<const UavAction> act) {
     if (step == 0)
       w.open(out, a, "rule", "rule");
@@ -86,8 +86,8 @@ TEST(Episode, ReproducesTheSimulateReplayFixture) {
     for (int i = 0; i <= arena.num_uavs() && pos != std::string::npos; ++i) pos = csv.find('\n', pos + 1);
     return csv.substr(0, pos);
   };
-  const std::string want = first_frame(replay_to_csv(read_replay(fixture)));
-  const std::string got = first_frame(replay_to_csv(read_replay(out)));
+  const std::string want = first_frame(recording_to_csv(read_recording(fixture)));
+  const std::string got = first_frame(recording_to_csv(read_recording(out)));
   ASSERT_FALSE(want.empty());
   EXPECT_EQ(got, want) << "run_episode no longer uses the seeds `simulate` recorded the fixture with";
   std::filesystem::remove(out);

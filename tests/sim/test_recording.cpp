@@ -1,5 +1,5 @@
-// tests/sim/test_replay.cpp — the `.skyrep` recorder on real battles (format:
-// sim/replay.h): round trip against the live states, byte-identical files
+// tests/sim/test_recording.cpp — the `.skyrep` recorder on real battles (format:
+// sim/recording.h): round trip against the live states, byte-identical files
 // for identical inputs, re-simulation verify (and its failure on an altered action),
 // truncated and corrupted real files, exports, and the writer's atomic rename.
 #include <gtest/gtest.h>
@@ -17,7 +17,7 @@
 #include "sim/arena.h"
 #include "sim/crc32.h"
 #include "sim/random.h"
-#include "sim/replay.h"
+#include "sim/recording.h"
 
 namespace skyisle::sim {
 namespace {
@@ -74,19 +74,19 @@ void random_actions(Rng& rng, const Arena& a, std::vector<UavAction>& out) {
   }
 }
 
-struct Recording {
+struct LiveEpisode {  // what the test saw while recording
   std::vector<WorldState> live;                 // state after each step (0 = reset)
   std::vector<std::vector<UavAction>> actions;  // actions of step k+1
   EpisodeMetrics metrics[2];
   bool terminated = false, truncated = false;
 };
 
-Recording record(const std::string& path, const Scenario& s, uint64_t seed, uint64_t action_seed) {
-  Recording rec;
+LiveEpisode record(const std::string& path, const Scenario& s, uint64_t seed, uint64_t action_seed) {
+  LiveEpisode rec;
   Arena arena(s);
   arena.reset(seed);
   Rng rng(action_seed);
-  ReplayWriter w;
+  RecordingWriter w;
   w.open(path, arena, "random", "random");
   rec.live.push_back(arena.state());
   std::vector<UavAction> acts;
@@ -139,8 +139,8 @@ void expect_track_eq(const Track& a, const Track& b, const std::string& where) {
 
 std::string error_of(const std::vector<unsigned char>& b) {
   try {
-    parse_replay(b, "r.skyrep");
-  } catch (const ReplayError& e) {
+    parse_recording(b, "r.skyrep");
+  } catch (const RecordingError& e) {
     return e.what();
   }
   return "";
@@ -155,7 +155,7 @@ uint32_t get_u32(const std::vector<unsigned char>& b, size_t at) {
   for (int i = 0; i < 4; ++i) v |= uint32_t(b[at + size_t(i)]) << (8 * i);
   return v;
 }
-// Payload offset of frame record k (walks the framing as documented in replay.h).
+// Payload offset of frame record k (walks the framing as documented in recording.h).
 size_t frame_payload(const std::vector<unsigned char>& b, int k) {
   size_t at = 16 + get_u32(b, 12);
   for (int i = 0; i < k; ++i) at += 5 + get_u32(b, at + 1);
@@ -163,7 +163,7 @@ size_t frame_payload(const std::vector<unsigned char>& b, int k) {
   return at + 5;
 }
 
-class ReplayOnBattle : public ::testing::Test {
+class RecordingOnBattle : public ::testing::Test {
  protected:
   static constexpr int kN = 5;
   Scenario scenario = test_scenario(kN, 120);
@@ -174,11 +174,11 @@ class ReplayOnBattle : public ::testing::Test {
   }
 };
 
-TEST_F(ReplayOnBattle, RoundTripEqualsLiveStates) {
-  const Recording rec = record(path, scenario, 42, 7);
+TEST_F(RecordingOnBattle, RoundTripEqualsLiveStates) {
+  const LiveEpisode rec = record(path, scenario, 42, 7);
   ASSERT_TRUE(fs::exists(path));
   EXPECT_FALSE(fs::exists(path + ".tmp"));
-  const Replay r = read_replay(path);
+  const Recording r = read_recording(path);
 
   EXPECT_EQ(r.header.format_version, 1u);
   EXPECT_EQ(r.header.skyisle_version, SKYISLE_VERSION);
@@ -194,7 +194,7 @@ TEST_F(ReplayOnBattle, RoundTripEqualsLiveStates) {
   ASSERT_EQ(r.frames.size(), rec.live.size());
   size_t events = 0, detects = 0;
   for (size_t k = 0; k < r.frames.size(); ++k) {
-    const ReplayFrame& f = r.frames[k];
+    const RecordingFrame& f = r.frames[k];
     const WorldState& s = rec.live[k];
     const std::string at = "frame " + std::to_string(k);
     EXPECT_EQ(f.step, int(k));
@@ -257,7 +257,7 @@ TEST_F(ReplayOnBattle, RoundTripEqualsLiveStates) {
   }
 }
 
-TEST_F(ReplayOnBattle, SameInputsGiveByteIdenticalFiles) {
+TEST_F(RecordingOnBattle, SameInputsGiveByteIdenticalFiles) {
   const std::string b = path + ".b";
   const std::string c = path + ".c";
   record(path, scenario, 5, 9);
@@ -271,25 +271,25 @@ TEST_F(ReplayOnBattle, SameInputsGiveByteIdenticalFiles) {
   EXPECT_FALSE(fa == fc);
 }
 
-TEST_F(ReplayOnBattle, VerifyReSimulatesEveryFrame) {
+TEST_F(RecordingOnBattle, VerifyReSimulatesEveryFrame) {
   record(path, scenario, 11, 3);
-  const Replay r = read_replay(path);
-  EXPECT_EQ(verify_replay(r), "");
+  const Recording r = read_recording(path);
+  EXPECT_EQ(verify_recording(r), "");
 }
 
-TEST_F(ReplayOnBattle, VerifyPassesWithNoiseDelayAndMissileFlight) {
+TEST_F(RecordingOnBattle, VerifyPassesWithNoiseDelayAndMissileFlight) {
   // Sensor noise draws from the arena's RNG; missile delay keeps shots in flight:
   // both must be reproduced from seed + actions alone.
   scenario.sensing.position_noise = 2.0;
   scenario.sensing.comm_delay_steps = 2;
   scenario.combat.missile_delay_steps = 3;
   record(path, scenario, 77, 78);
-  EXPECT_EQ(verify_replay(read_replay(path)), "");
+  EXPECT_EQ(verify_recording(read_recording(path)), "");
 }
 
-TEST_F(ReplayOnBattle, VerifyNamesTheFrameOfAnAlteredAction) {
+TEST_F(RecordingOnBattle, VerifyNamesTheFrameOfAnAlteredAction) {
   record(path, scenario, 11, 3);
-  const float original = read_replay(path).frames[4].actions[0].roll_rate;
+  const float original = read_recording(path).frames[4].actions[0].roll_rate;
   ASSERT_NE(original, 0.0f);
   auto b = file_bytes(path);
   // File frame 5 holds the actions that produced frame 5. Flip the sign bit of red
@@ -300,14 +300,14 @@ TEST_F(ReplayOnBattle, VerifyNamesTheFrameOfAnAlteredAction) {
   b[actions + 2 + 3] ^= 0x80;
   fix_crc(b);
   write_bytes(path, b);
-  const Replay r = read_replay(path);  // structurally fine now
+  const Recording r = read_recording(path);  // structurally fine now
   EXPECT_EQ(r.frames[4].actions[0].roll_rate, -original);
-  const std::string m = verify_replay(r);
+  const std::string m = verify_recording(r);
   EXPECT_EQ(m.rfind("frame 5: red uav 0: ", 0), 0u) << m;
   EXPECT_NE(m.find("recorded"), std::string::npos) << m;
 }
 
-TEST_F(ReplayOnBattle, TruncatedAtManyPointsIsAnErrorNotACrash) {
+TEST_F(RecordingOnBattle, TruncatedAtManyPointsIsAnErrorNotACrash) {
   record(path, scenario, 21, 22);
   const auto b = file_bytes(path);
   int checked = 0;
@@ -327,7 +327,7 @@ TEST_F(ReplayOnBattle, TruncatedAtManyPointsIsAnErrorNotACrash) {
   EXPECT_NE(error_of(t).find("file ends inside a trailer record"), std::string::npos) << error_of(t);
 }
 
-TEST_F(ReplayOnBattle, FlippedBytesAreErrors) {
+TEST_F(RecordingOnBattle, FlippedBytesAreErrors) {
   record(path, scenario, 31, 32);
   const auto good = file_bytes(path);
   for (size_t i = 0; i < good.size(); i += 211) {
@@ -344,7 +344,7 @@ TEST_F(ReplayOnBattle, FlippedBytesAreErrors) {
   EXPECT_EQ(error_of(m), "r.skyrep: not a skyisle replay (bad magic)");
 }
 
-TEST_F(ReplayOnBattle, ForgedCountsWithValidChecksumAreRejected) {
+TEST_F(RecordingOnBattle, ForgedCountsWithValidChecksumAreRejected) {
   record(path, scenario, 41, 42);
   const auto good = file_bytes(path);
   // Frame 0's event count, set to 2^32-1 with the checksum re-sealed.
@@ -364,11 +364,11 @@ TEST_F(ReplayOnBattle, ForgedCountsWithValidChecksumAreRejected) {
   EXPECT_NE(error_of(u).find("99 UAVs where the header's teams have 10"), std::string::npos) << error_of(u);
 }
 
-TEST_F(ReplayOnBattle, WriterNeverLeavesAHalfWrittenPath) {
+TEST_F(RecordingOnBattle, WriterNeverLeavesAHalfWrittenPath) {
   {
     Arena arena(scenario);
     arena.reset(3);
-    ReplayWriter w;
+    RecordingWriter w;
     w.open(path, arena, "idle", "idle");
     std::vector<UavAction> acts(size_t(arena.num_uavs()));
     for (int k = 0; k < 100; ++k) {  // < max_steps 120: the episode is still running
@@ -382,29 +382,29 @@ TEST_F(ReplayOnBattle, WriterNeverLeavesAHalfWrittenPath) {
     EXPECT_GT(partial.size(), 64u * 800u);  // flushed every 64 frames (~850 bytes each)
     EXPECT_EQ(error_of(partial).rfind("r.skyrep: truncated at byte ", 0), 0u) << error_of(partial);
     // Misuse is an error, not a corrupt file.
-    EXPECT_THROW(w.add_step(arena, std::span<const UavAction>(acts).first(3)), ReplayError);
+    EXPECT_THROW(w.add_step(arena, std::span<const UavAction>(acts).first(3)), RecordingError);
   }
   // Destroyed without finish(): nothing is left behind.
   EXPECT_FALSE(fs::exists(path));
   EXPECT_FALSE(fs::exists(path + ".tmp"));
 }
 
-TEST_F(ReplayOnBattle, AddStepMustFollowEachArenaStep) {
+TEST_F(RecordingOnBattle, AddStepMustFollowEachArenaStep) {
   Arena arena(scenario);
   arena.reset(3);
-  ReplayWriter w;
-  EXPECT_THROW(w.add_step(arena, {}), ReplayError);
+  RecordingWriter w;
+  EXPECT_THROW(w.add_step(arena, {}), RecordingError);
   w.open(path, arena, "idle", "idle");
   std::vector<UavAction> acts(size_t(arena.num_uavs()));
   arena.step(acts);
   arena.step(acts);  // a step the recorder did not see
-  EXPECT_THROW(w.add_step(arena, acts), ReplayError);
+  EXPECT_THROW(w.add_step(arena, acts), RecordingError);
 }
 
-TEST_F(ReplayOnBattle, CsvAndJsonExports) {
+TEST_F(RecordingOnBattle, CsvAndJsonExports) {
   record(path, scenario, 51, 52);
-  const Replay r = read_replay(path);
-  const std::string csv = replay_to_csv(r);
+  const Recording r = read_recording(path);
+  const std::string csv = recording_to_csv(r);
   std::istringstream in(csv);
   std::string line;
   std::getline(in, line);
@@ -428,7 +428,7 @@ TEST_F(ReplayOnBattle, CsvAndJsonExports) {
   EXPECT_EQ(std::stof(f[7]), u.heading);
   EXPECT_EQ(std::stof(f[14]), r.frames[3].rewards.empty() ? 0.0f : r.frames[3].rewards[size_t(kN) + 1]);
 
-  const auto j = nlohmann::json::parse(replay_to_json(r));
+  const auto j = nlohmann::json::parse(recording_to_json(r));
   EXPECT_EQ(j["header"]["seed"].get<uint64_t>(), 51u);
   EXPECT_EQ(j["header"]["scenario"]["name"], "replay_test");
   ASSERT_EQ(j["frames"].size(), r.frames.size());
@@ -442,8 +442,8 @@ TEST_F(ReplayOnBattle, CsvAndJsonExports) {
 // The committed fixture (rule vs rule on scenarios/default.json, max_steps 50,
 // seed 1; see tests/data/replays/README.md) keeps reading: a change of the byte
 // layout without a format version bump breaks this test.
-TEST(ReplayRead, CommittedMidBattleFixture) {
-  const Replay r = read_replay(std::string(SKYISLE_TEST_DATA) + "/replays/mid_battle_7v7.skyrep");
+TEST(RecordingRead, CommittedMidBattleFixture) {
+  const Recording r = read_recording(std::string(SKYISLE_TEST_DATA) + "/replays/mid_battle_7v7.skyrep");
   EXPECT_EQ(r.header.team_size[0], 7);
   EXPECT_EQ(r.header.team_size[1], 7);
   EXPECT_EQ(r.header.red_policy, "rule");
@@ -461,17 +461,17 @@ TEST(ReplayRead, CommittedMidBattleFixture) {
   EXPECT_GT(alive_end, 0);
 }
 
-TEST(ReplayRead, MissingFileAndDirectory) {
+TEST(RecordingRead, MissingFileAndDirectory) {
   try {
-    read_replay("/nonexistent/dir/x.skyrep");
+    read_recording("/nonexistent/dir/x.skyrep");
     FAIL();
-  } catch (const ReplayError& e) {
+  } catch (const RecordingError& e) {
     EXPECT_EQ(std::string(e.what()), "/nonexistent/dir/x.skyrep: cannot open: No such file or directory");
   }
   try {
-    read_replay(::testing::TempDir());
+    read_recording(::testing::TempDir());
     FAIL();
-  } catch (const ReplayError& e) {
+  } catch (const RecordingError& e) {
     EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos);
   }
 }

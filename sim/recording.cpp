@@ -1,11 +1,11 @@
-// sim/replay.cpp — the `.skyrep` recorder, reader, verifier and exporters.
-// The byte layout is documented at the top of sim/replay.h; this file is the one
+// sim/recording.cpp — the `.skyrep` recorder, reader, verifier and exporters.
+// The byte layout is documented at the top of sim/recording.h; this file is the one
 // place that writes or reads it. Reading is two passes: first the framing (record
 // tags and lengths, checked against the file size before anything is allocated)
 // and the trailer's CRC-32, then the contents. So a truncated file is reported as
 // truncated, a complete but altered one as a checksum mismatch, and no length or
 // count field can make the reader allocate more than the file it was given.
-#include "sim/replay.h"
+#include "sim/recording.h"
 
 #include <nlohmann/json.hpp>
 
@@ -113,7 +113,7 @@ nlohmann::ordered_json metrics_to_json(const EpisodeMetrics& m) {
 
 struct Source {
   const std::string& name;
-  [[noreturn]] void fail(const std::string& msg) const { throw ReplayError(name + ": " + msg); }
+  [[noreturn]] void fail(const std::string& msg) const { throw RecordingError(name + ": " + msg); }
   [[noreturn]] void truncated(size_t at, size_t frame, const std::string& what) const {
     fail("truncated at byte " + std::to_string(at) + " (frame " + std::to_string(frame) +
          " of ?): " + what);
@@ -190,7 +190,7 @@ EpisodeMetrics metrics_from_json(const Source& src, const nlohmann::json& j, con
 // trailer's metrics 3. Deeper text is refused before parsing (sim/json_depth.h).
 constexpr int kMaxHeaderDepth = 40, kMaxTrailerDepth = 8;
 
-ReplayHeader decode_header(const Source& src, std::string_view text) {
+RecordingHeader decode_header(const Source& src, std::string_view text) {
   if (json_depth(text) > kMaxHeaderDepth)
     src.fail("header JSON is nested deeper than " + std::to_string(kMaxHeaderDepth) + " levels");
   nlohmann::json j;
@@ -200,7 +200,7 @@ ReplayHeader decode_header(const Source& src, std::string_view text) {
     src.fail(std::string("header JSON does not parse: ") + e.what());
   }
   if (!j.is_object()) src.fail("header: expected a JSON object");
-  ReplayHeader h;
+  RecordingHeader h;
   if (str_field(src, j, "header", "format") != "skyisle.replay")
     src.fail("header.format: expected \"skyisle.replay\"");
   h.format_version = uint32_t(int_field(src, j, "header", "format_version", 0, UINT32_MAX));
@@ -245,8 +245,8 @@ ReplayHeader decode_header(const Source& src, std::string_view text) {
 // Decodes one frame record's payload. `index` is the frame's position in the file.
 // Actions in the file are the ones that produced this frame; they are returned in
 // `produced_by` and moved to the previous frame by the caller.
-void decode_frame(const Source& src, ByteReader& r, size_t index, const ReplayHeader& h,
-                  ReplayFrame& f, std::vector<UavAction>& produced_by) {
+void decode_frame(const Source& src, ByteReader& r, size_t index, const RecordingHeader& h,
+                  RecordingFrame& f, std::vector<UavAction>& produced_by) {
   const size_t record_start = r.pos();
   auto bad = [&](const std::string& what) {
     src.corrupt(record_start, "frame " + std::to_string(index) + ": " + what);
@@ -343,9 +343,9 @@ void decode_frame(const Source& src, ByteReader& r, size_t index, const ReplayHe
 
 }  // namespace
 
-// ---- ReplayWriter --------------------------------------------------------------
+// ---- RecordingWriter --------------------------------------------------------------
 
-ReplayWriter::~ReplayWriter() {
+RecordingWriter::~RecordingWriter() {
   // Destroyed without finish() (an exception unwound the recording loop): the
   // partial .tmp is removed so no half-written file is left behind. A killed
   // process never runs this; its .tmp stays and reads as "truncated".
@@ -355,13 +355,13 @@ ReplayWriter::~ReplayWriter() {
   }
 }
 
-void ReplayWriter::put(const void* data, size_t n) {
+void RecordingWriter::put(const void* data, size_t n) {
   if (std::fwrite(data, 1, n, file_) != n)
-    throw ReplayError(tmp_path_ + ": write failed: " + std::strerror(errno));
+    throw RecordingError(tmp_path_ + ": write failed: " + std::strerror(errno));
   crc_ = crc32_update(crc_, data, n);
 }
 
-void ReplayWriter::write_frame(const Arena& arena, std::span<const UavAction> actions) {
+void RecordingWriter::write_frame(const Arena& arena, std::span<const UavAction> actions) {
   const WorldState& s = arena.state();
   buf_.clear();
   ByteWriter w(buf_);
@@ -391,17 +391,17 @@ void ReplayWriter::write_frame(const Arena& arena, std::span<const UavAction> ac
   if (frames_ % kFlushEveryFrames == 0) std::fflush(file_);
 }
 
-void ReplayWriter::open(const std::string& path, const Arena& arena,
+void RecordingWriter::open(const std::string& path, const Arena& arena,
                         const std::string& red_policy, const std::string& blue_policy) {
-  if (file_) throw ReplayError(path + ": ReplayWriter::open while " + path_ + " is still open");
+  if (file_) throw RecordingError(path + ": RecordingWriter::open while " + path_ + " is still open");
   const WorldState& s = arena.state();
   if (s.step != 0)
-    throw ReplayError(path + ": ReplayWriter::open must follow Arena::reset (arena is at step " +
+    throw RecordingError(path + ": RecordingWriter::open must follow Arena::reset (arena is at step " +
                       std::to_string(s.step) + ")");
   path_ = path;
   tmp_path_ = path + ".tmp";
   file_ = std::fopen(tmp_path_.c_str(), "wb");
-  if (!file_) throw ReplayError(tmp_path_ + ": cannot open for writing: " + std::strerror(errno));
+  if (!file_) throw RecordingError(tmp_path_ + ": cannot open for writing: " + std::strerror(errno));
   crc_ = 0;
   frames_ = 0;
   const size_t n = s.uavs.size();
@@ -433,20 +433,20 @@ void ReplayWriter::open(const std::string& path, const Arena& arena,
   write_frame(arena, {});
 }
 
-void ReplayWriter::add_step(const Arena& arena, std::span<const UavAction> actions) {
-  if (!file_) throw ReplayError("ReplayWriter::add_step without open()");
+void RecordingWriter::add_step(const Arena& arena, std::span<const UavAction> actions) {
+  if (!file_) throw RecordingError("RecordingWriter::add_step without open()");
   if (arena.state().step != int(frames_))
-    throw ReplayError(path_ + ": add_step must follow each Arena::step exactly once (arena at step " +
+    throw RecordingError(path_ + ": add_step must follow each Arena::step exactly once (arena at step " +
                       std::to_string(arena.state().step) + ", recording holds " +
                       std::to_string(frames_) + " frames)");
   if (actions.size() != size_t(arena.num_uavs()))
-    throw ReplayError(path_ + ": add_step got " + std::to_string(actions.size()) +
+    throw RecordingError(path_ + ": add_step got " + std::to_string(actions.size()) +
                       " actions for " + std::to_string(arena.num_uavs()) + " UAVs");
   write_frame(arena, actions);
 }
 
-void ReplayWriter::finish(const Arena& arena) {
-  if (!file_) throw ReplayError("ReplayWriter::finish without open()");
+void RecordingWriter::finish(const Arena& arena) {
+  if (!file_) throw RecordingError("RecordingWriter::finish without open()");
   nlohmann::ordered_json m;
   m["red"] = metrics_to_json(arena.metrics(0));
   m["blue"] = metrics_to_json(arena.metrics(1));
@@ -476,18 +476,18 @@ void ReplayWriter::finish(const Arena& arena) {
   }
   if (!ok) {
     std::remove(tmp_path_.c_str());
-    throw ReplayError(tmp_path_ + ": write failed: " + std::strerror(err));
+    throw RecordingError(tmp_path_ + ": write failed: " + std::strerror(err));
   }
   if (std::rename(tmp_path_.c_str(), path_.c_str()) != 0) {
     const int e = errno;
     std::remove(tmp_path_.c_str());
-    throw ReplayError(path_ + ": cannot rename " + tmp_path_ + " into place: " + std::strerror(e));
+    throw RecordingError(path_ + ": cannot rename " + tmp_path_ + " into place: " + std::strerror(e));
   }
 }
 
 // ---- reading -------------------------------------------------------------------
 
-Replay parse_replay(std::span<const unsigned char> bytes, const std::string& source) {
+Recording parse_recording(std::span<const unsigned char> bytes, const std::string& source) {
   const Source src{source};
   const unsigned char* d = bytes.data();
   const size_t size = bytes.size();
@@ -558,7 +558,7 @@ Replay parse_replay(std::span<const unsigned char> bytes, const std::string& sou
   if (frame_at.empty()) src.corrupt(kFileHeaderBytes + header_len, "no frame records");
 
   // Pass 2: contents. The checksum matched, so errors here mean a faulty writer.
-  Replay rep;
+  Recording rep;
   rep.header = decode_header(src, header_text);
   rep.frames.resize(frame_at.size());
   std::vector<UavAction> produced_by;
@@ -600,23 +600,23 @@ Replay parse_replay(std::span<const unsigned char> bytes, const std::string& sou
   return rep;
 }
 
-Replay read_replay(const std::string& path) {
+Recording read_recording(const std::string& path) {
   std::error_code ec;
   const auto st = std::filesystem::status(path, ec);
   if (ec || !std::filesystem::exists(st))
-    throw ReplayError(path + ": cannot open: " +
+    throw RecordingError(path + ": cannot open: " +
                       (ec ? ec.message() : std::string(std::strerror(ENOENT))));
-  if (!std::filesystem::is_regular_file(st)) throw ReplayError(path + ": not a regular file");
+  if (!std::filesystem::is_regular_file(st)) throw RecordingError(path + ": not a regular file");
   std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) throw ReplayError(path + ": cannot open: " + std::strerror(errno));
+  if (!f) throw RecordingError(path + ": cannot open: " + std::strerror(errno));
   std::vector<unsigned char> data;
   unsigned char chunk[1 << 16];
   size_t got;
   while ((got = std::fread(chunk, 1, sizeof chunk, f)) > 0) data.insert(data.end(), chunk, chunk + got);
   const bool failed = std::ferror(f) != 0;
   std::fclose(f);
-  if (failed) throw ReplayError(path + ": read error");
-  return parse_replay(data, path);
+  if (failed) throw RecordingError(path + ": read error");
+  return parse_recording(data, path);
 }
 
 // ---- verification ----------------------------------------------------------------
@@ -647,13 +647,13 @@ struct Mismatch {
   }
 };
 
-std::string uav_name(const ReplayHeader& h, size_t i) {
+std::string uav_name(const RecordingHeader& h, size_t i) {
   const int t = int(i) < h.team_size[0] ? 0 : 1;
   const int unit = t == 0 ? int(i) : int(i) - h.team_size[0];
   return std::string(team_name(t)) + " uav " + std::to_string(unit);
 }
 
-std::string compare_frame(const ReplayHeader& h, size_t k, const ReplayFrame& f,
+std::string compare_frame(const RecordingHeader& h, size_t k, const RecordingFrame& f,
                           const WorldState& s) {
   Mismatch m;
   const std::string fr = "frame " + std::to_string(k);
@@ -716,7 +716,7 @@ std::string compare_frame(const ReplayHeader& h, size_t k, const ReplayFrame& f,
 
 }  // namespace
 
-std::string verify_replay(const Replay& r) {
+std::string verify_recording(const Recording& r) {
   if (r.frames.empty()) return "the replay has no frames";
   std::optional<Arena> arena;
   try {
@@ -772,9 +772,9 @@ std::string verify_replay(const Replay& r) {
 
 // ---- exports ---------------------------------------------------------------------
 
-std::string replay_to_json(const Replay& r) {
+std::string recording_to_json(const Recording& r) {
   using J = nlohmann::ordered_json;
-  const ReplayHeader& h = r.header;
+  const RecordingHeader& h = r.header;
   J out;
   out["format"] = "skyisle.replay.json";
   J& hj = out["header"];
@@ -796,7 +796,7 @@ std::string replay_to_json(const Replay& r) {
   text.pop_back();  // the closing '}'
   text += ",\n \"frames\": [\n";
   for (size_t fi = 0; fi < r.frames.size(); ++fi) {
-    const ReplayFrame& f = r.frames[fi];
+    const RecordingFrame& f = r.frames[fi];
     J fj;
     fj["step"] = f.step;
     J uavs = J::array();
@@ -865,10 +865,10 @@ std::string replay_to_json(const Replay& r) {
   return text;
 }
 
-std::string replay_to_csv(const Replay& r) {
+std::string recording_to_csv(const Recording& r) {
   std::string out = "step,team,slot,type,alive,x,y,heading,roll,speed,hp,missiles,radar,jammer,reward\n";
   const int n_red = r.header.team_size[0];
-  for (const ReplayFrame& f : r.frames) {
+  for (const RecordingFrame& f : r.frames) {
     for (size_t i = 0; i < f.uavs.size(); ++i) {
       const UavState& u = f.uavs[i];
       const int slot = u.team == 0 ? int(i) : int(i) - n_red;

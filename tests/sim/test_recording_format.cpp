@@ -1,4 +1,4 @@
-// tests/sim/test_replay_format.cpp — the binary layer under `.skyrep` (sim/replay.h):
+// tests/sim/test_recording_format.cpp — the binary layer under `.skyrep` (sim/recording.h):
 // CRC-32, little-endian field coding, and the reader's framing checks (magic,
 // version, truncation, checksum, absurd lengths) on hand-built byte streams, so
 // they hold independently of the arena.
@@ -10,7 +10,7 @@
 
 #include "sim/binary_io.h"
 #include "sim/crc32.h"
-#include "sim/replay.h"
+#include "sim/recording.h"
 
 namespace skyisle::sim {
 namespace {
@@ -113,8 +113,8 @@ std::vector<unsigned char> framed_file(int frames, size_t payload, bool with_tra
 
 std::string parse_error(const std::vector<unsigned char>& bytes) {
   try {
-    parse_replay(bytes, "t.skyrep");
-  } catch (const ReplayError& e) {
+    parse_recording(bytes, "t.skyrep");
+  } catch (const RecordingError& e) {
     return e.what();
   }
   return "";
@@ -125,7 +125,7 @@ void set_u32(std::vector<unsigned char>& b, size_t at, uint32_t v) {
 }
 void fix_crc(std::vector<unsigned char>& b) { set_u32(b, b.size() - 4, crc32(b.data(), b.size() - 4)); }
 
-TEST(ReplayFraming, WellFramedFileReachesTheContentChecks) {
+TEST(RecordingFraming, WellFramedFileReachesTheContentChecks) {
   const auto b = framed_file(5, 40);
   const std::string e = parse_error(b);
   // Framing and CRC are fine, so the first complaint is the empty header object.
@@ -135,7 +135,7 @@ TEST(ReplayFraming, WellFramedFileReachesTheContentChecks) {
 
 // Absurdly nested header or trailer JSON is refused by a pre-scan, before the
 // recursive parser sees it; a string full of brackets is not nesting.
-TEST(ReplayFraming, DeeplyNestedJsonIsRefusedBeforeParsing) {
+TEST(RecordingFraming, DeeplyNestedJsonIsRefusedBeforeParsing) {
   const std::string deep = std::string(100000, '[') + std::string(100000, ']');
   std::string e = parse_error(framed_file(2, 8, true, deep));
   EXPECT_NE(e.find("header JSON is nested deeper than 40 levels"), std::string::npos) << e;
@@ -144,7 +144,7 @@ TEST(ReplayFraming, DeeplyNestedJsonIsRefusedBeforeParsing) {
   EXPECT_NE(e.find("header.format: missing"), std::string::npos) << e;
 }
 
-TEST(ReplayFraming, EveryTruncationIsReported) {
+TEST(RecordingFraming, EveryTruncationIsReported) {
   const auto b = framed_file(6, 37);
   ASSERT_EQ(b.size(), 16u + 2u + 6u * (5u + 37u) + 5u + 16u);
   for (size_t cut = 1; cut < b.size(); ++cut) {
@@ -155,7 +155,7 @@ TEST(ReplayFraming, EveryTruncationIsReported) {
   EXPECT_EQ(parse_error({}), "t.skyrep: empty file, not a skyisle replay");
 }
 
-TEST(ReplayFraming, TruncationMessageNamesByteAndFrame) {
+TEST(RecordingFraming, TruncationMessageNamesByteAndFrame) {
   auto b = framed_file(6, 37);
   // Cut in the middle of frame 3 (0-based): header 18 bytes + 3 whole records + 10.
   const size_t cut = 18 + 3 * 42 + 10;
@@ -168,7 +168,7 @@ TEST(ReplayFraming, TruncationMessageNamesByteAndFrame) {
   EXPECT_NE(parse_error(b).find("after 4 frames without a trailer record"), std::string::npos);
 }
 
-TEST(ReplayFraming, FlippedByteIsAChecksumMismatch) {
+TEST(RecordingFraming, FlippedByteIsAChecksumMismatch) {
   auto b = framed_file(6, 37);
   const uint32_t good = crc32(b.data(), b.size() - 4);
   b[18 + 2 * 42 + 5 + 11] ^= 0x10;  // inside frame 2's payload
@@ -179,7 +179,7 @@ TEST(ReplayFraming, FlippedByteIsAChecksumMismatch) {
   EXPECT_EQ(parse_error(b), expect);
 }
 
-TEST(ReplayFraming, AnyFlippedByteIsAnError) {
+TEST(RecordingFraming, AnyFlippedByteIsAnError) {
   const auto good = framed_file(4, 23);
   for (size_t i = 0; i < good.size(); ++i) {
     for (unsigned char bit : {0x01, 0x80}) {
@@ -190,7 +190,7 @@ TEST(ReplayFraming, AnyFlippedByteIsAnError) {
   }
 }
 
-TEST(ReplayFraming, BadMagicAndVersion) {
+TEST(RecordingFraming, BadMagicAndVersion) {
   auto b = framed_file(2, 10);
   auto m = b;
   m[0] = 'X';
@@ -202,7 +202,7 @@ TEST(ReplayFraming, BadMagicAndVersion) {
   EXPECT_EQ(parse_error(v), "t.skyrep: unsupported format version 7 (this build reads 1)");
 }
 
-TEST(ReplayFraming, HugeLengthsAreErrorsNotAllocations) {
+TEST(RecordingFraming, HugeLengthsAreErrorsNotAllocations) {
   auto h = framed_file(2, 10);
   set_u32(h, 12, 0xFFFFFFFFu);  // header length
   EXPECT_NE(parse_error(h).find("declares 4294967295 bytes"), std::string::npos) << parse_error(h);
@@ -217,7 +217,7 @@ TEST(ReplayFraming, HugeLengthsAreErrorsNotAllocations) {
       << parse_error(t);
 }
 
-TEST(ReplayFraming, GarbageAfterTrailerAndFrameCount) {
+TEST(RecordingFraming, GarbageAfterTrailerAndFrameCount) {
   auto b = framed_file(2, 10);
   b.push_back(0);
   EXPECT_NE(parse_error(b).find("1 bytes after the trailer record"), std::string::npos);

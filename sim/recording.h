@@ -1,4 +1,4 @@
-// sim/replay.h — the `.skyrep` episode recording. Binary, little-endian,
+// sim/recording.h — the `.skyrep` episode recording. Binary, little-endian,
 // every field serialised explicitly (sim/binary_io.h; never a struct memcpy).
 //   0  8  magic "SKYREP\0\1"
 //   8  4  u32 format version (1)
@@ -15,14 +15,14 @@
 //       last_seen_step; u8 passive; f32 passive_bearing; i16 passive_unit};
 //       u16 A x action {f32 roll_rate,thrust; i16 radar,jammer,attack} -- the actions
 //       that PRODUCED this frame (A = 0 in frame 0, U after), moved to the previous
-//       ReplayFrame on read; u16 R (0 or U) x f32 reward; u32 E x event {u8 type,
+//       RecordingFrame on read; u16 R (0 or U) x f32 reward; u32 E x event {u8 type,
 //       team; i16 unit,target; f32 value}; i8 capture_holder; f32 capture_progress;
 //       u8 contested; i8 captured_by.
 //   'E' trailer, last: u32 length + metrics JSON {"red":{EpisodeMetrics},"blue":{..},
 //       "winner"}, u8 terminated, u8 truncated, u32 frame count, u32 CRC-32 (IEEE)
 //       of every byte of the file before it.
 // The writer streams to PATH.tmp and renames on finish, so PATH exists only complete.
-// A truncated or corrupted file gives a ReplayError naming the file and offset;
+// A truncated or corrupted file gives a RecordingError naming the file and offset;
 // every length and count is checked against the bytes present before allocating.
 #pragma once
 #include <cstdint>
@@ -40,12 +40,12 @@
 
 namespace skyisle::sim {
 
-class ReplayError : public std::runtime_error {
+class RecordingError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
 
-struct ReplayHeader {
+struct RecordingHeader {
   uint32_t format_version = 1;
   std::string skyisle_version;
   Scenario scenario;
@@ -55,7 +55,7 @@ struct ReplayHeader {
   int team_size[2] = {0, 0};
 };
 
-struct ReplayFrame {
+struct RecordingFrame {
   int step = 0;                   // state after `step` steps (0 = initial)
   std::vector<UavState> uavs;
   std::vector<Track> tracks[2];
@@ -68,9 +68,9 @@ struct ReplayFrame {
   int captured_by = -1;
 };
 
-struct Replay {
-  ReplayHeader header;
-  std::vector<ReplayFrame> frames;
+struct Recording {
+  RecordingHeader header;
+  std::vector<RecordingFrame> frames;
   EpisodeMetrics metrics[2];
   bool terminated = false, truncated = false;
 };
@@ -78,12 +78,12 @@ struct Replay {
 // Streams an episode to disk: open at reset, add_step after each Arena::step,
 // finish at the end. Writes to PATH.tmp and renames on finish, so a crash never
 // leaves a half-written PATH.
-class ReplayWriter {
+class RecordingWriter {
  public:
-  ReplayWriter() = default;
-  ~ReplayWriter();
-  ReplayWriter(const ReplayWriter&) = delete;
-  ReplayWriter& operator=(const ReplayWriter&) = delete;
+  RecordingWriter() = default;
+  ~RecordingWriter();
+  RecordingWriter(const RecordingWriter&) = delete;
+  RecordingWriter& operator=(const RecordingWriter&) = delete;
 
   // Writes the header and frame 0 (the arena's state just after reset).
   void open(const std::string& path, const Arena& arena, const std::string& red_policy,
@@ -103,15 +103,15 @@ class ReplayWriter {
   void write_frame(const Arena& arena, std::span<const UavAction> actions);
 };
 
-Replay read_replay(const std::string& path);   // throws ReplayError
+Recording read_recording(const std::string& path);   // throws RecordingError
 // The same on bytes in memory; `source` names them in messages.
-Replay parse_replay(std::span<const unsigned char> bytes, const std::string& source);
+Recording parse_recording(std::span<const unsigned char> bytes, const std::string& source);
 
 // Re-simulates from the header's seed and the recorded actions; returns an empty
 // string when every frame's state matches bit for bit, else the first mismatch.
-std::string verify_replay(const Replay& r);
+std::string verify_recording(const Recording& r);
 
-std::string replay_to_json(const Replay& r);
-std::string replay_to_csv(const Replay& r);    // one row per uav per frame
+std::string recording_to_json(const Recording& r);
+std::string recording_to_csv(const Recording& r);    // one row per uav per frame
 
 }  // namespace skyisle::sim

@@ -1,4 +1,4 @@
-// python/src/bind_replay.cpp — .skyrep replays (sim/replay.h) as numpy arrays:
+// python/src/bind_recording.cpp — .skyrep replays (sim/recording.h) as numpy arrays:
 // one (frames, uavs) array per UAV field, (frames, enemies) per track field and
 // team, the actions as ACTION_DTYPE, the events as flat columns with their frame.
 #include <pybind11/stl.h>
@@ -9,18 +9,18 @@
 
 #include "python/src/bindings.h"
 #include "python/src/convert.h"
-#include "sim/replay.h"
+#include "sim/recording.h"
 
 namespace skyisle::py {
 namespace {
 
 // Shares one parsed replay between the reader and verify()/render_frame.
-struct ReplayHandle {
-  std::shared_ptr<sim::Replay> replay;
+struct RecordingHandle {
+  std::shared_ptr<sim::Recording> replay;
 };
 
 template <class T, class F>
-pyb::array_t<T> column(const sim::Replay& r, size_t width, F&& get) {
+pyb::array_t<T> column(const sim::Recording& r, size_t width, F&& get) {
   const size_t F_ = r.frames.size();
   pyb::array_t<T> out({pyb::ssize_t(F_), pyb::ssize_t(width)});
   T* o = out.mutable_data();
@@ -29,9 +29,9 @@ pyb::array_t<T> column(const sim::Replay& r, size_t width, F&& get) {
   return out;
 }
 
-pyb::dict replay_arrays(const sim::Replay& r) {
+pyb::dict recording_arrays(const sim::Recording& r) {
   pyb::dict d;
-  const sim::ReplayHeader& h = r.header;
+  const sim::RecordingHeader& h = r.header;
   pyb::dict hd;
   hd["format_version"] = h.format_version;
   hd["skyisle_version"] = h.skyisle_version;
@@ -45,7 +45,7 @@ pyb::dict replay_arrays(const sim::Replay& r) {
   d["truncated"] = r.truncated;
   d["metrics"] = pyb::dict(pyb::arg("red") = metrics_dict(r.metrics[0]), pyb::arg("blue") = metrics_dict(r.metrics[1]));
   const size_t U = size_t(h.team_size[0] + h.team_size[1]);
-  for (const sim::ReplayFrame& f : r.frames)
+  for (const sim::RecordingFrame& f : r.frames)
     if (f.uavs.size() != U) throw pyb::value_error("replay frame " + std::to_string(f.step) + ": uav count differs from the header");
   const size_t F = r.frames.size();
   {
@@ -54,7 +54,7 @@ pyb::dict replay_arrays(const sim::Replay& r) {
     d["step"] = steps;
   }
   pyb::dict u;
-  using Fr = sim::ReplayFrame;
+  using Fr = sim::RecordingFrame;
 #define SKYISLE_UAV_COL(T, name, expr) u[name] = column<T>(r, U, [](const Fr& f, size_t i) { return T(f.uavs[i].expr); })
   SKYISLE_UAV_COL(float, "x", x);
   SKYISLE_UAV_COL(float, "y", y);
@@ -76,7 +76,7 @@ pyb::dict replay_arrays(const sim::Replay& r) {
   pyb::dict tracks;
   for (int t = 0; t < 2; ++t) {
     const size_t T = size_t(h.team_size[1 - t]);
-    for (const sim::ReplayFrame& f : r.frames)
+    for (const sim::RecordingFrame& f : r.frames)
       if (f.tracks[t].size() != T) throw pyb::value_error("replay frame " + std::to_string(f.step) + ": track count differs from the header");
     pyb::dict k;
 #define SKYISLE_TRACK_COL(Ty, name, expr) \
@@ -147,27 +147,27 @@ pyb::dict replay_arrays(const sim::Replay& r) {
 }  // namespace
 
 // Used by bind_render.cpp.
-std::shared_ptr<sim::Replay> replay_of(const pyb::object& handle) { return handle.cast<ReplayHandle&>().replay; }
+std::shared_ptr<sim::Recording> recording_of(const pyb::object& handle) { return handle.cast<RecordingHandle&>().replay; }
 
-void bind_replay(pybind11::module_& m) {
-  pyb::class_<ReplayHandle>(m, "ReplayHandle")
-      .def("arrays", [](const ReplayHandle& h) { return replay_arrays(*h.replay); })
+void bind_recording(pybind11::module_& m) {
+  pyb::class_<RecordingHandle>(m, "RecordingHandle")
+      .def("arrays", [](const RecordingHandle& h) { return recording_arrays(*h.replay); })
       .def("verify",
-           [](const ReplayHandle& h) {
+           [](const RecordingHandle& h) {
              pyb::gil_scoped_release nogil;
-             return sim::verify_replay(*h.replay);
+             return sim::verify_recording(*h.replay);
            })
-      .def("to_json", [](const ReplayHandle& h) { return sim::replay_to_json(*h.replay); })
-      .def("to_csv", [](const ReplayHandle& h) { return sim::replay_to_csv(*h.replay); })
-      .def_property_readonly("num_frames", [](const ReplayHandle& h) { return h.replay->frames.size(); });
-  m.def("read_replay",
+      .def("to_json", [](const RecordingHandle& h) { return sim::recording_to_json(*h.replay); })
+      .def("to_csv", [](const RecordingHandle& h) { return sim::recording_to_csv(*h.replay); })
+      .def_property_readonly("num_frames", [](const RecordingHandle& h) { return h.replay->frames.size(); });
+  m.def("read_recording",
         [](const std::string& path) {
-          auto r = std::make_shared<sim::Replay>();
+          auto r = std::make_shared<sim::Recording>();
           {
             pyb::gil_scoped_release nogil;
-            *r = sim::read_replay(path);
+            *r = sim::read_recording(path);
           }
-          return ReplayHandle{r};
+          return RecordingHandle{r};
         },
         pyb::arg("path"));
 }
