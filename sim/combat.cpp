@@ -15,11 +15,10 @@ AttackCheck check_attack(const UavState& attacker, int attack, int enemy_count,
   if (!track->seen) return AttackCheck::NotInPicture;
   const double dx = double(target->x) - attacker.x;
   const double dy = double(target->y) - attacker.y;
-  const double d2 = dx * dx + dy * dy;
-  if (d2 > c.weapon_range * c.weapon_range) return AttackCheck::OutOfRange;
-  if (c.attack_cone < kPi && d2 > 0.0) {
-    const double off = wrap_angle(std::atan2(dy, dx) - double(attacker.heading));
-    if (std::abs(off) > c.attack_cone) return AttackCheck::OutOfCone;
+  switch (attack_envelope(dx, dy, double(attacker.heading), c.weapon_range, c.attack_cone)) {
+    case Envelope::OutOfRange: return AttackCheck::OutOfRange;
+    case Envelope::OutOfCone: return AttackCheck::OutOfCone;
+    case Envelope::Inside: break;
   }
   if (attacker.missiles <= 0) return AttackCheck::NoMissiles;
   if (attacker.cooldown > 0) return AttackCheck::Cooldown;

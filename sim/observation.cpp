@@ -217,6 +217,10 @@ void write_observation(const Scenario& s, const WorldState& ws, const Observatio
       dst[EN[Enemy::cos_rel_heading]] = float(ct * ch + st * sh);
       dst[EN[Enemy::sin_rel_heading]] = float(st * ch - ct * sh);
       if (fighter && can_fire) {
+        // The attack envelope of sim/combat.h (attack_envelope) on the team picture,
+        // with the cone tested on the cosine of the body-frame bearing computed above
+        // instead of on the angle: the two round differently at the cone's edge, and
+        // the observation must stay bit for bit what the trained policies were given.
         const double d2 = dx * dx + dy * dy;
         bool ok = d2 <= c.weapon_range * c.weapon_range;
         if (ok && c.attack_cone < kPi && d2 > 0.0) {

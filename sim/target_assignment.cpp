@@ -9,6 +9,10 @@ namespace skyisle::sim {
 
 bool can_fire(const AssignShooter& s, Vec2 target, const AssignParams& p) {
   if (!s.active || s.missiles <= 0 || s.cooldown > 0) return false;  // else a failed attack (-1)
+  // The attack envelope of sim/combat.h (attack_envelope), tested on the distance
+  // instead of its square and with a 1e-9 u co-location tolerance: at the range's
+  // edge the two forms round differently, and the rule policy's choices must stay
+  // bit for bit what they were.
   const Vec2 d = target - s.pos;
   const double dist = length(d);
   if (dist > p.weapon_range) return false;
