@@ -40,6 +40,7 @@ set(SIM_POLICY_SOURCES
 # Recorder and .skyrep recordings (the files users call replays).
 set(SIM_RECORDING_SOURCES
   recording.cpp
+  recording_fields.cpp
   crc32.cpp
 )
 

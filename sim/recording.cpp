@@ -1,5 +1,6 @@
 // sim/recording.cpp — the `.skyrep` recorder, reader, verifier and exporters.
-// The byte layout is documented at the top of sim/recording.h; this file is the one
+// The byte layout is documented at the top of sim/recording.h (the per-item fields
+// are the table of sim/recording_fields.h); this file is the one
 // place that writes or reads it. Reading is two passes: first the framing (record
 // tags and lengths, checked against the file size before anything is allocated)
 // and the trailer's CRC-32, then the contents. So a truncated file is reported as
@@ -22,6 +23,7 @@
 #include "sim/binary_io.h"
 #include "sim/crc32.h"
 #include "sim/json_depth.h"
+#include "sim/recording_fields.h"
 
 namespace skyisle::sim {
 namespace {
@@ -35,19 +37,12 @@ constexpr size_t kRecordHeaderBytes = 5;  // tag + u32 payload length
 // Trailer payload without its metrics JSON: u32 json length, u8 terminated,
 // u8 truncated, u32 frame count, u32 crc.
 constexpr size_t kTrailerFixedBytes = 4 + 1 + 1 + 4 + 4;
-// Serialised sizes of the per-item blocks of a frame record (see replay.h).
-constexpr size_t kUavBytes = 6 * 4 + 3 + 4 * 2 + 4 + 2;       // 41
-constexpr size_t kTrackBytes = 1 + 3 * 4 + 2 + 2 + 1 + 4 + 2;  // 24
-constexpr size_t kActionBytes = 2 * 4 + 3 * 2;                 // 14
-constexpr size_t kEventBytes = 1 + 1 + 2 + 2 + 4;              // 10
-constexpr size_t kCaptureBytes = 1 + 4 + 1 + 1;                // 7
 // Frames are flushed to the .tmp in batches so a killed process leaves a
 // readable (truncated) prefix without paying a syscall per step.
 constexpr uint32_t kFlushEveryFrames = 64;
 constexpr int kMaxTeamSize = 4096;  // far beyond the 50 v 50 target; bounds allocations
 
 constexpr uint8_t kMaxEventType = uint8_t(EventType::Captured);
-
 
 // Shortest text that reads back to the same float (C++17 to_chars), so exports
 // are exact and readable ("0.3", not "0.30000001192092896").
@@ -75,32 +70,71 @@ std::string hex32(uint32_t v) {
   return b;
 }
 
-// ---- serialisation of the pieces of a frame --------------------------------
+// ---- the pieces of a frame, walked along their rows (sim/recording_fields.h) ----
 
-void write_uav(ByteWriter& w, const UavState& u) {
-  w.f32(u.x); w.f32(u.y); w.f32(u.heading); w.f32(u.roll); w.f32(u.speed); w.f32(u.hp);
-  w.u8(uint8_t(u.type)); w.u8(u.team); w.u8(u.alive ? 1 : 0);
-  w.i16(u.missiles); w.i16(u.cooldown); w.i16(u.radar); w.i16(u.jammer);
-  w.f32(u.radar_range);
-  w.i16(u.death_step);
+void write_wire(ByteWriter& w, Wire type, WireValue v) {
+  switch (type) {
+    case Wire::U8: w.u8(uint8_t(v.i)); return;
+    case Wire::I8: w.i8(int8_t(v.i)); return;
+    case Wire::I16: w.i16(int16_t(v.i)); return;
+    case Wire::F32: w.f32(v.f); return;
+  }
 }
 
-void write_track(ByteWriter& w, const Track& t) {
-  w.u8(t.seen ? 1 : 0);
-  w.f32(t.x); w.f32(t.y); w.f32(t.heading);
-  w.i16(t.radar); w.i16(t.last_seen_step);
-  w.u8(t.passive ? 1 : 0);
-  w.f32(t.passive_bearing);
-  w.i16(t.passive_unit);
+WireValue read_wire(ByteReader& r, Wire type) {
+  WireValue v;
+  switch (type) {
+    case Wire::U8: v.i = r.u8(); break;
+    case Wire::I8: v.i = r.i8(); break;
+    case Wire::I16: v.i = r.i16(); break;
+    case Wire::F32: v.f = r.f32(); break;
+  }
+  return v;
 }
 
-void write_action(ByteWriter& w, const UavAction& a) {
-  w.f32(a.roll_rate); w.f32(a.thrust);
-  w.i16(a.radar); w.i16(a.jammer); w.i16(a.attack);
+template <class S>
+void write_item(ByteWriter& w, std::span<const RecordingField<S>> rows, const S& item) {
+  for (const RecordingField<S>& f : rows) write_wire(w, f.wire, f.access.get(item));
 }
 
-void write_event(ByteWriter& w, const Event& e) {
-  w.u8(uint8_t(e.type)); w.u8(e.team); w.i16(e.unit); w.i16(e.target); w.f32(e.value);
+// Whether the reader accepts `v` in a field checked by `c`; `slot_team` is the
+// team owning the item's slot (UAVs only).
+bool accepted(Check c, int64_t v, int slot_team) {
+  switch (c) {
+    case Check::None: return true;
+    case Check::Flag:
+    case Check::UavType:
+    case Check::Team: return v <= 1;
+    case Check::SlotTeam: return v == slot_team;
+    case Check::EventType: return v <= kMaxEventType;
+  }
+  return false;
+}
+
+template <class S>
+std::string refusal(const RecordingField<S>& f, int64_t v, int slot_team) {
+  const std::string name = f.name, x = std::to_string(v);
+  switch (f.check) {
+    case Check::Flag: return name + " flag " + x;
+    case Check::UavType: return name + " " + x + " is not 0 or 1";
+    case Check::SlotTeam: return name + " " + x + " in a " + team_name(slot_team) + " slot";
+    case Check::EventType: return name + " " + x + " is unknown";
+    case Check::None:
+    case Check::Team: break;
+  }
+  return name + " " + x;
+}
+
+// Reads one item into `item`; returns what is wrong with its first refused
+// field, or "" when every field is accepted.
+template <class S>
+std::string read_item(ByteReader& r, std::span<const RecordingField<S>> rows, S& item, int slot_team = -1) {
+  for (const RecordingField<S>& f : rows) {
+    const WireValue v = read_wire(r, f.wire);
+    if (!accepted(f.check, v.i, slot_team)) return refusal(f, v.i, slot_team);
+    f.access.set(item, v);
+  }
+  return {};
 }
 
 nlohmann::ordered_json metrics_to_json(const EpisodeMetrics& m) {
@@ -190,15 +224,19 @@ EpisodeMetrics metrics_from_json(const Source& src, const nlohmann::json& j, con
 // trailer's metrics 3. Deeper text is refused before parsing (sim/json_depth.h).
 constexpr int kMaxHeaderDepth = 40, kMaxTrailerDepth = 8;
 
-RecordingHeader decode_header(const Source& src, std::string_view text) {
-  if (json_depth(text) > kMaxHeaderDepth)
-    src.fail("header JSON is nested deeper than " + std::to_string(kMaxHeaderDepth) + " levels");
-  nlohmann::json j;
+// Parses the JSON text `what` ("header JSON") of the file, at most `max_depth` deep.
+nlohmann::json parse_json_text(const Source& src, std::string_view text, int max_depth, const char* what) {
+  if (json_depth(text) > max_depth)
+    src.fail(std::string(what) + " is nested deeper than " + std::to_string(max_depth) + " levels");
   try {
-    j = nlohmann::json::parse(text);
+    return nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& e) {
-    src.fail(std::string("header JSON does not parse: ") + e.what());
+    src.fail(std::string(what) + " does not parse: " + e.what());
   }
+}
+
+RecordingHeader decode_header(const Source& src, std::string_view text) {
+  const nlohmann::json j = parse_json_text(src, text, kMaxHeaderDepth, "header JSON");
   if (!j.is_object()) src.fail("header: expected a JSON object");
   RecordingHeader h;
   if (str_field(src, j, "header", "format") != "skyisle.replay")
@@ -258,25 +296,12 @@ void decode_frame(const Source& src, ByteReader& r, size_t index, const Recordin
   const uint16_t n_uavs = r.u16();
   if (n_uavs != n_total)
     bad(std::to_string(n_uavs) + " UAVs where the header's teams have " + std::to_string(n_total));
-  r.need(size_t(n_uavs) * kUavBytes);
+  r.need(size_t(n_uavs) * item_bytes(recording_uav_fields()));
   f.uavs.resize(n_uavs);
   for (int i = 0; i < n_uavs; ++i) {
-    UavState& u = f.uavs[size_t(i)];
-    u.x = r.f32(); u.y = r.f32(); u.heading = r.f32(); u.roll = r.f32(); u.speed = r.f32();
-    u.hp = r.f32();
-    const uint8_t type = r.u8(), team = r.u8(), alive = r.u8();
-    const uint8_t expected_team = i < h.team_size[0] ? 0 : 1;
-    if (type > 1) bad("uav " + std::to_string(i) + ": type " + std::to_string(type) + " is not 0 or 1");
-    if (team != expected_team)
-      bad("uav " + std::to_string(i) + ": team " + std::to_string(team) + " in a " +
-          team_name(expected_team) + " slot");
-    if (alive > 1) bad("uav " + std::to_string(i) + ": alive flag " + std::to_string(alive));
-    u.type = UavType(type);
-    u.team = team;
-    u.alive = alive != 0;
-    u.missiles = r.i16(); u.cooldown = r.i16(); u.radar = r.i16(); u.jammer = r.i16();
-    u.radar_range = r.f32();
-    u.death_step = r.i16();
+    const int slot_team = i < h.team_size[0] ? 0 : 1;
+    if (std::string p = read_item(r, recording_uav_fields(), f.uavs[size_t(i)], slot_team); !p.empty())
+      bad("uav " + std::to_string(i) + ": " + p);
   }
   for (int t = 0; t < 2; ++t) {
     const uint16_t n = r.u16();
@@ -284,28 +309,22 @@ void decode_frame(const Source& src, ByteReader& r, size_t index, const Recordin
     if (n != enemies)
       bad(std::string(team_name(t)) + " picture holds " + std::to_string(n) +
           " tracks where the enemy has " + std::to_string(enemies) + " UAVs");
-    r.need(size_t(n) * kTrackBytes);
+    r.need(size_t(n) * item_bytes(recording_track_fields()));
     f.tracks[t].resize(n);
-    for (Track& k : f.tracks[t]) {
-      k.seen = r.u8() != 0;
-      k.x = r.f32(); k.y = r.f32(); k.heading = r.f32();
-      k.radar = r.i16(); k.last_seen_step = r.i16();
-      k.passive = r.u8() != 0;
-      k.passive_bearing = r.f32();
-      k.passive_unit = r.i16();
-    }
+    for (size_t e = 0; e < n; ++e)
+      if (std::string p = read_item(r, recording_track_fields(), f.tracks[t][e]); !p.empty())
+        bad(std::string(team_name(t)) + " track of enemy " + std::to_string(e) + ": " + p);
   }
   const uint16_t n_actions = r.u16();
   const int want_actions = index == 0 ? 0 : n_total;
   if (n_actions != want_actions)
     bad(std::to_string(n_actions) + " actions where " + std::to_string(want_actions) +
         " were expected");
-  r.need(size_t(n_actions) * kActionBytes);
+  r.need(size_t(n_actions) * item_bytes(recording_action_fields()));
   produced_by.resize(n_actions);
-  for (UavAction& a : produced_by) {
-    a.roll_rate = r.f32(); a.thrust = r.f32();
-    a.radar = r.i16(); a.jammer = r.i16(); a.attack = r.i16();
-  }
+  for (size_t i = 0; i < n_actions; ++i)
+    if (std::string p = read_item(r, recording_action_fields(), produced_by[i]); !p.empty())
+      bad("action " + std::to_string(i) + ": " + p);
   const uint16_t n_rewards = r.u16();
   if (n_rewards != 0 && n_rewards != n_total)
     bad(std::to_string(n_rewards) + " rewards where 0 or " + std::to_string(n_total) +
@@ -315,27 +334,18 @@ void decode_frame(const Source& src, ByteReader& r, size_t index, const Recordin
   for (float& x : f.rewards) x = r.f32();
   const uint32_t n_events = r.u32();
   // Checked against the bytes present before resize: a forged count cannot allocate.
-  if (size_t(n_events) > r.remaining() / kEventBytes)
+  if (size_t(n_events) > r.remaining() / item_bytes(recording_event_fields()))
     bad(std::to_string(n_events) + " events do not fit in the record");
   f.events.resize(n_events);
   for (Event& e : f.events) {
-    const uint8_t type = r.u8();
-    if (type > kMaxEventType) bad("event type " + std::to_string(type) + " is unknown");
-    e.type = EventType(type);
-    e.team = r.u8();
-    if (e.team > 1) bad("event team " + std::to_string(e.team));
-    e.unit = r.i16();
-    e.target = r.i16();
-    e.value = r.f32();
+    if (std::string p = read_item(r, recording_event_fields(), e); !p.empty()) bad("event " + p);
     if (e.unit < -1 || e.unit >= h.team_size[e.team] || e.target < -1 ||
         e.target >= h.team_size[other_team(e.team)])
       bad(std::string("event ") + event_name(e.type) + " names unit " + std::to_string(e.unit) +
           " / target " + std::to_string(e.target) + " outside the teams");
   }
-  f.capture_holder = r.i8();
-  f.capture_progress = r.f32();
-  f.contested = r.u8() != 0;
-  f.captured_by = r.i8();
+  if (std::string p = read_item(r, recording_capture_fields<RecordingFrame>(), f); !p.empty())
+    bad("capture " + p);
   if (f.capture_holder < -1 || f.capture_holder > 1 || f.captured_by < -1 || f.captured_by > 1)
     bad("capture holder/captured_by outside -1..1");
   if (!r.at_end()) bad(std::to_string(r.remaining()) + " unread bytes at the end of the record");
@@ -369,22 +379,19 @@ void RecordingWriter::write_frame(const Arena& arena, std::span<const UavAction>
   w.u32(0);  // payload length, patched below
   w.i32(s.step);
   w.u16(uint16_t(s.uavs.size()));
-  for (const UavState& u : s.uavs) write_uav(w, u);
+  for (const UavState& u : s.uavs) write_item(w, recording_uav_fields(), u);
   for (int t = 0; t < 2; ++t) {
     w.u16(uint16_t(s.tracks[t].size()));
-    for (const Track& k : s.tracks[t]) write_track(w, k);
+    for (const Track& k : s.tracks[t]) write_item(w, recording_track_fields(), k);
   }
   w.u16(uint16_t(actions.size()));
-  for (const UavAction& a : actions) write_action(w, a);
+  for (const UavAction& a : actions) write_item(w, recording_action_fields(), a);
   // The arena may leave the reward vector empty before the first step.
   w.u16(uint16_t(s.reward.size()));
   for (float x : s.reward) w.f32(x);
   w.u32(uint32_t(s.events.size()));
-  for (const Event& e : s.events) write_event(w, e);
-  w.i8(int8_t(s.capture_holder));
-  w.f32(s.capture_progress);
-  w.u8(s.contested ? 1 : 0);
-  w.i8(int8_t(s.captured_by));
+  for (const Event& e : s.events) write_item(w, recording_event_fields(), e);
+  write_item(w, recording_capture_fields<WorldState>(), s);
   w.patch_u32(1, uint32_t(buf_.size() - kRecordHeaderBytes));
   put(buf_.data(), buf_.size());
   ++frames_;
@@ -405,9 +412,10 @@ void RecordingWriter::open(const std::string& path, const Arena& arena,
   crc_ = 0;
   frames_ = 0;
   const size_t n = s.uavs.size();
-  const size_t frame_bytes = kRecordHeaderBytes + 4 + 2 + n * kUavBytes +
-                             2 * (2 + n * kTrackBytes) + 2 + n * kActionBytes + 2 + n * 4 + 4 +
-                             16 * n * kEventBytes + kCaptureBytes;
+  const size_t uav = item_bytes(recording_uav_fields()), track = item_bytes(recording_track_fields()),
+               action = item_bytes(recording_action_fields()), event = item_bytes(recording_event_fields());
+  const size_t frame_bytes = kRecordHeaderBytes + 4 + 2 + n * uav + 2 * (2 + n * track) + 2 + n * action +
+                             2 + n * 4 + 4 + 16 * n * event + item_bytes(recording_capture_fields<WorldState>());
   // Reserved once; clear() keeps capacity, so add_step does not allocate unless a
   // step has more than 16 events per UAV.
   buf_.reserve(std::max<size_t>(frame_bytes, 1 << 16));
@@ -586,14 +594,7 @@ Recording parse_recording(std::span<const unsigned char> bytes, const std::strin
   if (n_frames != frame_at.size())
     src.corrupt(trailer_at, "trailer says " + std::to_string(n_frames) + " frames, the file holds " +
                                 std::to_string(frame_at.size()));
-  if (json_depth(mtext) > kMaxTrailerDepth)
-    src.fail("trailer metrics JSON is nested deeper than " + std::to_string(kMaxTrailerDepth) + " levels");
-  nlohmann::json mj;
-  try {
-    mj = nlohmann::json::parse(mtext);
-  } catch (const nlohmann::json::exception& e) {
-    src.fail(std::string("trailer metrics JSON does not parse: ") + e.what());
-  }
+  const nlohmann::json mj = parse_json_text(src, mtext, kMaxTrailerDepth, "trailer metrics JSON");
   if (!mj.is_object()) src.fail("trailer metrics: expected a JSON object");
   rep.metrics[0] = metrics_from_json(src, field(src, mj, "metrics", "red"), "metrics.red");
   rep.metrics[1] = metrics_from_json(src, field(src, mj, "metrics", "blue"), "metrics.blue");
@@ -645,6 +646,21 @@ struct Mismatch {
     msg = where + ": " + name + " recorded " + a + " but re-simulated " + b;
     return false;
   }
+  // Row k of `recorded_rows` and of `simulated_rows` are the same field.
+  template <class A, class B>
+  bool check_item(std::span<const RecordingField<A>> recorded_rows, const A& recorded,
+                  std::span<const RecordingField<B>> simulated_rows, const B& simulated) {
+    for (size_t k = 0; k < recorded_rows.size(); ++k) {
+      const RecordingField<A>& f = recorded_rows[k];
+      const WireValue a = f.access.get(recorded), b = simulated_rows[k].access.get(simulated);
+      if (!(f.wire == Wire::F32 ? check(f.name, a.f, b.f) : check(f.name, a.i, b.i))) return false;
+    }
+    return true;
+  }
+  template <class S>
+  bool check_item(std::span<const RecordingField<S>> rows, const S& recorded, const S& simulated) {
+    return check_item(rows, recorded, rows, simulated);
+  }
 };
 
 std::string uav_name(const RecordingHeader& h, size_t i) {
@@ -663,16 +679,7 @@ std::string compare_frame(const RecordingHeader& h, size_t k, const RecordingFra
   for (size_t i = 0; i < f.uavs.size(); ++i) {
     const UavState &a = f.uavs[i], &b = s.uavs[i];
     m.where = fr + ": " + uav_name(h, i);
-    if (!(m.check("x", a.x, b.x) && m.check("y", a.y, b.y) &&
-          m.check("heading", a.heading, b.heading) && m.check("roll", a.roll, b.roll) &&
-          m.check("speed", a.speed, b.speed) && m.check("hp", a.hp, b.hp) &&
-          m.check("type", int(a.type), int(b.type)) && m.check("team", a.team, b.team) &&
-          m.check("alive", a.alive, b.alive) && m.check("missiles", a.missiles, b.missiles) &&
-          m.check("cooldown", a.cooldown, b.cooldown) && m.check("radar", a.radar, b.radar) &&
-          m.check("jammer", a.jammer, b.jammer) &&
-          m.check("radar_range", a.radar_range, b.radar_range) &&
-          m.check("death_step", a.death_step, b.death_step)))
-      return m.msg;
+    if (!m.check_item(recording_uav_fields(), a, b)) return m.msg;
   }
   for (int t = 0; t < 2; ++t) {
     m.where = fr + ": " + team_name(t) + " picture";
@@ -680,13 +687,7 @@ std::string compare_frame(const RecordingHeader& h, size_t k, const RecordingFra
     for (size_t e = 0; e < f.tracks[t].size(); ++e) {
       const Track &a = f.tracks[t][e], &b = s.tracks[t][e];
       m.where = fr + ": " + team_name(t) + " track of enemy " + std::to_string(e);
-      if (!(m.check("seen", a.seen, b.seen) && m.check("x", a.x, b.x) && m.check("y", a.y, b.y) &&
-            m.check("heading", a.heading, b.heading) && m.check("radar", a.radar, b.radar) &&
-            m.check("last_seen_step", a.last_seen_step, b.last_seen_step) &&
-            m.check("passive", a.passive, b.passive) &&
-            m.check("passive_bearing", a.passive_bearing, b.passive_bearing) &&
-            m.check("passive_unit", a.passive_unit, b.passive_unit)))
-        return m.msg;
+      if (!m.check_item(recording_track_fields(), a, b)) return m.msg;
     }
   }
   m.where = fr;
@@ -700,16 +701,10 @@ std::string compare_frame(const RecordingHeader& h, size_t k, const RecordingFra
   for (size_t i = 0; i < f.events.size(); ++i) {
     const Event &a = f.events[i], &b = s.events[i];
     m.where = fr + ": event " + std::to_string(i) + " (" + event_name(a.type) + ")";
-    if (!(m.check("type", int(a.type), int(b.type)) && m.check("team", a.team, b.team) &&
-          m.check("unit", a.unit, b.unit) && m.check("target", a.target, b.target) &&
-          m.check("value", a.value, b.value)))
-      return m.msg;
+    if (!m.check_item(recording_event_fields(), a, b)) return m.msg;
   }
   m.where = fr + ": capture";
-  if (!(m.check("holder", f.capture_holder, s.capture_holder) &&
-        m.check("progress", f.capture_progress, s.capture_progress) &&
-        m.check("contested", f.contested, s.contested) &&
-        m.check("captured_by", f.captured_by, s.captured_by)))
+  if (!m.check_item(recording_capture_fields<RecordingFrame>(), f, recording_capture_fields<WorldState>(), s))
     return m.msg;
   return "";
 }
@@ -772,8 +767,60 @@ std::string verify_recording(const Recording& r) {
 
 // ---- exports ---------------------------------------------------------------------
 
+namespace {
+
+using J = nlohmann::ordered_json;
+
+// The team-local slot of UAV `index` of a frame whose unit is on `team`.
+int slot_of(int64_t team, size_t index, int n_red) { return team == 0 ? int(index) : int(index) - n_red; }
+
+template <class S>
+J json_value(const RecordingField<S>& f, WireValue v) {
+  switch (f.text) {
+    case Text::Number: return f.wire == Wire::F32 ? J(json_float(v.f)) : J(v.i);
+    case Text::Flag: return J(v.i != 0);
+    case Text::TeamName: return J(team_name(int(v.i)));
+    case Text::UavTypeName: return J(UavType(v.i) == UavType::Fighter ? "fighter" : "recon");
+    case Text::EventName: return J(event_name(EventType(v.i)));
+  }
+  return J();
+}
+
+template <class S>
+std::string csv_value(const RecordingField<S>& f, WireValue v) {
+  switch (f.text) {
+    case Text::Number: return f.wire == Wire::F32 ? fmt_float(v.f) : std::to_string(v.i);
+    case Text::Flag: return v.i != 0 ? "1" : "0";
+    case Text::TeamName: return team_name(int(v.i));
+    case Text::UavTypeName: return UavType(v.i) == UavType::Fighter ? "fighter" : "recon";
+    case Text::EventName: return event_name(EventType(v.i));
+  }
+  return "";
+}
+
+// One item as a JSON object, its fields in export order (recording_fields.h
+// Place); `index` and `n_red` give the slot that follows an Address field.
+template <class S>
+J item_json(std::span<const RecordingField<S>> rows, const S& item, size_t index = 0, int n_red = 0) {
+  J j = J::object();
+  for_each_in_export_order(rows, [&](const RecordingField<S>& f) {
+    const WireValue v = f.access.get(item);
+    j[f.name] = json_value(f, v);
+    if (f.place == Place::Address) j["slot"] = slot_of(v.i, index, n_red);
+  });
+  return j;
+}
+
+template <class S>
+J items_json(std::span<const RecordingField<S>> rows, const std::vector<S>& items) {
+  J a = J::array();
+  for (const S& item : items) a.push_back(item_json(rows, item));
+  return a;
+}
+
+}  // namespace
+
 std::string recording_to_json(const Recording& r) {
-  using J = nlohmann::ordered_json;
   const RecordingHeader& h = r.header;
   J out;
   out["format"] = "skyisle.replay.json";
@@ -800,63 +847,16 @@ std::string recording_to_json(const Recording& r) {
     J fj;
     fj["step"] = f.step;
     J uavs = J::array();
-    for (size_t i = 0; i < f.uavs.size(); ++i) {
-      const UavState& u = f.uavs[i];
-      uavs.push_back({{"team", team_name(u.team)},
-                      {"slot", u.team == 0 ? int(i) : int(i) - h.team_size[0]},
-                      {"type", u.type == UavType::Fighter ? "fighter" : "recon"},
-                      {"alive", u.alive},
-                      {"x", json_float(u.x)},
-                      {"y", json_float(u.y)},
-                      {"heading", json_float(u.heading)},
-                      {"roll", json_float(u.roll)},
-                      {"speed", json_float(u.speed)},
-                      {"hp", json_float(u.hp)},
-                      {"missiles", u.missiles},
-                      {"cooldown", u.cooldown},
-                      {"radar", u.radar},
-                      {"jammer", u.jammer},
-                      {"radar_range", json_float(u.radar_range)},
-                      {"death_step", u.death_step}});
-    }
+    for (size_t i = 0; i < f.uavs.size(); ++i)
+      uavs.push_back(item_json(recording_uav_fields(), f.uavs[i], i, h.team_size[0]));
     fj["uavs"] = std::move(uavs);
-    for (int t = 0; t < 2; ++t) {
-      J tr = J::array();
-      for (const Track& k : f.tracks[t])
-        tr.push_back({{"seen", k.seen},
-                      {"x", json_float(k.x)},
-                      {"y", json_float(k.y)},
-                      {"heading", json_float(k.heading)},
-                      {"radar", k.radar},
-                      {"last_seen_step", k.last_seen_step},
-                      {"passive", k.passive},
-                      {"passive_bearing", json_float(k.passive_bearing)},
-                      {"passive_unit", k.passive_unit}});
-      fj["tracks"][team_name(t)] = std::move(tr);
-    }
-    J acts = J::array();
-    for (const UavAction& a : f.actions)
-      acts.push_back({{"roll_rate", json_float(a.roll_rate)},
-                      {"thrust", json_float(a.thrust)},
-                      {"radar", a.radar},
-                      {"jammer", a.jammer},
-                      {"attack", a.attack}});
-    fj["actions"] = std::move(acts);
+    for (int t = 0; t < 2; ++t) fj["tracks"][team_name(t)] = items_json(recording_track_fields(), f.tracks[t]);
+    fj["actions"] = items_json(recording_action_fields(), f.actions);
     J rew = J::array();
     for (float x : f.rewards) rew.push_back(json_float(x));
     fj["rewards"] = std::move(rew);
-    J ev = J::array();
-    for (const Event& e : f.events)
-      ev.push_back({{"type", event_name(e.type)},
-                    {"team", team_name(e.team)},
-                    {"unit", e.unit},
-                    {"target", e.target},
-                    {"value", json_float(e.value)}});
-    fj["events"] = std::move(ev);
-    fj["capture"] = {{"holder", f.capture_holder},
-                     {"progress", json_float(f.capture_progress)},
-                     {"contested", f.contested},
-                     {"captured_by", f.captured_by}};
+    fj["events"] = items_json(recording_event_fields(), f.events);
+    fj["capture"] = item_json(recording_capture_fields<RecordingFrame>(), f);
     text += "  ";
     text += fj.dump();
     text += fi + 1 < r.frames.size() ? ",\n" : "\n";
@@ -866,19 +866,28 @@ std::string recording_to_json(const Recording& r) {
 }
 
 std::string recording_to_csv(const Recording& r) {
-  std::string out = "step,team,slot,type,alive,x,y,heading,roll,speed,hp,missiles,radar,jammer,reward\n";
+  std::string out = "step";
+  for_each_in_export_order(recording_uav_fields(), [&](const RecordingField<UavState>& f) {
+    if (!f.csv) return;
+    out += ',';
+    out += f.name;
+    if (f.place == Place::Address) out += ",slot";
+  });
+  out += ",reward\n";
   const int n_red = r.header.team_size[0];
   for (const RecordingFrame& f : r.frames) {
     for (size_t i = 0; i < f.uavs.size(); ++i) {
       const UavState& u = f.uavs[i];
-      const int slot = u.team == 0 ? int(i) : int(i) - n_red;
+      out += std::to_string(f.step);
+      for_each_in_export_order(recording_uav_fields(), [&](const RecordingField<UavState>& c) {
+        if (!c.csv) return;
+        const WireValue v = c.access.get(u);
+        out += ',';
+        out += csv_value(c, v);
+        if (c.place == Place::Address) out += ',' + std::to_string(slot_of(v.i, i, n_red));
+      });
       const float reward = i < f.rewards.size() ? f.rewards[i] : 0.0f;
-      out += std::to_string(f.step) + ',' + team_name(u.team) + ',' + std::to_string(slot) + ',' +
-             (u.type == UavType::Fighter ? "fighter" : "recon") + ',' + (u.alive ? '1' : '0') +
-             ',' + fmt_float(u.x) + ',' + fmt_float(u.y) + ',' + fmt_float(u.heading) + ',' +
-             fmt_float(u.roll) + ',' + fmt_float(u.speed) + ',' + fmt_float(u.hp) + ',' +
-             std::to_string(u.missiles) + ',' + std::to_string(u.radar) + ',' +
-             std::to_string(u.jammer) + ',' + fmt_float(reward) + '\n';
+      out += ',' + fmt_float(reward) + '\n';
     }
   }
   return out;

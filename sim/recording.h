@@ -1,5 +1,6 @@
-// sim/recording.h — the `.skyrep` episode recording. Binary, little-endian,
-// every field serialised explicitly (sim/binary_io.h; never a struct memcpy).
+// sim/recording.h — the `.skyrep` episode recording (what `skyisle replay` and
+// skyisle.Replay read). Binary, little-endian, every field serialised explicitly
+// (sim/binary_io.h; never a struct memcpy).
 //   0  8  magic "SKYREP\0\1"
 //   8  4  u32 format version (1)
 //  12  4  u32 header length H
@@ -9,15 +10,15 @@
 //         actions give a byte-identical file.
 //  then records: u8 tag, u32 payload length, payload.
 //   'F' frame, one per step, streamed as the battle runs (frame 0 = just after reset):
-//       i32 step; u16 U (= N+M) x uav {f32 x,y,heading,roll,speed,hp; u8 type,team,
-//       alive; i16 missiles,cooldown,radar,jammer; f32 radar_range; i16 death_step};
-//       for red then blue: u16 count x track {u8 seen; f32 x,y,heading; i16 radar,
-//       last_seen_step; u8 passive; f32 passive_bearing; i16 passive_unit};
-//       u16 A x action {f32 roll_rate,thrust; i16 radar,jammer,attack} -- the actions
-//       that PRODUCED this frame (A = 0 in frame 0, U after), moved to the previous
-//       RecordingFrame on read; u16 R (0 or U) x f32 reward; u32 E x event {u8 type,
-//       team; i16 unit,target; f32 value}; i8 capture_holder; f32 capture_progress;
-//       u8 contested; i8 captured_by.
+//       i32 step; u16 U (= N+M) x uav; for red then blue: u16 count x track;
+//       u16 A x action -- the actions that PRODUCED this frame (A = 0 in frame 0,
+//       U after), moved to the previous RecordingFrame on read; u16 R (0 or U) x
+//       f32 reward; u32 E x event; the capture state.
+//       A uav, track, action, event and the capture state are the rows of
+//       recording_uav_fields(), recording_track_fields(), recording_action_fields(),
+//       recording_event_fields() and recording_capture_fields() in
+//       sim/recording_fields.cpp, in row order: that table is the layout
+//       (version 1: 41, 24, 14, 10 and 7 bytes).
 //   'E' trailer, last: u32 length + metrics JSON {"red":{EpisodeMetrics},"blue":{..},
 //       "winner"}, u8 terminated, u8 truncated, u32 frame count, u32 CRC-32 (IEEE)
 //       of every byte of the file before it.

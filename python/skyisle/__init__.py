@@ -12,7 +12,7 @@ from __future__ import annotations
 from . import _core, spaces
 from .parallel_env import ACTION_DTYPE, ParallelEnv, parallel_env
 from .policy import Policy
-from .replay import Replay
+from .replay import Recording, Replay
 from .scenario import Scenario, load_scenario, validate
 from .vec_env import VecEnv
 
@@ -40,5 +40,5 @@ def write_png(image, path):
     _core.write_png(image, str(path))
 
 
-__all__ = ["ACTION_DTYPE", "ParallelEnv", "Policy", "Replay", "Scenario", "VecEnv", "load_scenario",
+__all__ = ["ACTION_DTYPE", "ParallelEnv", "Policy", "Recording", "Replay", "Scenario", "VecEnv", "load_scenario",
            "parallel_env", "read_png", "render_frame", "spaces", "validate", "write_png"]

@@ -68,3 +68,7 @@ class Replay:
 
     def __repr__(self):
         return f"Replay({self.path!r}, {self.num_frames} frames)"
+
+
+# The C++ side calls the file a recording (sim/recording.h); both names work.
+Recording = Replay

@@ -1,22 +1,26 @@
-// python/src/bind_recording.cpp — .skyrep replays (sim/recording.h) as numpy arrays:
-// one (frames, uavs) array per UAV field, (frames, enemies) per track field and
-// team, the actions as ACTION_DTYPE, the events as flat columns with their frame.
+// python/src/bind_recording.cpp — .skyrep recordings (sim/recording.h) as numpy
+// arrays: one (frames, uavs) array per UAV field, (frames, enemies) per track field
+// and team, the actions as ACTION_DTYPE, the events as flat columns with their
+// frame. The columns are the rows of sim/recording_fields.h, in row order.
 #include <pybind11/stl.h>
 
 #include <memory>
+#include <span>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "python/src/bindings.h"
 #include "python/src/convert.h"
 #include "sim/recording.h"
+#include "sim/recording_fields.h"
 
 namespace skyisle::py {
 namespace {
 
-// Shares one parsed replay between the reader and verify()/render_frame.
+// Shares one parsed recording between the reader and verify()/render_frame.
 struct RecordingHandle {
-  std::shared_ptr<sim::Recording> replay;
+  std::shared_ptr<sim::Recording> recording;
 };
 
 template <class T, class F>
@@ -27,6 +31,40 @@ pyb::array_t<T> column(const sim::Recording& r, size_t width, F&& get) {
   for (size_t f = 0; f < F_; ++f)
     for (size_t i = 0; i < width; ++i) o[f * width + i] = get(r.frames[f], i);
   return out;
+}
+
+// A field's wire value as the numpy element type of its column.
+template <class T>
+T element(sim::WireValue v) {
+  if constexpr (std::is_same_v<T, float>) return v.f;
+  else return T(v.i);
+}
+
+// Calls make(T{}) with T the numpy element type of field `f`: bool for flags,
+// else the field's binary type.
+template <class S, class M>
+pyb::object with_element_type(const sim::RecordingField<S>& f, M&& make) {
+  if (f.text == sim::Text::Flag) return make(bool{});
+  switch (f.wire) {
+    case sim::Wire::U8: return make(uint8_t{});
+    case sim::Wire::I8: return make(int8_t{});
+    case sim::Wire::I16: return make(int16_t{});
+    case sim::Wire::F32: return make(float{});
+  }
+  return pyb::none();
+}
+
+// One (frames, width) column per row; `item(frame, i)` is the i-th item of a frame.
+template <class S, class Item>
+pyb::dict columns(const sim::Recording& r, std::span<const sim::RecordingField<S>> rows, size_t width, Item&& item) {
+  pyb::dict d;
+  for (const sim::RecordingField<S>& f : rows)
+    d[f.name] = with_element_type(f, [&](auto t) -> pyb::object {
+      using T = decltype(t);
+      return column<T>(r, width,
+                       [&](const sim::RecordingFrame& fr, size_t i) { return element<T>(f.access.get(item(fr, i))); });
+    });
+  return d;
 }
 
 pyb::dict recording_arrays(const sim::Recording& r) {
@@ -53,45 +91,16 @@ pyb::dict recording_arrays(const sim::Recording& r) {
     for (size_t f = 0; f < F; ++f) steps.mutable_data()[f] = r.frames[f].step;
     d["step"] = steps;
   }
-  pyb::dict u;
   using Fr = sim::RecordingFrame;
-#define SKYISLE_UAV_COL(T, name, expr) u[name] = column<T>(r, U, [](const Fr& f, size_t i) { return T(f.uavs[i].expr); })
-  SKYISLE_UAV_COL(float, "x", x);
-  SKYISLE_UAV_COL(float, "y", y);
-  SKYISLE_UAV_COL(float, "heading", heading);
-  SKYISLE_UAV_COL(float, "roll", roll);
-  SKYISLE_UAV_COL(float, "speed", speed);
-  SKYISLE_UAV_COL(float, "hp", hp);
-  SKYISLE_UAV_COL(uint8_t, "type", type);
-  SKYISLE_UAV_COL(uint8_t, "team", team);
-  SKYISLE_UAV_COL(bool, "alive", alive);
-  SKYISLE_UAV_COL(int16_t, "missiles", missiles);
-  SKYISLE_UAV_COL(int16_t, "cooldown", cooldown);
-  SKYISLE_UAV_COL(int16_t, "radar", radar);
-  SKYISLE_UAV_COL(int16_t, "jammer", jammer);
-  SKYISLE_UAV_COL(float, "radar_range", radar_range);
-  SKYISLE_UAV_COL(int16_t, "death_step", death_step);
-#undef SKYISLE_UAV_COL
-  d["uavs"] = u;
+  d["uavs"] = columns(r, sim::recording_uav_fields(), U,
+                      [](const Fr& f, size_t i) -> const sim::UavState& { return f.uavs[i]; });
   pyb::dict tracks;
   for (int t = 0; t < 2; ++t) {
     const size_t T = size_t(h.team_size[1 - t]);
     for (const sim::RecordingFrame& f : r.frames)
       if (f.tracks[t].size() != T) throw pyb::value_error("replay frame " + std::to_string(f.step) + ": track count differs from the header");
-    pyb::dict k;
-#define SKYISLE_TRACK_COL(Ty, name, expr) \
-  k[name] = column<Ty>(r, T, [t](const Fr& f, size_t i) { return Ty(f.tracks[t][i].expr); })
-    SKYISLE_TRACK_COL(bool, "seen", seen);
-    SKYISLE_TRACK_COL(float, "x", x);
-    SKYISLE_TRACK_COL(float, "y", y);
-    SKYISLE_TRACK_COL(float, "heading", heading);
-    SKYISLE_TRACK_COL(int16_t, "radar", radar);
-    SKYISLE_TRACK_COL(int16_t, "last_seen_step", last_seen_step);
-    SKYISLE_TRACK_COL(bool, "passive", passive);
-    SKYISLE_TRACK_COL(float, "passive_bearing", passive_bearing);
-    SKYISLE_TRACK_COL(int16_t, "passive_unit", passive_unit);
-#undef SKYISLE_TRACK_COL
-    tracks[sim::team_name(t)] = k;
+    tracks[sim::team_name(t)] = columns(r, sim::recording_track_fields(), T,
+                                        [t](const Fr& f, size_t i) -> const sim::Track& { return f.tracks[t][i]; });
   }
   d["tracks"] = tracks;
   // Actions that lead from frame f to f+1 (the last frame has none: zeros, has_actions false).
@@ -113,53 +122,52 @@ pyb::dict recording_arrays(const sim::Recording& r) {
   d["has_actions"] = has_actions;
   d["rewards"] = rewards;
   d["has_rewards"] = has_rewards;
+  // Events: flat columns over every frame's events, with the frame they belong to;
+  // the type as its name (sim/world.h event_name).
   std::vector<int32_t> ef;
-  std::vector<std::string> et;
-  std::vector<uint8_t> eteam;
-  std::vector<int16_t> eu, etg;
-  std::vector<float> ev;
+  std::vector<const sim::Event*> events;
   for (size_t f = 0; f < F; ++f)
     for (const sim::Event& e : r.frames[f].events) {
       ef.push_back(int32_t(f));
-      et.push_back(sim::event_name(e.type));
-      eteam.push_back(e.team);
-      eu.push_back(e.unit);
-      etg.push_back(e.target);
-      ev.push_back(e.value);
+      events.push_back(&e);
     }
   pyb::dict ed;
   ed["frame"] = pyb::array_t<int32_t>(pyb::ssize_t(ef.size()), ef.data());
-  ed["type"] = et;
-  ed["team"] = pyb::array_t<uint8_t>(pyb::ssize_t(eteam.size()), eteam.data());
-  ed["unit"] = pyb::array_t<int16_t>(pyb::ssize_t(eu.size()), eu.data());
-  ed["target"] = pyb::array_t<int16_t>(pyb::ssize_t(etg.size()), etg.data());
-  ed["value"] = pyb::array_t<float>(pyb::ssize_t(ev.size()), ev.data());
+  for (const sim::RecordingField<sim::Event>& c : sim::recording_event_fields()) {
+    if (c.text == sim::Text::EventName) {
+      std::vector<std::string> names;
+      for (const sim::Event* e : events) names.push_back(sim::event_name(sim::EventType(c.access.get(*e).i)));
+      ed[c.name] = names;
+      continue;
+    }
+    ed[c.name] = with_element_type(c, [&](auto t) -> pyb::object {
+      using T = decltype(t);
+      pyb::array_t<T> col(pyb::ssize_t(events.size()));
+      for (size_t k = 0; k < events.size(); ++k) col.mutable_data()[k] = element<T>(c.access.get(*events[k]));
+      return col;
+    });
+  }
   d["events"] = ed;
-  pyb::dict cap;
-  cap["holder"] = column<int8_t>(r, 1, [](const Fr& f, size_t) { return int8_t(f.capture_holder); });
-  cap["progress"] = column<float>(r, 1, [](const Fr& f, size_t) { return f.capture_progress; });
-  cap["contested"] = column<bool>(r, 1, [](const Fr& f, size_t) { return f.contested; });
-  cap["captured_by"] = column<int8_t>(r, 1, [](const Fr& f, size_t) { return int8_t(f.captured_by); });
-  d["capture"] = cap;
+  d["capture"] = columns(r, sim::recording_capture_fields<Fr>(), 1, [](const Fr& f, size_t) -> const Fr& { return f; });
   return d;
 }
 
 }  // namespace
 
 // Used by bind_render.cpp.
-std::shared_ptr<sim::Recording> recording_of(const pyb::object& handle) { return handle.cast<RecordingHandle&>().replay; }
+std::shared_ptr<sim::Recording> recording_of(const pyb::object& handle) { return handle.cast<RecordingHandle&>().recording; }
 
 void bind_recording(pybind11::module_& m) {
   pyb::class_<RecordingHandle>(m, "RecordingHandle")
-      .def("arrays", [](const RecordingHandle& h) { return recording_arrays(*h.replay); })
+      .def("arrays", [](const RecordingHandle& h) { return recording_arrays(*h.recording); })
       .def("verify",
            [](const RecordingHandle& h) {
              pyb::gil_scoped_release nogil;
-             return sim::verify_recording(*h.replay);
+             return sim::verify_recording(*h.recording);
            })
-      .def("to_json", [](const RecordingHandle& h) { return sim::recording_to_json(*h.replay); })
-      .def("to_csv", [](const RecordingHandle& h) { return sim::recording_to_csv(*h.replay); })
-      .def_property_readonly("num_frames", [](const RecordingHandle& h) { return h.replay->frames.size(); });
+      .def("to_json", [](const RecordingHandle& h) { return sim::recording_to_json(*h.recording); })
+      .def("to_csv", [](const RecordingHandle& h) { return sim::recording_to_csv(*h.recording); })
+      .def_property_readonly("num_frames", [](const RecordingHandle& h) { return h.recording->frames.size(); });
   m.def("read_recording",
         [](const std::string& path) {
           auto r = std::make_shared<sim::Recording>();

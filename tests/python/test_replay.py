@@ -108,3 +108,27 @@ def test_bad_replays_raise_value_error(tmp_path):
     bad.write_bytes(bytes(flipped))
     with pytest.raises(ValueError, match="flipped.skyrep"):
         skyisle.Replay(bad)
+
+
+def test_column_names_and_dtypes():
+    # The columns are the rows of sim/recording_fields.cpp; their names and numpy
+    # types are what scripts index, so they are pinned here.
+    assert skyisle.Recording is skyisle.Replay
+    rep = skyisle.Recording(data_path("replays", "mid_battle_7v7.skyrep"))
+    u = {"x": "f4", "y": "f4", "heading": "f4", "roll": "f4", "speed": "f4", "hp": "f4", "type": "u1",
+         "team": "u1", "alive": "b1", "missiles": "i2", "cooldown": "i2", "radar": "i2", "jammer": "i2",
+         "radar_range": "f4", "death_step": "i2"}
+    assert [(k, v.dtype.str[1:], v.shape) for k, v in rep.uavs.items()] == \
+        [(k, t, (rep.num_frames, 14)) for k, t in u.items()]
+    t = {"seen": "b1", "x": "f4", "y": "f4", "heading": "f4", "radar": "i2", "last_seen_step": "i2",
+         "passive": "b1", "passive_bearing": "f4", "passive_unit": "i2"}
+    for team in ("red", "blue"):
+        assert [(k, v.dtype.str[1:], v.shape) for k, v in rep.tracks[team].items()] == \
+            [(k, d, (rep.num_frames, 7)) for k, d in t.items()]
+    assert list(rep.events) == ["frame", "type", "team", "unit", "target", "value"]
+    assert isinstance(rep.events["type"], list) and all(isinstance(x, str) for x in rep.events["type"])
+    assert [rep.events[k].dtype.str[1:] for k in ("frame", "team", "unit", "target", "value")] == \
+        ["i4", "u1", "i2", "i2", "f4"]
+    assert [(k, v.dtype.str[1:], v.shape) for k, v in rep.capture.items()] == \
+        [("holder", "i1", (rep.num_frames, 1)), ("progress", "f4", (rep.num_frames, 1)),
+         ("contested", "b1", (rep.num_frames, 1)), ("captured_by", "i1", (rep.num_frames, 1))]

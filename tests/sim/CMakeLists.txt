@@ -28,6 +28,7 @@ set(SIM_POLICY_TESTS
 set(SIM_RECORDING_TESTS
   test_recording_format.cpp
   test_recording.cpp
+  test_recording_fields.cpp
 )
 
 set(SIM_TESTS ${SIM_SCENARIO_TESTS} ${SIM_WORLD_TESTS} ${SIM_POLICY_TESTS} ${SIM_RECORDING_TESTS})

@@ -18,6 +18,7 @@
 #include "sim/crc32.h"
 #include "sim/random.h"
 #include "sim/recording.h"
+#include "sim/recording_fields.h"
 
 namespace skyisle::sim {
 namespace {
@@ -107,34 +108,20 @@ LiveEpisode record(const std::string& path, const Scenario& s, uint64_t seed, ui
 
 uint32_t bits(float f) { return std::bit_cast<uint32_t>(f); }
 
-void expect_uav_eq(const UavState& a, const UavState& b, const std::string& where) {
-  EXPECT_EQ(bits(a.x), bits(b.x)) << where;
-  EXPECT_EQ(bits(a.y), bits(b.y)) << where;
-  EXPECT_EQ(bits(a.heading), bits(b.heading)) << where;
-  EXPECT_EQ(bits(a.roll), bits(b.roll)) << where;
-  EXPECT_EQ(bits(a.speed), bits(b.speed)) << where;
-  EXPECT_EQ(bits(a.hp), bits(b.hp)) << where;
-  EXPECT_EQ(a.type, b.type) << where;
-  EXPECT_EQ(a.team, b.team) << where;
-  EXPECT_EQ(a.alive, b.alive) << where;
-  EXPECT_EQ(a.missiles, b.missiles) << where;
-  EXPECT_EQ(a.cooldown, b.cooldown) << where;
-  EXPECT_EQ(a.radar, b.radar) << where;
-  EXPECT_EQ(a.jammer, b.jammer) << where;
-  EXPECT_EQ(bits(a.radar_range), bits(b.radar_range)) << where;
-  EXPECT_EQ(a.death_step, b.death_step) << where;
+// Every field of the recording table (sim/recording_fields.h), floats bit for bit.
+template <class S>
+void expect_item_eq(std::span<const RecordingField<S>> rows, const S& a, const S& b, const std::string& where) {
+  for (const RecordingField<S>& f : rows) {
+    const WireValue x = f.access.get(a), y = f.access.get(b);
+    EXPECT_EQ(x.i, y.i) << where << " " << f.name;
+    EXPECT_EQ(bits(x.f), bits(y.f)) << where << " " << f.name;
+  }
 }
-
+void expect_uav_eq(const UavState& a, const UavState& b, const std::string& where) {
+  expect_item_eq(recording_uav_fields(), a, b, where);
+}
 void expect_track_eq(const Track& a, const Track& b, const std::string& where) {
-  EXPECT_EQ(a.seen, b.seen) << where;
-  EXPECT_EQ(bits(a.x), bits(b.x)) << where;
-  EXPECT_EQ(bits(a.y), bits(b.y)) << where;
-  EXPECT_EQ(bits(a.heading), bits(b.heading)) << where;
-  EXPECT_EQ(a.radar, b.radar) << where;
-  EXPECT_EQ(a.last_seen_step, b.last_seen_step) << where;
-  EXPECT_EQ(a.passive, b.passive) << where;
-  EXPECT_EQ(bits(a.passive_bearing), bits(b.passive_bearing)) << where;
-  EXPECT_EQ(a.passive_unit, b.passive_unit) << where;
+  expect_item_eq(recording_track_fields(), a, b, where);
 }
 
 std::string error_of(const std::vector<unsigned char>& b) {
@@ -210,11 +197,7 @@ TEST_F(RecordingOnBattle, RoundTripEqualsLiveStates) {
     for (size_t i = 0; i < f.rewards.size(); ++i) EXPECT_EQ(bits(f.rewards[i]), bits(s.reward[i])) << at;
     ASSERT_EQ(f.events.size(), s.events.size()) << at;
     for (size_t i = 0; i < f.events.size(); ++i) {
-      EXPECT_EQ(f.events[i].type, s.events[i].type) << at;
-      EXPECT_EQ(f.events[i].team, s.events[i].team) << at;
-      EXPECT_EQ(f.events[i].unit, s.events[i].unit) << at;
-      EXPECT_EQ(f.events[i].target, s.events[i].target) << at;
-      EXPECT_EQ(bits(f.events[i].value), bits(s.events[i].value)) << at;
+      expect_item_eq(recording_event_fields(), f.events[i], s.events[i], at + " event " + std::to_string(i));
       detects += f.events[i].type == EventType::Detect;
     }
     events += f.events.size();
@@ -225,14 +208,8 @@ TEST_F(RecordingOnBattle, RoundTripEqualsLiveStates) {
     // Frame k carries the actions that led to frame k+1; the last has none.
     if (k + 1 < r.frames.size()) {
       ASSERT_EQ(f.actions.size(), size_t(2 * kN)) << at;
-      for (size_t i = 0; i < f.actions.size(); ++i) {
-        const UavAction &a = f.actions[i], &b = rec.actions[k][i];
-        EXPECT_EQ(bits(a.roll_rate), bits(b.roll_rate)) << at;
-        EXPECT_EQ(bits(a.thrust), bits(b.thrust)) << at;
-        EXPECT_EQ(a.radar, b.radar) << at;
-        EXPECT_EQ(a.jammer, b.jammer) << at;
-        EXPECT_EQ(a.attack, b.attack) << at;
-      }
+      for (size_t i = 0; i < f.actions.size(); ++i)
+        expect_item_eq(recording_action_fields(), f.actions[i], rec.actions[k][i], at + " action " + std::to_string(i));
     } else {
       EXPECT_TRUE(f.actions.empty());
     }
