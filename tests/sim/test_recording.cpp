@@ -272,7 +272,8 @@ TEST_F(RecordingOnBattle, VerifyNamesTheFrameOfAnAlteredAction) {
   // File frame 5 holds the actions that produced frame 5. Flip the sign bit of red
   // uav 0's roll_rate (byte 3 of the f32) and re-seal the checksum.
   const size_t p = frame_payload(b, 5);
-  const size_t actions = p + 4 + 2 + size_t(2 * kN) * 41 + 2 * (2 + size_t(kN) * 24);
+  const size_t actions = p + 4 + 2 + size_t(2 * kN) * item_bytes(recording_uav_fields()) +
+                         2 * (2 + size_t(kN) * item_bytes(recording_track_fields()));
   ASSERT_EQ(b[actions] | (b[actions + 1] << 8), 2 * kN);
   b[actions + 2 + 3] ^= 0x80;
   fix_crc(b);
@@ -327,7 +328,8 @@ TEST_F(RecordingOnBattle, ForgedCountsWithValidChecksumAreRejected) {
   // Frame 0's event count, set to 2^32-1 with the checksum re-sealed.
   auto b = good;
   const size_t p = frame_payload(b, 0);
-  size_t at = p + 4 + 2 + size_t(2 * kN) * 41 + 2 * (2 + size_t(kN) * 24) + 2;  // past A = 0
+  size_t at = p + 4 + 2 + size_t(2 * kN) * item_bytes(recording_uav_fields()) +
+              2 * (2 + size_t(kN) * item_bytes(recording_track_fields())) + 2;  // past A = 0
   const size_t rewards = size_t(b[at] | (b[at + 1] << 8));
   at += 2 + rewards * 4;
   for (int i = 0; i < 4; ++i) b[at + size_t(i)] = 0xFF;
