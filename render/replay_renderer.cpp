@@ -13,6 +13,7 @@
 
 #include "render/frame_pipeline.h"
 #include "render/frame_renderer.h"
+#include "render/frame_selection.h"
 #include "render/png_writer.h"
 #include "render/video_writer.h"
 #include "sim/arena.h"
@@ -71,6 +72,7 @@ RenderReport render_replay_to_frames(const sim::Recording& replay, const RenderO
 
   FrameRenderer fr(replay.header.scenario, opt.palette ? *opt.palette : default_palette());
   SceneBuilder& scene = fr.scene();
+  scene.set_labels(opt.labels);
   Camera cam = opt.zoom ? scene.region_camera(*opt.zoom, opt.width, opt.height)
                         : scene.default_camera(opt.width, opt.height);
   std::unique_ptr<VideoWriter> video;
@@ -80,8 +82,8 @@ RenderReport render_replay_to_frames(const sim::Recording& replay, const RenderO
 
   RenderReport rep;
   rep.gl = "OSMesa";
-  const int total = (last - opt.from) / opt.every + 1;
-  const int trail = int(scene.palette().trail_length);
+  const FrameSelection selection{opt.from, last, opt.every};
+  const int total = selection.count();
   int threads = opt.encode_threads;
   if (threads < 0) threads = std::clamp(int(std::thread::hardware_concurrency()), 1, 4);
   std::unique_ptr<FramePipeline> pipeline;
@@ -102,9 +104,8 @@ RenderReport render_replay_to_frames(const sim::Recording& replay, const RenderO
   for (int i = 0; i <= last; ++i) {
     const sim::RecordingFrame& f = replay.frames[size_t(i)];
     FrameView v = replay_view(replay, i, score);
-    if (i < opt.from - trail) continue;  // trails need only the last few frames before `from`
-    scene.observe(v);
-    if (i < opt.from || (i - opt.from) % opt.every != 0) continue;
+    scene.observe(v);  // every frame from 0: the HUD's reward sums follow them (render/reward_tally.h)
+    if (!selection.contains(i)) continue;
     ++rep.frames;
     if (pipeline) {
       fr.render(v, cam, pipeline->acquire(), rep.stages);
@@ -145,18 +146,18 @@ RenderReport render_replay_to_frames(const sim::Recording& replay, const RenderO
 }
 
 Image render_replay_frame(const sim::Recording& replay, int index, int width, int height,
-                          const std::optional<Region>& zoom, const Palette& palette) {
+                          const std::optional<Region>& zoom, const Palette& palette, bool labels) {
   if (index < 0 || index >= int(replay.frames.size()))
     throw std::runtime_error("frame " + std::to_string(index) + " outside the replay's 0.." +
                              std::to_string(int(replay.frames.size()) - 1));
   FrameRenderer fr(replay.header.scenario, palette);
   Camera cam = zoom ? fr.scene().region_camera(*zoom, width, height) : fr.scene().default_camera(width, height);
-  const int trail = int(fr.scene().palette().trail_length);
+  fr.scene().set_labels(labels);
   double score[2] = {0, 0};
   Image img;
   for (int i = 0; i <= index; ++i) {
     FrameView v = replay_view(replay, i, score);
-    if (i >= index - trail) fr.scene().observe(v);
+    fr.scene().observe(v);
     if (i == index) fr.render(v, cam, img);
   }
   return img;
@@ -169,6 +170,7 @@ Image render_initial_state(const sim::Scenario& scenario, uint64_t seed, int wid
   FrameRenderer fr(scenario, palette);
   Camera cam = zoom ? fr.scene().region_camera(*zoom, width, height) : fr.scene().default_camera(width, height);
   FrameView v = view_of(arena.state());
+  fr.scene().observe(v);  // step 0: the HUD's reward sums start here
   Image img;
   fr.render(v, cam, img);
   return img;

@@ -5,6 +5,7 @@
 # Numerical core: MLP, Adam, Gumbel-softmax heads, sum tree, PER, n-step, safetensors.
 set(RL_CORE_SOURCES
   network.cpp
+  flat_params_network.cpp
   mlp.cpp
   adam.cpp
   gumbel_softmax.cpp
@@ -25,6 +26,15 @@ set(RL_TRAINER_SOURCES
   behaviour_cloning.cpp
   checkpoint.cpp
   replay_state_io.cpp
+  network_config.cpp
+  memory_plan.cpp
+  network_side.cpp
+  maddpg_learner.cpp
+  warm_start.cpp
+  opponents.cpp
+  rollout.cpp
+  run_state.cpp
+  run_folder.cpp
   trainer.cpp
 )
 
