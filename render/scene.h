@@ -12,13 +12,13 @@
 #include "render/palette.h"
 #include "render/reward_tally.h"
 #include "render/text.h"
-#include "sim/replay.h"
+#include "sim/recording.h"
 #include "sim/scenario.h"
 #include "sim/world.h"
 
 namespace skyisle::render {
 
-// A read-only view of one state, from a live WorldState or a ReplayFrame.
+// A read-only view of one state, from a live WorldState or a RecordingFrame.
 struct FrameView {
   int step = 0;
   int team_size[2] = {0, 0};
@@ -45,7 +45,7 @@ struct FrameView {
 
 FrameView view_of(const sim::WorldState& w);
 // `score` is the running sum of rewards up to this frame (the replay renderer keeps it).
-FrameView view_of(const sim::ReplayFrame& f, const int team_size[2], const double score[2]);
+FrameView view_of(const sim::RecordingFrame& f, const int team_size[2], const double score[2]);
 
 // Alive units of each side whose centre is inside the objective island — the
 // counts the capture rule reads (sim/capture.h, the arena's inside test).

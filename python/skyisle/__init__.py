@@ -13,7 +13,7 @@ from __future__ import annotations
 from . import _core, spaces
 from .parallel_env import ACTION_DTYPE, ParallelEnv, parallel_env
 from .policy import Policy
-from .replay import Replay
+from .replay import Recording, Replay
 from .scenario import Scenario, load_scenario, validate
 from .unit_groups import UnitGroups
 from .vec_env import AutoresetMode, VecEnv
@@ -42,5 +42,5 @@ def write_png(image, path):
     _core.write_png(image, str(path))
 
 
-__all__ = ["ACTION_DTYPE", "AutoresetMode", "ParallelEnv", "Policy", "Replay", "Scenario", "UnitGroups", "VecEnv",
+__all__ = ["ACTION_DTYPE", "AutoresetMode", "ParallelEnv", "Policy", "Recording", "Replay", "Scenario", "UnitGroups", "VecEnv",
            "load_scenario", "parallel_env", "read_png", "render_frame", "spaces", "validate", "write_png"]

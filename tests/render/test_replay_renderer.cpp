@@ -19,13 +19,13 @@ namespace {
 namespace fs = std::filesystem;
 
 // Six frames of two formations closing in, in memory (no replay file needed).
-sim::Replay tiny_replay() {
-  sim::Replay r;
+sim::Recording tiny_replay() {
+  sim::Recording r;
   r.header.scenario = testing::one_island_scenario(3);
   r.header.team_size[0] = r.header.team_size[1] = 3;
   sim::WorldState w = testing::battle_state(3);
   for (int k = 0; k < 6; ++k) {
-    sim::ReplayFrame f;
+    sim::RecordingFrame f;
     f.step = k;
     for (auto& u : w.uavs) u.x += (u.team == 0 ? 10.0f : -10.0f);
     f.uavs = w.uavs;
@@ -95,7 +95,7 @@ TEST(ReplayRenderer, WritesEveryKthFrameNamedByStep) {
 // The won battle's last frame (step 283, not on the stride of 5) is written,
 // and it is the frame render_replay_frame draws, with the result banner.
 TEST(ReplayRenderer, TheBattlesLastFrameIsDrawnWhateverTheStride) {
-  const sim::Replay r = sim::read_replay(std::string(SKYISLE_TEST_DATA) + "/render/capture_5v5.skyrep");
+  const sim::Recording r = sim::read_recording(std::string(SKYISLE_TEST_DATA) + "/render/capture_5v5.skyrep");
   ASSERT_EQ(r.frames.back().step, 283);
   ASSERT_TRUE(r.terminated);
   RenderOptions o;
@@ -120,7 +120,7 @@ TEST(ReplayRenderer, FromToSelectsARange) {
 }
 
 TEST(ReplayRenderer, SameFrameGivesIdenticalPixels) {
-  sim::Replay r = tiny_replay();
+  sim::Recording r = tiny_replay();
   Image a = render_replay_frame(r, 4, 320, 200), b = render_replay_frame(r, 4, 320, 200);
   EXPECT_EQ(a.rgba, b.rgba);
   Image c = render_replay_frame(r, 5, 320, 200);
@@ -151,7 +151,7 @@ std::string file_bytes(const std::string& path) {
 // Encoders on other threads must not change a byte: two pipelined renders and
 // one on the GL thread alone give identical PNG files.
 TEST(ReplayRenderer, TwoRendersGiveIdenticalPngBytes) {
-  const sim::Replay r = tiny_replay();
+  const sim::Recording r = tiny_replay();
   std::vector<std::string> dirs;
   for (int threads : {3, 3, 0, 1}) {
     RenderOptions o;
@@ -177,7 +177,7 @@ TEST(ReplayRenderer, TwoRendersGiveIdenticalPngBytes) {
 // input frames in the same order), and has every frame.
 TEST(ReplayRenderer, PipelinedVideoIsTheSerialVideo) {
   if (find_on_path("ffmpeg").empty()) GTEST_SKIP() << "ffmpeg not on PATH";
-  const sim::Replay r = tiny_replay();
+  const sim::Recording r = tiny_replay();
   std::string dir = fresh_dir("video_order");
   std::vector<std::string> bytes;
   for (int threads : {0, 3}) {
@@ -210,7 +210,7 @@ TEST(ReplayRenderer, EncoderThreadErrorsReachTheCaller) {
 }
 
 TEST(ReplayRenderer, BadOptionsAreClearErrorsBeforeAnythingIsWritten) {
-  sim::Replay r = tiny_replay();
+  sim::Recording r = tiny_replay();
   RenderOptions o;
   o.frames_dir = "/proc/skyisle_not_writable/frames";
   try {

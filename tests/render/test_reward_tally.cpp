@@ -9,13 +9,13 @@
 #include "render/reward_tally.h"
 #include "sim/arena.h"
 #include "sim/policy.h"
-#include "sim/replay.h"
+#include "sim/recording.h"
 
 namespace skyisle::render {
 namespace {
 
 // Rule vs rule on the 5v5 shipped file for `steps` steps; returns the recording.
-sim::Replay record(const sim::Scenario& s, const std::string& path) {
+sim::Recording record(const sim::Scenario& s, const std::string& path) {
   sim::Arena arena(s);
   arena.reset(11);
   auto red = sim::make_policy("rule"), blue = sim::make_policy("rule");
@@ -23,7 +23,7 @@ sim::Replay record(const sim::Scenario& s, const std::string& path) {
   blue->reset(arena, 1, 6);
   std::vector<sim::UavAction> a(size_t(arena.num_uavs()));
   std::span<sim::UavAction> all(a);
-  sim::ReplayWriter w;
+  sim::RecordingWriter w;
   w.open(path, arena, "rule", "rule");
   while (!arena.state().done()) {
     red->act(arena, 0, all.first(size_t(arena.team_size(0))));
@@ -32,10 +32,10 @@ sim::Replay record(const sim::Scenario& s, const std::string& path) {
     w.add_step(arena, a);
   }
   w.finish(arena);
-  return sim::read_replay(path);
+  return sim::read_recording(path);
 }
 
-void tally(const sim::Replay& r, RewardTally& t, int upto) {
+void tally(const sim::Recording& r, RewardTally& t, int upto) {
   for (int i = 0; i <= upto; ++i) {
     const auto& f = r.frames[size_t(i)];
     t.add(f.step, f.uavs, f.capture_holder, f.capture_progress, f.rewards,
@@ -54,7 +54,7 @@ TEST(RewardTally, UnshapedIsTheRewardOfTheSameBattleWithoutShaping) {
   plain.rewards.approach = plain.rewards.hold = 0;  // the table alone
   const std::string dir = std::string(SKYISLE_TEST_OUTPUT) + "/reward_tally";
   std::filesystem::create_directories(dir);
-  const sim::Replay a = record(shaped, dir + "/shaped.skyrep"), b = record(plain, dir + "/plain.skyrep");
+  const sim::Recording a = record(shaped, dir + "/shaped.skyrep"), b = record(plain, dir + "/plain.skyrep");
   ASSERT_EQ(a.frames.size(), b.frames.size());
   RewardTally ta(a.header.scenario), tb(b.header.scenario);
   double shaping_seen = 0;

@@ -13,7 +13,7 @@
 #include "render/image_compare.h"
 #include "render/png_writer.h"
 #include "render/replay_renderer.h"
-#include "sim/replay.h"
+#include "sim/recording.h"
 
 namespace skyisle::render {
 namespace {
@@ -32,14 +32,14 @@ sim::Scenario scenario(const std::string& path) {
   return *l.scenario;
 }
 
-const sim::Replay& battle() {
-  static const sim::Replay r = sim::read_replay(std::string(SKYISLE_TEST_DATA) + "/replays/render_battle_7v7.skyrep");
+const sim::Recording& battle() {
+  static const sim::Recording r = sim::read_recording(std::string(SKYISLE_TEST_DATA) + "/replays/render_battle_7v7.skyrep");
   return r;
 }
 
 // The first frame with a missile shot while some fighter jams (deterministic
 // for the committed fixture).
-int shot_and_jam_frame(const sim::Replay& r) {
+int shot_and_jam_frame(const sim::Recording& r) {
   for (size_t i = 0; i < r.frames.size(); ++i) {
     bool shot = false, jam = false;
     for (const auto& e : r.frames[i].events) shot |= e.type == sim::EventType::Shot;
@@ -94,16 +94,16 @@ TEST(Snapshot, ZoomedView) {
 }
 
 TEST(Snapshot, CaptureInProgress) {
-  sim::Replay r = sim::read_replay(std::string(SKYISLE_TEST_DATA) + "/replays/render_capture_7v7.skyrep");
-  const sim::ReplayFrame& last = r.frames.back();
+  sim::Recording r = sim::read_recording(std::string(SKYISLE_TEST_DATA) + "/replays/render_capture_7v7.skyrep");
+  const sim::RecordingFrame& last = r.frames.back();
   ASSERT_EQ(last.capture_holder, 0);
   ASSERT_GT(last.capture_progress, 0.2f);
   ASSERT_LT(last.capture_progress, 1.0f);
   check_golden("capture_in_progress", render_replay_frame(r, int(r.frames.size()) - 1, kW, kH));
 }
 
-const sim::Replay& won_capture() {
-  static const sim::Replay r = sim::read_replay(std::string(SKYISLE_TEST_DATA) + "/render/capture_5v5.skyrep");
+const sim::Recording& won_capture() {
+  static const sim::Recording r = sim::read_recording(std::string(SKYISLE_TEST_DATA) + "/render/capture_5v5.skyrep");
   return r;
 }
 const Region kIsland5v5{300, 170, 240, 170};  // the objective of 5v5_rectangle and around it
@@ -111,7 +111,7 @@ const Region kIsland5v5{300, 170, 240, 170};  // the objective of 5v5_rectangle 
 // The capture's last frame, zoomed: the island hatched in red, red's five
 // units visible on it, the result banner.
 TEST(Snapshot, CapturedIslandKeepsTheCapturersUnitsVisible) {
-  const sim::Replay& r = won_capture();
+  const sim::Recording& r = won_capture();
   ASSERT_EQ(r.frames.back().captured_by, 0);
   check_golden("captured_island_units", render_replay_frame(r, int(r.frames.size()) - 1, kW, kH, kIsland5v5));
 }
@@ -119,7 +119,7 @@ TEST(Snapshot, CapturedIslandKeepsTheCapturersUnitsVisible) {
 // `render --every 5` on a battle of 283 steps: the last PNG is the final frame
 // with the result banner, not step 280.
 TEST(Snapshot, FinalFrameWithItsBannerUnderEvery) {
-  const sim::Replay& r = won_capture();
+  const sim::Recording& r = won_capture();
   RenderOptions o;
   o.width = kW, o.height = kH, o.every = 5, o.from = 250;
   o.frames_dir = std::string(SKYISLE_TEST_OUTPUT) + "/final_every5";
@@ -142,8 +142,8 @@ Image hud_strip(const Image& frame) {
 }
 
 TEST(Snapshot, HeaderNamesTheHolder) {
-  const sim::Replay& r = won_capture();
-  const sim::ReplayFrame& f = r.frames[150];
+  const sim::Recording& r = won_capture();
+  const sim::RecordingFrame& f = r.frames[150];
   ASSERT_EQ(f.capture_holder, 0);
   ASSERT_GT(f.capture_progress, 0.3f);
   check_golden("header_holder_line", hud_strip(render_replay_frame(r, 150, kW, kH)));

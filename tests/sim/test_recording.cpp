@@ -1,5 +1,5 @@
-// tests/sim/test_replay.cpp — the `.skyrep` recorder on real battles (format:
-// sim/replay.h): round trip against the live states, byte-identical files
+// tests/sim/test_recording.cpp — the `.skyrep` recorder on real battles (format:
+// sim/recording.h): round trip against the live states, byte-identical files
 // for identical inputs, re-simulation verify (and its failure on an altered action),
 // truncated and corrupted real files, exports, and the writer's atomic rename.
 #include <gtest/gtest.h>
@@ -17,7 +17,8 @@
 #include "sim/arena.h"
 #include "sim/crc32.h"
 #include "sim/random.h"
-#include "sim/replay.h"
+#include "sim/recording.h"
+#include "sim/recording_fields.h"
 
 namespace skyisle::sim {
 namespace {
@@ -74,19 +75,19 @@ void random_actions(Rng& rng, const Arena& a, std::vector<UavAction>& out) {
   }
 }
 
-struct Recording {
+struct LiveEpisode {  // what the test saw while recording
   std::vector<WorldState> live;                 // state after each step (0 = reset)
   std::vector<std::vector<UavAction>> actions;  // actions of step k+1
   EpisodeMetrics metrics[2];
   bool terminated = false, truncated = false;
 };
 
-Recording record(const std::string& path, const Scenario& s, uint64_t seed, uint64_t action_seed) {
-  Recording rec;
+LiveEpisode record(const std::string& path, const Scenario& s, uint64_t seed, uint64_t action_seed) {
+  LiveEpisode rec;
   Arena arena(s);
   arena.reset(seed);
   Rng rng(action_seed);
-  ReplayWriter w;
+  RecordingWriter w;
   w.open(path, arena, "random", "random");
   rec.live.push_back(arena.state());
   std::vector<UavAction> acts;
@@ -107,40 +108,26 @@ Recording record(const std::string& path, const Scenario& s, uint64_t seed, uint
 
 uint32_t bits(float f) { return std::bit_cast<uint32_t>(f); }
 
-void expect_uav_eq(const UavState& a, const UavState& b, const std::string& where) {
-  EXPECT_EQ(bits(a.x), bits(b.x)) << where;
-  EXPECT_EQ(bits(a.y), bits(b.y)) << where;
-  EXPECT_EQ(bits(a.heading), bits(b.heading)) << where;
-  EXPECT_EQ(bits(a.roll), bits(b.roll)) << where;
-  EXPECT_EQ(bits(a.speed), bits(b.speed)) << where;
-  EXPECT_EQ(bits(a.hp), bits(b.hp)) << where;
-  EXPECT_EQ(a.type, b.type) << where;
-  EXPECT_EQ(a.team, b.team) << where;
-  EXPECT_EQ(a.alive, b.alive) << where;
-  EXPECT_EQ(a.missiles, b.missiles) << where;
-  EXPECT_EQ(a.cooldown, b.cooldown) << where;
-  EXPECT_EQ(a.radar, b.radar) << where;
-  EXPECT_EQ(a.jammer, b.jammer) << where;
-  EXPECT_EQ(bits(a.radar_range), bits(b.radar_range)) << where;
-  EXPECT_EQ(a.death_step, b.death_step) << where;
+// Every field of the recording table (sim/recording_fields.h), floats bit for bit.
+template <class S>
+void expect_item_eq(std::span<const RecordingField<S>> rows, const S& a, const S& b, const std::string& where) {
+  for (const RecordingField<S>& f : rows) {
+    const WireValue x = f.access.get(a), y = f.access.get(b);
+    EXPECT_EQ(x.i, y.i) << where << " " << f.name;
+    EXPECT_EQ(bits(x.f), bits(y.f)) << where << " " << f.name;
+  }
 }
-
+void expect_uav_eq(const UavState& a, const UavState& b, const std::string& where) {
+  expect_item_eq(recording_uav_fields(), a, b, where);
+}
 void expect_track_eq(const Track& a, const Track& b, const std::string& where) {
-  EXPECT_EQ(a.seen, b.seen) << where;
-  EXPECT_EQ(bits(a.x), bits(b.x)) << where;
-  EXPECT_EQ(bits(a.y), bits(b.y)) << where;
-  EXPECT_EQ(bits(a.heading), bits(b.heading)) << where;
-  EXPECT_EQ(a.radar, b.radar) << where;
-  EXPECT_EQ(a.last_seen_step, b.last_seen_step) << where;
-  EXPECT_EQ(a.passive, b.passive) << where;
-  EXPECT_EQ(bits(a.passive_bearing), bits(b.passive_bearing)) << where;
-  EXPECT_EQ(a.passive_unit, b.passive_unit) << where;
+  expect_item_eq(recording_track_fields(), a, b, where);
 }
 
 std::string error_of(const std::vector<unsigned char>& b) {
   try {
-    parse_replay(b, "r.skyrep");
-  } catch (const ReplayError& e) {
+    parse_recording(b, "r.skyrep");
+  } catch (const RecordingError& e) {
     return e.what();
   }
   return "";
@@ -155,7 +142,7 @@ uint32_t get_u32(const std::vector<unsigned char>& b, size_t at) {
   for (int i = 0; i < 4; ++i) v |= uint32_t(b[at + size_t(i)]) << (8 * i);
   return v;
 }
-// Payload offset of frame record k (walks the framing as documented in replay.h).
+// Payload offset of frame record k (walks the framing as documented in recording.h).
 size_t frame_payload(const std::vector<unsigned char>& b, int k) {
   size_t at = 16 + get_u32(b, 12);
   for (int i = 0; i < k; ++i) at += 5 + get_u32(b, at + 1);
@@ -163,7 +150,7 @@ size_t frame_payload(const std::vector<unsigned char>& b, int k) {
   return at + 5;
 }
 
-class ReplayOnBattle : public ::testing::Test {
+class RecordingOnBattle : public ::testing::Test {
  protected:
   static constexpr int kN = 5;
   Scenario scenario = test_scenario(kN, 120);
@@ -174,11 +161,11 @@ class ReplayOnBattle : public ::testing::Test {
   }
 };
 
-TEST_F(ReplayOnBattle, RoundTripEqualsLiveStates) {
-  const Recording rec = record(path, scenario, 42, 7);
+TEST_F(RecordingOnBattle, RoundTripEqualsLiveStates) {
+  const LiveEpisode rec = record(path, scenario, 42, 7);
   ASSERT_TRUE(fs::exists(path));
   EXPECT_FALSE(fs::exists(path + ".tmp"));
-  const Replay r = read_replay(path);
+  const Recording r = read_recording(path);
 
   EXPECT_EQ(r.header.format_version, 1u);
   EXPECT_EQ(r.header.skyisle_version, SKYISLE_VERSION);
@@ -194,7 +181,7 @@ TEST_F(ReplayOnBattle, RoundTripEqualsLiveStates) {
   ASSERT_EQ(r.frames.size(), rec.live.size());
   size_t events = 0, detects = 0;
   for (size_t k = 0; k < r.frames.size(); ++k) {
-    const ReplayFrame& f = r.frames[k];
+    const RecordingFrame& f = r.frames[k];
     const WorldState& s = rec.live[k];
     const std::string at = "frame " + std::to_string(k);
     EXPECT_EQ(f.step, int(k));
@@ -210,11 +197,7 @@ TEST_F(ReplayOnBattle, RoundTripEqualsLiveStates) {
     for (size_t i = 0; i < f.rewards.size(); ++i) EXPECT_EQ(bits(f.rewards[i]), bits(s.reward[i])) << at;
     ASSERT_EQ(f.events.size(), s.events.size()) << at;
     for (size_t i = 0; i < f.events.size(); ++i) {
-      EXPECT_EQ(f.events[i].type, s.events[i].type) << at;
-      EXPECT_EQ(f.events[i].team, s.events[i].team) << at;
-      EXPECT_EQ(f.events[i].unit, s.events[i].unit) << at;
-      EXPECT_EQ(f.events[i].target, s.events[i].target) << at;
-      EXPECT_EQ(bits(f.events[i].value), bits(s.events[i].value)) << at;
+      expect_item_eq(recording_event_fields(), f.events[i], s.events[i], at + " event " + std::to_string(i));
       detects += f.events[i].type == EventType::Detect;
     }
     events += f.events.size();
@@ -225,14 +208,8 @@ TEST_F(ReplayOnBattle, RoundTripEqualsLiveStates) {
     // Frame k carries the actions that led to frame k+1; the last has none.
     if (k + 1 < r.frames.size()) {
       ASSERT_EQ(f.actions.size(), size_t(2 * kN)) << at;
-      for (size_t i = 0; i < f.actions.size(); ++i) {
-        const UavAction &a = f.actions[i], &b = rec.actions[k][i];
-        EXPECT_EQ(bits(a.roll_rate), bits(b.roll_rate)) << at;
-        EXPECT_EQ(bits(a.thrust), bits(b.thrust)) << at;
-        EXPECT_EQ(a.radar, b.radar) << at;
-        EXPECT_EQ(a.jammer, b.jammer) << at;
-        EXPECT_EQ(a.attack, b.attack) << at;
-      }
+      for (size_t i = 0; i < f.actions.size(); ++i)
+        expect_item_eq(recording_action_fields(), f.actions[i], rec.actions[k][i], at + " action " + std::to_string(i));
     } else {
       EXPECT_TRUE(f.actions.empty());
     }
@@ -257,7 +234,7 @@ TEST_F(ReplayOnBattle, RoundTripEqualsLiveStates) {
   }
 }
 
-TEST_F(ReplayOnBattle, SameInputsGiveByteIdenticalFiles) {
+TEST_F(RecordingOnBattle, SameInputsGiveByteIdenticalFiles) {
   const std::string b = path + ".b";
   const std::string c = path + ".c";
   record(path, scenario, 5, 9);
@@ -271,43 +248,44 @@ TEST_F(ReplayOnBattle, SameInputsGiveByteIdenticalFiles) {
   EXPECT_FALSE(fa == fc);
 }
 
-TEST_F(ReplayOnBattle, VerifyReSimulatesEveryFrame) {
+TEST_F(RecordingOnBattle, VerifyReSimulatesEveryFrame) {
   record(path, scenario, 11, 3);
-  const Replay r = read_replay(path);
-  EXPECT_EQ(verify_replay(r), "");
+  const Recording r = read_recording(path);
+  EXPECT_EQ(verify_recording(r), "");
 }
 
-TEST_F(ReplayOnBattle, VerifyPassesWithNoiseDelayAndMissileFlight) {
+TEST_F(RecordingOnBattle, VerifyPassesWithNoiseDelayAndMissileFlight) {
   // Sensor noise draws from the arena's RNG; missile delay keeps shots in flight:
   // both must be reproduced from seed + actions alone.
   scenario.sensing.position_noise = 2.0;
   scenario.sensing.comm_delay_steps = 2;
   scenario.combat.missile_delay_steps = 3;
   record(path, scenario, 77, 78);
-  EXPECT_EQ(verify_replay(read_replay(path)), "");
+  EXPECT_EQ(verify_recording(read_recording(path)), "");
 }
 
-TEST_F(ReplayOnBattle, VerifyNamesTheFrameOfAnAlteredAction) {
+TEST_F(RecordingOnBattle, VerifyNamesTheFrameOfAnAlteredAction) {
   record(path, scenario, 11, 3);
-  const float original = read_replay(path).frames[4].actions[0].roll_rate;
+  const float original = read_recording(path).frames[4].actions[0].roll_rate;
   ASSERT_NE(original, 0.0f);
   auto b = file_bytes(path);
   // File frame 5 holds the actions that produced frame 5. Flip the sign bit of red
   // uav 0's roll_rate (byte 3 of the f32) and re-seal the checksum.
   const size_t p = frame_payload(b, 5);
-  const size_t actions = p + 4 + 2 + size_t(2 * kN) * 41 + 2 * (2 + size_t(kN) * 24);
+  const size_t actions = p + 4 + 2 + size_t(2 * kN) * item_bytes(recording_uav_fields()) +
+                         2 * (2 + size_t(kN) * item_bytes(recording_track_fields()));
   ASSERT_EQ(b[actions] | (b[actions + 1] << 8), 2 * kN);
   b[actions + 2 + 3] ^= 0x80;
   fix_crc(b);
   write_bytes(path, b);
-  const Replay r = read_replay(path);  // structurally fine now
+  const Recording r = read_recording(path);  // structurally fine now
   EXPECT_EQ(r.frames[4].actions[0].roll_rate, -original);
-  const std::string m = verify_replay(r);
+  const std::string m = verify_recording(r);
   EXPECT_EQ(m.rfind("frame 5: red uav 0: ", 0), 0u) << m;
   EXPECT_NE(m.find("recorded"), std::string::npos) << m;
 }
 
-TEST_F(ReplayOnBattle, TruncatedAtManyPointsIsAnErrorNotACrash) {
+TEST_F(RecordingOnBattle, TruncatedAtManyPointsIsAnErrorNotACrash) {
   record(path, scenario, 21, 22);
   const auto b = file_bytes(path);
   int checked = 0;
@@ -327,7 +305,7 @@ TEST_F(ReplayOnBattle, TruncatedAtManyPointsIsAnErrorNotACrash) {
   EXPECT_NE(error_of(t).find("file ends inside a trailer record"), std::string::npos) << error_of(t);
 }
 
-TEST_F(ReplayOnBattle, FlippedBytesAreErrors) {
+TEST_F(RecordingOnBattle, FlippedBytesAreErrors) {
   record(path, scenario, 31, 32);
   const auto good = file_bytes(path);
   for (size_t i = 0; i < good.size(); i += 211) {
@@ -344,13 +322,14 @@ TEST_F(ReplayOnBattle, FlippedBytesAreErrors) {
   EXPECT_EQ(error_of(m), "r.skyrep: not a skyisle replay (bad magic)");
 }
 
-TEST_F(ReplayOnBattle, ForgedCountsWithValidChecksumAreRejected) {
+TEST_F(RecordingOnBattle, ForgedCountsWithValidChecksumAreRejected) {
   record(path, scenario, 41, 42);
   const auto good = file_bytes(path);
   // Frame 0's event count, set to 2^32-1 with the checksum re-sealed.
   auto b = good;
   const size_t p = frame_payload(b, 0);
-  size_t at = p + 4 + 2 + size_t(2 * kN) * 41 + 2 * (2 + size_t(kN) * 24) + 2;  // past A = 0
+  size_t at = p + 4 + 2 + size_t(2 * kN) * item_bytes(recording_uav_fields()) +
+              2 * (2 + size_t(kN) * item_bytes(recording_track_fields())) + 2;  // past A = 0
   const size_t rewards = size_t(b[at] | (b[at + 1] << 8));
   at += 2 + rewards * 4;
   for (int i = 0; i < 4; ++i) b[at + size_t(i)] = 0xFF;
@@ -364,11 +343,11 @@ TEST_F(ReplayOnBattle, ForgedCountsWithValidChecksumAreRejected) {
   EXPECT_NE(error_of(u).find("99 UAVs where the header's teams have 10"), std::string::npos) << error_of(u);
 }
 
-TEST_F(ReplayOnBattle, WriterNeverLeavesAHalfWrittenPath) {
+TEST_F(RecordingOnBattle, WriterNeverLeavesAHalfWrittenPath) {
   {
     Arena arena(scenario);
     arena.reset(3);
-    ReplayWriter w;
+    RecordingWriter w;
     w.open(path, arena, "idle", "idle");
     std::vector<UavAction> acts(size_t(arena.num_uavs()));
     for (int k = 0; k < 100; ++k) {  // < max_steps 120: the episode is still running
@@ -382,29 +361,29 @@ TEST_F(ReplayOnBattle, WriterNeverLeavesAHalfWrittenPath) {
     EXPECT_GT(partial.size(), 64u * 800u);  // flushed every 64 frames (~850 bytes each)
     EXPECT_EQ(error_of(partial).rfind("r.skyrep: truncated at byte ", 0), 0u) << error_of(partial);
     // Misuse is an error, not a corrupt file.
-    EXPECT_THROW(w.add_step(arena, std::span<const UavAction>(acts).first(3)), ReplayError);
+    EXPECT_THROW(w.add_step(arena, std::span<const UavAction>(acts).first(3)), RecordingError);
   }
   // Destroyed without finish(): nothing is left behind.
   EXPECT_FALSE(fs::exists(path));
   EXPECT_FALSE(fs::exists(path + ".tmp"));
 }
 
-TEST_F(ReplayOnBattle, AddStepMustFollowEachArenaStep) {
+TEST_F(RecordingOnBattle, AddStepMustFollowEachArenaStep) {
   Arena arena(scenario);
   arena.reset(3);
-  ReplayWriter w;
-  EXPECT_THROW(w.add_step(arena, {}), ReplayError);
+  RecordingWriter w;
+  EXPECT_THROW(w.add_step(arena, {}), RecordingError);
   w.open(path, arena, "idle", "idle");
   std::vector<UavAction> acts(size_t(arena.num_uavs()));
   arena.step(acts);
   arena.step(acts);  // a step the recorder did not see
-  EXPECT_THROW(w.add_step(arena, acts), ReplayError);
+  EXPECT_THROW(w.add_step(arena, acts), RecordingError);
 }
 
-TEST_F(ReplayOnBattle, CsvAndJsonExports) {
+TEST_F(RecordingOnBattle, CsvAndJsonExports) {
   record(path, scenario, 51, 52);
-  const Replay r = read_replay(path);
-  const std::string csv = replay_to_csv(r);
+  const Recording r = read_recording(path);
+  const std::string csv = recording_to_csv(r);
   std::istringstream in(csv);
   std::string line;
   std::getline(in, line);
@@ -428,7 +407,7 @@ TEST_F(ReplayOnBattle, CsvAndJsonExports) {
   EXPECT_EQ(std::stof(f[7]), u.heading);
   EXPECT_EQ(std::stof(f[14]), r.frames[3].rewards.empty() ? 0.0f : r.frames[3].rewards[size_t(kN) + 1]);
 
-  const auto j = nlohmann::json::parse(replay_to_json(r));
+  const auto j = nlohmann::json::parse(recording_to_json(r));
   EXPECT_EQ(j["header"]["seed"].get<uint64_t>(), 51u);
   EXPECT_EQ(j["header"]["scenario"]["name"], "replay_test");
   ASSERT_EQ(j["frames"].size(), r.frames.size());
@@ -442,8 +421,8 @@ TEST_F(ReplayOnBattle, CsvAndJsonExports) {
 // The committed fixture (rule vs rule on scenarios/default.json, max_steps 50,
 // seed 1; see tests/data/replays/README.md) keeps reading: a change of the byte
 // layout without a format version bump breaks this test.
-TEST(ReplayRead, CommittedMidBattleFixture) {
-  const Replay r = read_replay(std::string(SKYISLE_TEST_DATA) + "/replays/mid_battle_7v7.skyrep");
+TEST(RecordingRead, CommittedMidBattleFixture) {
+  const Recording r = read_recording(std::string(SKYISLE_TEST_DATA) + "/replays/mid_battle_7v7.skyrep");
   EXPECT_EQ(r.header.team_size[0], 7);
   EXPECT_EQ(r.header.team_size[1], 7);
   EXPECT_EQ(r.header.red_policy, "rule");
@@ -461,17 +440,17 @@ TEST(ReplayRead, CommittedMidBattleFixture) {
   EXPECT_GT(alive_end, 0);
 }
 
-TEST(ReplayRead, MissingFileAndDirectory) {
+TEST(RecordingRead, MissingFileAndDirectory) {
   try {
-    read_replay("/nonexistent/dir/x.skyrep");
+    read_recording("/nonexistent/dir/x.skyrep");
     FAIL();
-  } catch (const ReplayError& e) {
+  } catch (const RecordingError& e) {
     EXPECT_EQ(std::string(e.what()), "/nonexistent/dir/x.skyrep: cannot open: No such file or directory");
   }
   try {
-    read_replay(::testing::TempDir());
+    read_recording(::testing::TempDir());
     FAIL();
-  } catch (const ReplayError& e) {
+  } catch (const RecordingError& e) {
     EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos);
   }
 }
