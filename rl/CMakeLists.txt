@@ -30,6 +30,9 @@ set(RL_TRAINER_SOURCES
   memory_plan.cpp
   network_side.cpp
   maddpg_learner.cpp
+  gae.cpp
+  ppo_loss.cpp
+  mappo_learner.cpp
   warm_start.cpp
   opponents.cpp
   rollout.cpp

@@ -24,7 +24,7 @@ using Member = std::variant<int TrainConfig::*, int64_t TrainConfig::*, uint64_t
                             double TrainConfig::*, std::string TrainConfig::*, Variant TrainConfig::*,
                             PriorityMode TrainConfig::*, AllocationChoice TrainConfig::*,
                             SilFilter TrainConfig::*, CheckpointBuffer TrainConfig::*, Residual TrainConfig::*,
-                            Architecture TrainConfig::*>;
+                            Architecture TrainConfig::*, Algorithm TrainConfig::*>;
 
 template <typename T>
 constexpr bool is_config_enum = std::is_enum_v<T>;
@@ -32,7 +32,7 @@ constexpr bool is_config_enum = std::is_enum_v<T>;
 // The groups of docs/train-config-reference.md, in its order.
 enum class Group : uint8_t {
   Run, Opponents, Networks, Entity, Replay, Nstep, Cadence, Exploration, WarmStart, FineTuning, SelfImitation,
-  ResidualActors, Rewards, Checkpoints
+  ResidualActors, Rewards, Checkpoints, Algorithm, Ppo
 };
 struct GroupInfo {
   Group group;
@@ -54,6 +54,8 @@ constexpr GroupInfo kGroups[] = {
     {Group::ResidualActors, "residual", "Residual actors on a scripted expert (docs/training.md \"Residual on the expert\")."},
     {Group::Rewards, "rewards", "Reward allocation of the learning side (paper 2.1.3)."},
     {Group::Checkpoints, "checkpoints", "What is saved and how often (docs/training.md \"Run-folder behaviour\")."},
+    {Group::Algorithm, "algorithm", "Red's learning algorithm (rl/learner.h): the paper's Rainbow-MADDPG or MAPPO (Yu et al. 2022)."},
+    {Group::Ppo, "ppo", "MAPPO's PPO settings (rl/mappo_learner.h, rl/ppo_loss.h; Yu et al. 2022)."},
 };
 
 // A key's documented range: [lo, hi], (lo, hi] when lo_open, no upper bound when
@@ -132,6 +134,9 @@ constexpr Condition kBufferAuto{
     [](const TrainConfig& c) {
       return std::string("checkpoint_buffer=") + enum_name(c.checkpoint_buffer) + " decides without a size limit";
     }};
+
+constexpr Condition kPpo{"algo = mappo", [](const TrainConfig& c) { return c.algo == Algorithm::Mappo; },
+                         [](const TrainConfig&) { return std::string("PPO is off (algo=maddpg)"); }};
 
 struct Field {
   const char* key;
@@ -257,6 +262,25 @@ const std::vector<Field>& fields() {
        "Whether checkpoints include the replay buffer (bit-exact resume needs it): auto, always, never."},
       {"checkpoint_buffer_max_mb", &TrainConfig::checkpoint_buffer_max_mb, G::Checkpoints, at_least(0),
        "auto includes the buffer while it is at most this big.", &kBufferAuto},
+      {"algo", &TrainConfig::algo, G::Algorithm, any(),
+       "maddpg = the paper's off-policy learner (variant picks its parts); mappo = on-policy PPO with a "
+       "centralized value function (needs arch=entity, no warm start)."},
+      {"ppo_clip", &TrainConfig::ppo_clip, G::Ppo, above_to(0, 1), "Clip epsilon of the PPO surrogate.", &kPpo},
+      {"ppo_epochs", &TrainConfig::ppo_epochs, G::Ppo, within(1, 1000), "Passes over each round's rollout.", &kPpo},
+      {"ppo_minibatches", &TrainConfig::ppo_minibatches, G::Ppo, within(1, 4096), "Minibatches per pass.", &kPpo},
+      {"ppo_gae_lambda", &TrainConfig::ppo_gae_lambda, G::Ppo, within(0, 1), "Lambda of GAE (the discount is gamma).",
+       &kPpo},
+      {"ppo_entropy_coef", &TrainConfig::ppo_entropy_coef, G::Ppo, at_least(0),
+       "Weight of the policy entropy (Gaussian and categorical heads).", &kPpo},
+      {"ppo_value_coef", &TrainConfig::ppo_value_coef, G::Ppo, at_least(0), "Weight of the value loss.", &kPpo},
+      {"ppo_value_clip", &TrainConfig::ppo_value_clip, G::Ppo, at_least(0, "0 = unclipped"),
+       "Clip of the value change in the value loss (normalised units).", &kPpo},
+      {"ppo_lr", &TrainConfig::ppo_lr, G::Ppo, above(0), "Adam learning rate of actors, value networks and log-std.",
+       &kPpo},
+      {"ppo_grad_clip", &TrainConfig::ppo_grad_clip, G::Ppo, at_least(0, "0 disables clipping"),
+       "Global gradient norm clip per network (MAPPO code: 10).", &kPpo},
+      {"ppo_log_std_init", &TrainConfig::ppo_log_std_init, G::Ppo, within(-5, 2),
+       "Initial log-std of the Gaussian continuous heads.", &kPpo},
   };
   return f;
 }
@@ -438,6 +462,7 @@ constexpr EnumName<SilFilter> kSilFilterNames[] = {{SilFilter::Win, "win"}, {Sil
 constexpr EnumName<Residual> kResidualNames[] = {
     {Residual::None, "none"}, {Residual::Rule, "rule"}, {Residual::RuleCapture, "rule-capture"}};
 constexpr EnumName<Architecture> kArchitectureNames[] = {{Architecture::Paper, "paper"}, {Architecture::Entity, "entity"}};
+constexpr EnumName<Algorithm> kAlgorithmNames[] = {{Algorithm::Maddpg, "maddpg"}, {Algorithm::Mappo, "mappo"}};
 constexpr EnumName<CheckpointBuffer> kCheckpointBufferNames[] = {
     {CheckpointBuffer::Auto, "auto"}, {CheckpointBuffer::Always, "always"}, {CheckpointBuffer::Never, "never"}};
 
@@ -449,6 +474,7 @@ template <> std::span<const EnumName<AllocationChoice>> enum_names<AllocationCho
 template <> std::span<const EnumName<SilFilter>> enum_names<SilFilter>() { return kSilFilterNames; }
 template <> std::span<const EnumName<Residual>> enum_names<Residual>() { return kResidualNames; }
 template <> std::span<const EnumName<Architecture>> enum_names<Architecture>() { return kArchitectureNames; }
+template <> std::span<const EnumName<Algorithm>> enum_names<Algorithm>() { return kAlgorithmNames; }
 template <> std::span<const EnumName<CheckpointBuffer>> enum_names<CheckpointBuffer>() { return kCheckpointBufferNames; }
 
 bool TrainConfig::uses_per() const { return variant != Variant::Maddpg; }
@@ -621,6 +647,15 @@ void validate_config(const TrainConfig& c) {
     require(c.residual == Residual::None, "arch", "entity networks have no residual actors: set residual=none");
     require(c.critic_opponent_obs == 0, "arch", "entity critics do not read the opponents' block: set critic_opponent_obs=0");
     require(c.blue != "self", "arch", "entity networks cannot fly blue = self");
+  }
+  if (c.algo == Algorithm::Mappo) {
+    // MAPPO learns from scratch on the per-type entity networks (rl/mappo_learner.h).
+    require(c.arch == Architecture::Entity, "algo", "mappo needs entity networks: set arch=entity");
+    require(!c.uses_bc() || c.bc_episodes == 0, "algo",
+            "mappo learns from scratch, without the behaviour-cloning warm start: set bc_episodes=0");
+    require(c.residual == Residual::None, "algo", "mappo has no residual actors: set residual=none");
+    require(c.blue != "maddpg", "algo",
+            "mappo cannot co-train blue = maddpg (the on-policy learner sets the update cadence)");
   }
 }
 

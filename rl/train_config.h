@@ -38,6 +38,10 @@ enum class SilFilter : uint8_t { Win, Capture };
 enum class Residual : uint8_t { None, Rule, RuleCapture };
 // Whether checkpoints include the replay buffer (bit-exact resume needs it).
 enum class CheckpointBuffer : uint8_t { Auto, Always, Never };
+// The learning algorithm of red (rl/learner.h): the paper's Rainbow-MADDPG
+// (off-policy, replay) or MAPPO (on-policy PPO with a centralized value
+// function, Yu et al. 2022; rl/mappo_learner.h).
+enum class Algorithm : uint8_t { Maddpg, Mappo };
 
 // The config's one table of names per enum (config.json and --set spell them so).
 template <typename E>
@@ -54,6 +58,7 @@ template <> std::span<const EnumName<SilFilter>> enum_names<SilFilter>();
 template <> std::span<const EnumName<CheckpointBuffer>> enum_names<CheckpointBuffer>();
 template <> std::span<const EnumName<Residual>> enum_names<Residual>();
 template <> std::span<const EnumName<Architecture>> enum_names<Architecture>();
+template <> std::span<const EnumName<Algorithm>> enum_names<Algorithm>();
 
 template <typename E>
 const char* enum_name(E v) {
@@ -195,6 +200,19 @@ struct TrainConfig {
   int keep_checkpoints = 3;         // older ckpt_*.safetensors are removed (latest kept)
   CheckpointBuffer checkpoint_buffer = CheckpointBuffer::Auto;  // auto | always | never: include the replay buffer
   int checkpoint_buffer_max_mb = 1024;     // auto: include it while it is at most this big
+  // --- algorithm (rl/learner.h) and MAPPO's PPO settings (rl/mappo_learner.h; ours,
+  //     defaults from Yu et al. 2022, appendix, except where noted) ---
+  Algorithm algo = Algorithm::Maddpg;
+  double ppo_clip = 0.2;            // surrogate clip epsilon
+  int ppo_epochs = 5;               // passes over the round's rollout
+  int ppo_minibatches = 2;          // minibatches per pass
+  double ppo_gae_lambda = 0.95;     // GAE lambda (gamma is `gamma`)
+  double ppo_entropy_coef = 0.01;
+  double ppo_value_coef = 1.0;
+  double ppo_value_clip = 0.2;      // 0: unclipped value loss
+  double ppo_lr = 5e-4;             // Adam rate of actors, value networks and log-std
+  double ppo_grad_clip = 10.0;      // global gradient norm per network (MAPPO code: 10)
+  double ppo_log_std_init = -0.5;   // initial log-std of the Gaussian heads (ours)
 
   bool uses_per() const;
   bool uses_nstep() const;

@@ -17,6 +17,7 @@
 
 #include "rl/checkpoint.h"
 #include "rl/maddpg_learner.h"
+#include "rl/mappo_learner.h"
 #include "rl/memory_plan.h"
 #include "rl/opponents.h"
 #include "rl/rollout.h"
@@ -45,6 +46,7 @@ sim::RewardAllocation allocation_for(const TrainConfig& c, sim::RewardAllocation
 // The learner of the config's variant (rl/learner.h): every variant of the paper
 // is Rainbow-MADDPG with some parts on; a new algorithm is one more branch here.
 std::unique_ptr<Learner> make_red_learner(const TrainConfig& cfg, const sim::Arena& arena, WorkerPool* pool) {
+  if (cfg.algo == Algorithm::Mappo) return std::make_unique<MappoLearner>(cfg, 0, 101, arena, pool);
   return std::make_unique<MaddpgLearner>(cfg, 0, cfg.variant, 101, arena, pool, residual_expert(cfg));
 }
 

@@ -24,6 +24,9 @@ set(RL_TRAINER_TESTS
   test_opponents.cpp
   test_run_folder.cpp
   test_run_state.cpp
+  test_gae.cpp
+  test_ppo_loss.cpp
+  test_mappo_learner.cpp
 )
 
 set(RL_TESTS ${RL_CORE_TESTS} ${RL_TRAINER_TESTS})

@@ -1,0 +1,366 @@
+// rl/mappo_learner.cpp — see mappo_learner.h.
+#include "rl/mappo_learner.h"
+
+#include <algorithm>
+#include <cstring>
+
+#include "rl/checkpoint.h"
+#include "rl/network_config.h"
+#include "rl/run_state.h"
+#include "sim/side_frame.h"
+#include "sim/types.h"
+
+namespace skyisle::rl {
+
+MappoLearner::MappoLearner(const TrainConfig& cfg, int team, uint64_t salt, const sim::Arena& arena,
+                           WorkerPool* pool)
+    : cfg_(cfg), pool_(pool) {
+  if (cfg.arch != Architecture::Entity)
+    throw ConfigError("config key 'algo': mappo needs entity networks: set arch=entity");
+  TeamSpec spec = make_team_spec(arena, team, "");
+  max_b_ = std::max(cfg.batch_size, cfg.envs);
+  MaddpgConfig mc = maddpg_config(cfg, max_b_, 0, false);
+  mc.seed = sim::mix_seed(cfg.seed, salt);
+  nets_ = std::make_unique<Maddpg>(spec.agents, mc, pool, make_entity_team(spec));
+  N_ = nets_->num_agents();
+  E_ = cfg.envs;
+  T_ = cfg.max_steps;
+  RO_ = nets_->total_obs();
+  D_ = nets_->critic_input();
+  uavs_ = arena.num_uavs();
+  team_base_ = team == 0 ? 0 : arena.team_size(0);
+  AdamConfig ac;
+  ac.lr = float(cfg.ppo_lr);
+  ac.clip = cfg.ppo_grad_clip > 0 ? ClipMode::GlobalNorm : ClipMode::None;
+  ac.clip_norm = float(cfg.ppo_grad_clip);
+  for (int i = 0; i < N_; ++i) {
+    nets_->nets(i).actor_opt.config() = ac;
+    nets_->nets(i).critic_opt.config() = ac;
+  }
+  loss_.clip = float(cfg.ppo_clip);
+  loss_.value_clip = float(cfg.ppo_value_clip);
+  loss_.value_coef = float(cfg.ppo_value_coef);
+  loss_.entropy_coef = float(cfg.ppo_entropy_coef);
+  K_ = spec.heads.front().continuous;
+  if (K_ > 8) throw ConfigError("config key 'algo': mappo supports at most 8 continuous heads");
+
+  const auto& groups = nets_->network_groups();
+  group_of_.assign(size_t(N_), 0);
+  types_.resize(groups.size());
+  for (size_t g = 0; g < groups.size(); ++g) {
+    for (int i : groups[g]) group_of_[size_t(i)] = int(g);
+    const AgentSpec& a = spec.agents[size_t(groups[g].front())];
+    TypeState& ts = types_[g];
+    ts.log_std.assign(size_t(K_), float(cfg.ppo_log_std_init));
+    ts.d_log_std.assign(size_t(K_), 0.0f);
+    AdamConfig lc = ac;
+    lc.clip = ClipMode::None;  // two floats: the networks' clip does not concern them
+    ts.opt = Adam(size_t(K_), lc);
+    const size_t B = size_t(max_b_);
+    ts.obs.assign(B * size_t(a.obs_dim), 0.0f);
+    ts.rows.assign(B * size_t(D_), 0.0f);  // the action columns stay 0: V(s) reads no action
+    ts.d_raw.assign(B * size_t(a.action_dim()), 0.0f);
+    ts.d_value.assign(B, 0.0f);
+    ts.u.assign(B * size_t(K_), 0.0f);
+    ts.choice.assign(B * kPpoDiscreteSlots, 0);
+    ts.logp.assign(B, 0.0f);
+    ts.adv.assign(B, 0.0f);
+    ts.vold.assign(B, 0.0f);
+    ts.target.assign(B, 0.0f);
+  }
+  const size_t S = size_t(T_) * size_t(E_), SN = S * size_t(N_);
+  rows_.assign(S * size_t(RO_), 0.0f);
+  u_.assign(SN * size_t(K_), 0.0f);
+  choice_.assign(SN * kPpoDiscreteSlots, 0);
+  for (auto* v : {&logp_, &vpred_, &reward_, &vden_, &adv_, &ret_, &target_, &scratch_}) v->assign(SN, 0.0f);
+  last_value_.assign(size_t(E_) * size_t(N_), 0.0f);
+  len_.assign(size_t(E_) * size_t(N_), 0);
+  end_.assign(size_t(E_) * size_t(N_), SegmentEnd::Terminated);
+  steps_.assign(size_t(E_), 0);
+  final_row_.assign(size_t(D_), 0.0f);
+  order_.assign(S, 0);
+  for (int i = 0; i < N_; ++i) act_rng_.emplace_back(sim::mix_seed(cfg.seed, salt * 1000 + uint64_t(i)));
+  sample_rng_ = sim::Rng(sim::mix_seed(cfg.seed, salt + 7));
+  side_.init(team, std::move(spec), nets_.get(), 0, cfg.envs, arena);
+}
+
+MappoLearner::~MappoLearner() = default;
+
+// ---------- rollouts ----------
+
+void MappoLearner::begin_round(double) {
+  std::fill(steps_.begin(), steps_.end(), 0);
+  std::fill(len_.begin(), len_.end(), 0);
+  ploss_ = vloss_ = ent_ = mean_v_ = 0;
+  round_updates_ = 0;
+}
+
+void MappoLearner::begin_episode(int env, const sim::Arena& arena, uint64_t episode_seed) {
+  side_.begin_episode(env, arena, episode_seed);
+  steps_[size_t(env)] = 0;
+}
+
+void MappoLearner::observe(int env, const sim::Arena& arena, bool final) { side_.observe(env, arena, final); }
+
+const float* MappoLearner::values(int i, const float* rows, int B) {
+  return nets_->nets(i).critic->forward(rows, B);
+}
+
+void MappoLearner::act(std::span<const int> active, const RolloutTasks& tasks, std::span<sim::UavAction> actions) {
+  const int n = int(active.size());
+  // This step's observations into the storage (the critic rows of the value pass).
+  for (int k : active) {
+    if (steps_[size_t(k)] >= T_) throw std::logic_error("MappoLearner: an episode ran past max_steps");
+    std::copy_n(side_.obs_row(k), RO_, rows_.data() + idx(steps_[size_t(k)], k) * size_t(RO_));
+  }
+  const auto& groups = nets_->network_groups();
+  const TeamSpec& spec = side_.spec();
+  tasks.run(int(groups.size()), [&](int g) {
+    const std::vector<int>& grp = groups[size_t(g)];
+    TypeState& ts = types_[size_t(g)];
+    const int rep = grp.front();
+    const int O = spec.agents[size_t(rep)].obs_dim, A = spec.agents[size_t(rep)].action_dim();
+    const int rows = int(grp.size()) * n;  // row r: agent grp[r / n] in active env r % n
+    float* av = ts.d_raw.data();           // one action vector (d_raw is free while acting)
+    for (int r0 = 0; r0 < rows; r0 += max_b_) {
+      const int b = std::min(max_b_, rows - r0);
+      for (int r = 0; r < b; ++r) {
+        const int i = grp[size_t((r0 + r) / n)], k = active[size_t((r0 + r) % n)];
+        std::copy_n(side_.obs_row(k) + side_.obs_offsets()[size_t(i)], O, ts.obs.data() + size_t(r) * O);
+      }
+      const float* raw = nets_->actor_forward(rep, ts.obs.data(), b);
+      for (int r = 0; r < b; ++r) {
+        const int i = grp[size_t((r0 + r) / n)], k = active[size_t((r0 + r) % n)];
+        const size_t c = idx(steps_[size_t(k)], k) * size_t(N_) + size_t(i);
+        const HeadLayout& h = spec.heads[size_t(i)];
+        logp_[c] = float(sample_hybrid(h, raw + size_t(r) * A, ts.log_std.data(), act_rng_[size_t(i)],
+                                       u_.data() + c * size_t(K_), choice_.data() + c * kPpoDiscreteSlots));
+        hybrid_action_vector(h, u_.data() + c * size_t(K_), choice_.data() + c * kPpoDiscreteSlots, av);
+        actions[size_t(k) * size_t(uavs_) + size_t(team_base_ + i)] =
+            sim::to_world_action(to_uav_action(h, av), side_.team());
+      }
+    }
+    // V_i(s_t) of each agent of the type, batched over the active envs.
+    for (int i : grp)
+      for (int j0 = 0; j0 < n; j0 += max_b_) {
+        const int b = std::min(max_b_, n - j0);
+        for (int j = 0; j < b; ++j) {
+          const int k = active[size_t(j0 + j)];
+          std::copy_n(rows_.data() + idx(steps_[size_t(k)], k) * size_t(RO_), RO_, ts.rows.data() + size_t(j) * D_);
+        }
+        const float* v = values(i, ts.rows.data(), b);
+        for (int j = 0; j < b; ++j) {
+          const int k = active[size_t(j0 + j)];
+          vpred_[idx(steps_[size_t(k)], k) * size_t(N_) + size_t(i)] = v[j];
+        }
+      }
+  });
+}
+
+void MappoLearner::add_transition(int env, const sim::Arena& arena) {
+  const sim::WorldState& ws = arena.state();
+  const int t = steps_[size_t(env)];
+  const size_t base = idx(t, env) * size_t(N_);
+  for (int i = 0; i < N_; ++i) reward_[base + size_t(i)] = ws.reward[size_t(ws.slot(side_.team(), i))];
+  steps_[size_t(env)] = t + 1;
+  stored_ += N_;
+  if (!ws.done()) return;
+  const bool term = ws.terminated;
+  const size_t col = size_t(env) * size_t(N_);
+  std::copy_n(side_.final_obs_row(env), RO_, final_row_.data());
+  for (int i = 0; i < N_; ++i) {
+    len_[col + size_t(i)] = t + 1;
+    end_[col + size_t(i)] = term ? SegmentEnd::Terminated : SegmentEnd::Truncated;
+    // Truncation: the final observation's value stands for the rest (rl/gae.h).
+    last_value_[col + size_t(i)] = term ? 0.0f : float(vnorm_.denormalise(values(i, final_row_.data(), 1)[0]));
+  }
+}
+
+// ---------- training ----------
+
+void MappoLearner::train_group(int g, const int32_t* steps, int count, PpoLossStats& st) {
+  const std::vector<int>& grp = nets_->network_groups()[size_t(g)];
+  TypeState& ts = types_[size_t(g)];
+  const int rep = grp.front();
+  const TeamSpec& spec = side_.spec();
+  const int O = spec.agents[size_t(rep)].obs_dim;
+  AgentNets& rn = nets_->nets(rep);
+  rn.actor->zero_grad();
+  for (int i : grp) nets_->nets(i).critic->zero_grad();
+  std::fill(ts.d_log_std.begin(), ts.d_log_std.end(), 0.0f);
+  // The mean over every (agent of the type, step of the minibatch) row.
+  const float scale = 1.0f / float(count * int(grp.size()));
+  for (int i : grp) {
+    const HeadLayout& h = spec.heads[size_t(i)];
+    const int off = side_.obs_offsets()[size_t(i)];
+    Network& critic = *nets_->nets(i).critic;
+    for (int c0 = 0; c0 < count; c0 += max_b_) {
+      const int b = std::min(max_b_, count - c0);
+      for (int r = 0; r < b; ++r) {
+        const size_t s = size_t(steps[c0 + r]), c = s * size_t(N_) + size_t(i);
+        const float* row = rows_.data() + s * size_t(RO_);
+        std::copy_n(row + off, O, ts.obs.data() + size_t(r) * O);
+        std::copy_n(row, RO_, ts.rows.data() + size_t(r) * D_);
+        std::copy_n(u_.data() + c * size_t(K_), K_, ts.u.data() + size_t(r) * K_);
+        std::copy_n(choice_.data() + c * kPpoDiscreteSlots, kPpoDiscreteSlots,
+                    ts.choice.data() + size_t(r) * kPpoDiscreteSlots);
+        ts.logp[size_t(r)] = logp_[c];
+        ts.adv[size_t(r)] = adv_[c];
+        ts.vold[size_t(r)] = vpred_[c];
+        ts.target[size_t(r)] = target_[c];
+      }
+      const float* raw = nets_->actor_forward(rep, ts.obs.data(), b);
+      const float* v = critic.forward(ts.rows.data(), b);
+      PpoRows pr{b, raw, ts.log_std.data(), ts.u.data(), ts.choice.data(), ts.logp.data(), ts.adv.data(),
+                 v, ts.vold.data(), ts.target.data()};
+      ppo_loss(h, loss_, pr, adv_stats_, scale, ts.d_raw.data(), ts.d_log_std.data(), ts.d_value.data(), &st);
+      rn.actor->backward(ts.d_raw.data(), b, true, false);
+      critic.backward(ts.d_value.data(), b, true, false);
+    }
+  }
+  // The type's value gradient: every agent's critic object holds its part.
+  const size_t P = rn.critic->num_params();
+  float* cg = rn.critic->grads();
+  for (int i : grp)
+    if (i != rep) {
+      const float* o = nets_->nets(i).critic->grads();
+      for (size_t p = 0; p < P; ++p) cg[p] += o[p];
+    }
+  rn.actor_opt.step(rn.actor->params(), rn.actor->grads());
+  rn.critic_opt.step(rn.critic->params(), cg);
+  ts.opt.step(ts.log_std.data(), ts.d_log_std.data());
+  if (grp.size() > 1) nets_->share_from(rep);
+}
+
+void MappoLearner::end_round() {
+  // GAE over the [T][E*N] storage with the values de-normalised.
+  int S = 0;
+  for (int k = 0; k < E_; ++k)
+    for (int t = 0; t < steps_[size_t(k)]; ++t) {
+      order_[size_t(S++)] = int32_t(idx(t, k));
+      for (int i = 0; i < N_; ++i) {
+        const size_t c = idx(t, k) * size_t(N_) + size_t(i);
+        vden_[c] = float(vnorm_.denormalise(vpred_[c]));
+      }
+    }
+  if (S == 0) return;
+  GaeInput in;
+  in.T = T_;
+  in.C = E_ * N_;
+  in.reward = reward_.data();
+  in.value = vden_.data();
+  in.last_value = last_value_.data();
+  in.len = len_.data();
+  in.end = end_.data();
+  in.gamma = cfg_.gamma;
+  in.lambda = cfg_.ppo_gae_lambda;
+  compute_gae(in, adv_.data(), ret_.data());
+  // The value normaliser takes the round's targets; advantages are normalised over the round.
+  const int64_t rows = int64_t(S) * N_;
+  for (int s = 0; s < S; ++s)
+    for (int i = 0; i < N_; ++i)
+      scratch_[size_t(s) * size_t(N_) + size_t(i)] = ret_[size_t(order_[size_t(s)]) * size_t(N_) + size_t(i)];
+  vnorm_.update(scratch_.data(), rows);
+  double sv = 0;
+  for (int s = 0; s < S; ++s)
+    for (int i = 0; i < N_; ++i) {
+      const size_t c = size_t(order_[size_t(s)]) * size_t(N_) + size_t(i);
+      target_[c] = vnorm_.normalise(ret_[c]);
+      scratch_[size_t(s) * size_t(N_) + size_t(i)] = adv_[c];
+      sv += vden_[c];
+    }
+  mean_v_ = sv / double(rows);
+  adv_stats_ = advantage_stats(scratch_.data(), rows);
+
+  const int G = int(types_.size());
+  const int M = std::min(cfg_.ppo_minibatches, S);
+  for (int e = 0; e < cfg_.ppo_epochs; ++e) {
+    for (int s = S - 1; s > 0; --s) std::swap(order_[size_t(s)], order_[size_t(sample_rng_.below(uint32_t(s + 1)))]);
+    for (int m = 0; m < M; ++m) {
+      const int b0 = int(int64_t(S) * m / M), b1 = int(int64_t(S) * (m + 1) / M);
+      for (TypeState& ts : types_) ts.stats = PpoLossStats{};
+      auto task = [&](int g) { train_group(g, order_.data() + b0, b1 - b0, types_[size_t(g)].stats); };
+      if (pool_ && G > 1)
+        pool_->parallel_for(G, task);
+      else
+        for (int g = 0; g < G; ++g) task(g);
+      for (const TypeState& ts : types_) {
+        ploss_ += ts.stats.policy / G;
+        vloss_ += ts.stats.value / G;
+        ent_ += ts.stats.entropy / G;
+      }
+      nets_->set_updates(nets_->updates() + 1);
+      ++round_updates_;
+    }
+  }
+}
+
+LearnerLosses MappoLearner::round_losses() const {
+  LearnerLosses l;
+  const double nu = double(std::max<int64_t>(1, round_updates_));
+  l.actor_loss = ploss_ / nu;
+  l.critic_loss = vloss_ / nu;
+  l.mean_q = mean_v_;
+  l.updates = round_updates_;
+  return l;
+}
+
+// ---------- checkpoint ----------
+
+void MappoLearner::save_spec(SafetensorsWriter& w) const {
+  w.set_metadata(std::string(sim::team_name(team())) + ".spec", team_spec_to_json(spec(), true));
+}
+
+void MappoLearner::check_spec(const SafetensorsFile& f, const std::string& path) const {
+  const std::string side = sim::team_name(team());
+  check_team_compatible(team_spec_from_json(f.metadata_value(side + ".spec"), path), spec(), path,
+                        "this scenario (" + side + ")");
+}
+
+// Beside the MADDPG-named tensors (actors, value networks as critics, their Adam
+// state): per type g "{side}.mappo.type{g}.log_std" and its Adam state, the value
+// normaliser "{side}.mappo.value_norm" F64 [3] (count, mean, M2) and the RNGs.
+void MappoLearner::save(SafetensorsWriter& w, bool) const {
+  const std::string side = sim::team_name(team());
+  add_team_tensors(w, side, *nets_, true);
+  for (size_t g = 0; g < types_.size(); ++g) {
+    const TypeState& ts = types_[g];
+    const std::string p = side + ".mappo.type" + std::to_string(g);
+    w.add_f32(p + ".log_std", {K_}, ts.log_std.data());
+    w.add_f32(p + ".log_std_opt.m", {K_}, ts.opt.m());
+    w.add_f32(p + ".log_std_opt.v", {K_}, ts.opt.v());
+    const int64_t t = ts.opt.t();
+    w.add_i64(p + ".log_std_opt.t", {1}, &t);
+  }
+  double vn[3];
+  vnorm_.get(vn);
+  w.add_f64(side + ".mappo.value_norm", {3}, vn);
+  std::vector<const sim::Rng*> rngs;
+  for (const auto& r : act_rng_) rngs.push_back(&r);
+  rngs.push_back(&sample_rng_);
+  save_rngs(w, side + ".rollout_rng", rngs);
+}
+
+void MappoLearner::load(const SafetensorsFile& f, bool) {
+  const std::string side = sim::team_name(team());
+  read_team_tensors(f, side, *nets_, true);
+  for (size_t g = 0; g < types_.size(); ++g) {
+    TypeState& ts = types_[g];
+    const std::string p = side + ".mappo.type" + std::to_string(g);
+    f.read_f32(p + ".log_std", {K_}, ts.log_std.data());
+    f.read_f32(p + ".log_std_opt.m", {K_}, ts.opt.m());
+    f.read_f32(p + ".log_std_opt.v", {K_}, ts.opt.v());
+    int64_t t = 0;
+    f.read_i64(p + ".log_std_opt.t", {1}, &t);
+    ts.opt.set_t(t);
+  }
+  double vn[3];
+  f.read_f64(side + ".mappo.value_norm", {3}, vn);
+  vnorm_.set(vn);
+  std::vector<sim::Rng*> rngs;
+  for (auto& r : act_rng_) rngs.push_back(&r);
+  rngs.push_back(&sample_rng_);
+  load_rngs(f, side + ".rollout_rng", rngs);
+}
+
+}  // namespace skyisle::rl
