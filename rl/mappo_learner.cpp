@@ -12,6 +12,17 @@
 
 namespace skyisle::rl {
 
+double mappo_storage_bytes(const TeamSpec& spec, const TrainConfig& cfg) {
+  double obs = 0, per_agent = 0;
+  for (const AgentSpec& a : spec.agents) {
+    obs += a.obs_dim;
+    // u [K], choice [3], and logp, vpred, reward, vden, adv, ret, target, scratch.
+    per_agent += 4.0 * (a.continuous + kPpoDiscreteSlots + 8);
+  }
+  const double steps = double(cfg.max_steps) * double(cfg.envs);
+  return steps * (4.0 * obs + per_agent + 4.0);
+}
+
 MappoLearner::MappoLearner(const TrainConfig& cfg, int team, uint64_t salt, const sim::Arena& arena,
                            WorkerPool* pool)
     : cfg_(cfg), pool_(pool) {

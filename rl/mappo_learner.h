@@ -47,6 +47,10 @@
 
 namespace skyisle::rl {
 
+// Bytes of the round storage MappoLearner sizes at construction for this team
+// (rl/memory_plan.cpp counts them in place of a replay).
+double mappo_storage_bytes(const TeamSpec& spec, const TrainConfig& cfg);
+
 class MappoLearner final : public Learner {
  public:
   // Throws ConfigError unless cfg.arch is entity.

@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "rl/entity_net.h"
+#include "rl/mappo_learner.h"
 #include "rl/maddpg.h"
 
 namespace skyisle::rl {
@@ -85,6 +86,8 @@ MemoryEstimate estimate_side(const TeamSpec& spec, const TrainConfig& c, bool pe
     }
     m.batch = 4.0 * work;
   }
+  // MAPPO keeps no replay: its round storage (one episode per env) instead.
+  if (c.algo == Algorithm::Mappo) m.buffer = mappo_storage_bytes(spec, c);
   return m;
 }
 
@@ -157,7 +160,9 @@ std::string check_memory(const TrainConfig& cfg, const sim::Arena& arena, const 
                 est.total() / 1e9, est.buffer / 1e9, (long long)cfg.buffer_size, est.nets / 1e9, cfg.hidden,
                 est.batch / 1e9, cfg.batch_size,
                 limited ? "max_memory_gb (--max-memory) allows" : "80 % of the memory available is", limit / 1e9,
-                cfg.arch == Architecture::Entity ? "" : ", or arch=entity for large teams");
+                cfg.algo == Algorithm::Mappo   ? "; for algo=mappo the storage is max_steps x envs steps"
+                : cfg.arch == Architecture::Entity ? ""
+                                                   : ", or arch=entity for large teams");
   throw ConfigError(buf);
 }
 
