@@ -5,15 +5,19 @@
 // load_policy, and the config refuses what MAPPO cannot do.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "rl/checkpoint.h"
+#include "rl/mappo_learner.h"
+#include "rl/rollout.h"
 #include "rl/safetensors.h"
 #include "rl/trainer.h"
 #include "sim/scenario.h"
+#include "sim/vec_env.h"
 
 namespace skyisle::rl {
 namespace {
@@ -113,6 +117,47 @@ TEST(Mappo, ResumeIsBitExact) {
   EXPECT_TRUE(sum.bit_exact_resume);
   EXPECT_EQ(metrics_without_wall(full), metrics_without_wall(cut));
   EXPECT_TRUE(same_actors(full, cut));
+}
+
+// The learner's storage wired into GAE: with lambda = 0 (and the value normaliser
+// still the identity in the first round), the target of step t is its own reward
+// plus gamma times the value stored at step t + 1, and a terminated episode's last
+// target is its reward alone. Fails if rewards, values or targets are stored or
+// read one step off.
+TEST(Mappo, ValueTargetsWireToTheirOwnSteps) {
+  sim::Scenario s = load("5v5_rectangle.json");
+  TrainConfig c = tiny_mappo();
+  c.ppo_gae_lambda = 0;
+  c.max_steps = 400;
+  s.max_steps = c.max_steps;
+  WorkerPool pool(1);
+  sim::VecEnv envs(s, c.envs, c.seed, pool, sim::VecEnvOptions{sim::Episodes::ByCaller, 1});
+  MappoLearner l(c, 0, 101, envs.arena(0), &pool);
+  Rollout ro(envs, RolloutTasks{&pool, false});
+  Learner* ls[] = {&l};
+  RunCounters counters;
+  l.begin_round(0);
+  ro.run_round(c.envs, 0, c.seed, ls, nullptr, counters);
+  EXPECT_GT(l.updates(), 0);
+  int checked = 0, nonzero = 0;
+  for (int k = 0; k < c.envs; ++k) {
+    const int len = l.stored_steps(k);
+    ASSERT_GT(len, 1);
+    for (int i = 0; i < 5; ++i) {
+      for (int t = 0; t + 1 < len; ++t) {
+        const double want = l.stored_reward(t, k, i) + c.gamma * l.stored_value(t + 1, k, i);
+        ASSERT_NEAR(l.stored_target(t, k, i), want, 1e-4 * (1 + std::abs(want)))
+            << "env " << k << " agent " << i << " step " << t;
+        ++checked;
+        nonzero += l.stored_reward(t, k, i) != 0.0f;
+      }
+      if (len < c.max_steps) {
+        EXPECT_NEAR(l.stored_target(len - 1, k, i), l.stored_reward(len - 1, k, i), 1e-5);
+      }
+    }
+  }
+  EXPECT_GT(checked, 100);
+  EXPECT_GT(nonzero, 0);
 }
 
 TEST(Mappo, ConfigRefusesWhatMappoCannotDo) {
