@@ -87,6 +87,7 @@ class MappoLearner final : public Learner {
   float stored_reward(int t, int env, int i) const { return reward_[idx(t, env) * size_t(N_) + size_t(i)]; }
   float stored_target(int t, int env, int i) const { return ret_[idx(t, env) * size_t(N_) + size_t(i)]; }
   int stored_steps(int env) const { return steps_[size_t(env)]; }
+  const float* stored_obs(int t, int env) const { return rows_.data() + idx(t, env) * size_t(RO_); }
   const ValueNormaliser& value_normaliser() const { return vnorm_; }
 
  private:

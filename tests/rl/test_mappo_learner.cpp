@@ -5,11 +5,13 @@
 // load_policy, and the config refuses what MAPPO cannot do.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include "rl/checkpoint.h"
 #include "rl/mappo_learner.h"
@@ -119,15 +121,17 @@ TEST(Mappo, ResumeIsBitExact) {
   EXPECT_TRUE(same_actors(full, cut));
 }
 
-// The learner's storage wired into GAE: with lambda = 0 (and the value normaliser
-// still the identity in the first round), the target of step t is its own reward
-// plus gamma times the value stored at step t + 1, and a terminated episode's last
-// target is its reward alone. Fails if rewards, values or targets are stored or
-// read one step off.
+// The learner's storage wired into GAE: the value stored for step t is V_i of
+// step t's observations (the networks stay put at ppo_lr = 1e-20), and with
+// lambda = 0 (the value normaliser still the identity in the first round) the
+// target of step t is its own reward plus gamma times the value stored at step
+// t + 1; a terminated episode's last target is its reward alone. Fails if values
+// or targets are stored or read one step off.
 TEST(Mappo, ValueTargetsWireToTheirOwnSteps) {
   sim::Scenario s = load("5v5_rectangle.json");
   TrainConfig c = tiny_mappo();
   c.ppo_gae_lambda = 0;
+  c.ppo_lr = 1e-20;
   c.max_steps = 400;
   s.max_steps = c.max_steps;
   WorkerPool pool(1);
@@ -158,6 +162,14 @@ TEST(Mappo, ValueTargetsWireToTheirOwnSteps) {
   }
   EXPECT_GT(checked, 100);
   EXPECT_GT(nonzero, 0);
+  std::vector<float> row(size_t(l.nets().critic_input()), 0.0f);
+  for (int k = 0; k < c.envs; ++k)
+    for (int t : {0, 1, 7, l.stored_steps(k) - 1}) {
+      std::copy_n(l.stored_obs(t, k), l.nets().total_obs(), row.data());
+      for (int i = 0; i < 5; ++i)
+        EXPECT_NEAR(l.nets().nets(i).critic->forward(row.data(), 1)[0], l.stored_value(t, k, i), 1e-5)
+            << "env " << k << " agent " << i << " step " << t;
+    }
 }
 
 TEST(Mappo, ConfigRefusesWhatMappoCannotDo) {
