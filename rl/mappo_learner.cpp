@@ -151,20 +151,6 @@ void MappoLearner::act(std::span<const int> active, const RolloutTasks& tasks, s
             sim::to_world_action(to_uav_action(h, av), side_.team());
       }
     }
-    // V_i(s_t) of each agent of the type, batched over the active envs.
-    for (int i : grp)
-      for (int j0 = 0; j0 < n; j0 += max_b_) {
-        const int b = std::min(max_b_, n - j0);
-        for (int j = 0; j < b; ++j) {
-          const int k = active[size_t(j0 + j)];
-          std::copy_n(rows_.data() + idx(steps_[size_t(k)], k) * size_t(RO_), RO_, ts.rows.data() + size_t(j) * D_);
-        }
-        const float* v = values(i, ts.rows.data(), b);
-        for (int j = 0; j < b; ++j) {
-          const int k = active[size_t(j0 + j)];
-          vpred_[idx(steps_[size_t(k)], k) * size_t(N_) + size_t(i)] = v[j];
-        }
-      }
   });
 }
 
@@ -247,14 +233,30 @@ void MappoLearner::end_round() {
   // GAE over the [T][E*N] storage with the values de-normalised.
   int S = 0;
   for (int k = 0; k < E_; ++k)
-    for (int t = 0; t < steps_[size_t(k)]; ++t) {
-      order_[size_t(S++)] = int32_t(idx(t, k));
-      for (int i = 0; i < N_; ++i) {
-        const size_t c = idx(t, k) * size_t(N_) + size_t(i);
-        vden_[c] = float(vnorm_.denormalise(vpred_[c]));
-      }
-    }
+    for (int t = 0; t < steps_[size_t(k)]; ++t) order_[size_t(S++)] = int32_t(idx(t, k));
   if (S == 0) return;
+  // V_i(s_t) of every stored step, batched over the round (the value networks do
+  // not change during a rollout, so this is the value act() would have seen).
+  const int G = int(types_.size());
+  auto value_task = [&](int g) {
+    TypeState& ts = types_[size_t(g)];
+    for (int i : nets_->network_groups()[size_t(g)])
+      for (int s0 = 0; s0 < S; s0 += max_b_) {
+        const int b = std::min(max_b_, S - s0);
+        for (int r = 0; r < b; ++r)
+          std::copy_n(rows_.data() + size_t(order_[size_t(s0 + r)]) * size_t(RO_), RO_, ts.rows.data() + size_t(r) * D_);
+        const float* v = values(i, ts.rows.data(), b);
+        for (int r = 0; r < b; ++r) {
+          const size_t c = size_t(order_[size_t(s0 + r)]) * size_t(N_) + size_t(i);
+          vpred_[c] = v[r];
+          vden_[c] = float(vnorm_.denormalise(v[r]));
+        }
+      }
+  };
+  if (pool_ && G > 1)
+    pool_->parallel_for(G, value_task);
+  else
+    for (int g = 0; g < G; ++g) value_task(g);
   GaeInput in;
   in.T = T_;
   in.C = E_ * N_;
@@ -283,7 +285,6 @@ void MappoLearner::end_round() {
   mean_v_ = sv / double(rows);
   adv_stats_ = advantage_stats(scratch_.data(), rows);
 
-  const int G = int(types_.size());
   const int M = std::min(cfg_.ppo_minibatches, S);
   for (int e = 0; e < cfg_.ppo_epochs; ++e) {
     for (int s = S - 1; s > 0; --s) std::swap(order_[size_t(s)], order_[size_t(sample_rng_.below(uint32_t(s + 1)))]);

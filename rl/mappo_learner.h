@@ -18,10 +18,12 @@
 //           it (its own slots, every ally's own block, its enemy slots). Per type
 //           one set of tensors; one output, a normalised value.
 // Rounds: each env flies one episode per round (rl/rollout.h), so the storage
-// holds [T = max_steps][E] steps, sized once at construction; act() stores each
-// agent's sample, log-probability and value, add_transition() its reward and,
+// holds [T = max_steps][E] steps, sized once at construction; act() stores the
+// team's observations and each agent's sample and log-probability (the actors
+// only: batch = the type's units x active envs), add_transition() its reward and,
 // for a truncated episode, the value of the final observation (rl/gae.h). The
-// whole training runs in end_round(): GAE, the value normaliser, advantages
+// whole training runs in end_round(): the values V_i(s_t) of every stored step in
+// batches of max_batch (the value networks do not move during the rollout), GAE, the value normaliser, advantages
 // normalised over the round, then ppo_epochs passes of ppo_minibatches shuffled
 // minibatches of steps; per type, one Adam step of the actor, the value network
 // and the log-std on the mean gradient over every agent of the type at those
