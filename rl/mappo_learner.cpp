@@ -185,16 +185,22 @@ void MappoLearner::train_group(int g, const int32_t* steps, int count, PpoLossSt
   rn.actor->zero_grad();
   for (int i : grp) nets_->nets(i).critic->zero_grad();
   std::fill(ts.d_log_std.begin(), ts.d_log_std.end(), 0.0f);
-  // The mean over every (agent of the type, step of the minibatch) row.
-  const float scale = 1.0f / float(count * int(grp.size()));
+  // The mean over every live (agent of the type, step of the minibatch) row.
+  int live_rows = 0;
+  for (int i : grp)
+    for (int r = 0; r < count; ++r) live_rows += live(steps[r], i) ? 1 : 0;
+  if (live_rows == 0) return;
+  const float scale = 1.0f / float(live_rows);
   for (int i : grp) {
     const HeadLayout& h = spec.heads[size_t(i)];
     const int off = side_.obs_offsets()[size_t(i)];
     Network& critic = *nets_->nets(i).critic;
-    for (int c0 = 0; c0 < count; c0 += max_b_) {
-      const int b = std::min(max_b_, count - c0);
-      for (int r = 0; r < b; ++r) {
-        const size_t s = size_t(steps[c0 + r]), c = s * size_t(N_) + size_t(i);
+    for (int c0 = 0; c0 < count;) {
+      int b = 0;  // the next max_batch live rows of agent i
+      for (; c0 < count && b < max_b_; ++c0) {
+        if (!live(steps[c0], i)) continue;
+        const int r = b++;
+        const size_t s = size_t(steps[c0]), c = s * size_t(N_) + size_t(i);
         const float* row = rows_.data() + s * size_t(RO_);
         std::copy_n(row + off, O, ts.obs.data() + size_t(r) * O);
         std::copy_n(row, RO_, ts.rows.data() + size_t(r) * D_);
@@ -206,6 +212,7 @@ void MappoLearner::train_group(int g, const int32_t* steps, int count, PpoLossSt
         ts.vold[size_t(r)] = vpred_[c];
         ts.target[size_t(r)] = target_[c];
       }
+      if (b == 0) break;
       const float* raw = nets_->actor_forward(rep, ts.obs.data(), b);
       const float* v = critic.forward(ts.rows.data(), b);
       PpoRows pr{b, raw, ts.log_std.data(), ts.u.data(), ts.choice.data(), ts.logp.data(), ts.adv.data(),
@@ -235,6 +242,21 @@ void MappoLearner::end_round() {
   for (int k = 0; k < E_; ++k)
     for (int t = 0; t < steps_[size_t(k)]; ++t) order_[size_t(S++)] = int32_t(idx(t, k));
   if (S == 0) return;
+  // Death masking (Yu et al. 2022, section 4): a unit's stream ends at the first
+  // step it starts dead (own alive flag 0, sim/observation.cpp); its actions after
+  // that change nothing, so those steps train neither its policy nor its value,
+  // and its last live step is terminal for it.
+  for (int k = 0; k < E_; ++k)
+    for (int i = 0; i < N_; ++i) {
+      const size_t col = size_t(k) * size_t(N_) + size_t(i);
+      const size_t alive_at = size_t(side_.obs_offsets()[size_t(i)] + side_.spec().slots[size_t(i)].own);
+      for (int t = 0; t < len_[col]; ++t)
+        if (rows_[idx(t, k) * size_t(RO_) + alive_at] == 0.0f) {
+          len_[col] = t;
+          end_[col] = SegmentEnd::Terminated;
+          break;
+        }
+    }
   // V_i(s_t) of every stored step, batched over the round (the value networks do
   // not change during a rollout, so this is the value act() would have seen).
   const int G = int(types_.size());
@@ -269,17 +291,20 @@ void MappoLearner::end_round() {
   in.lambda = cfg_.ppo_gae_lambda;
   compute_gae(in, adv_.data(), ret_.data());
   // The value normaliser takes the round's targets; advantages are normalised over the round.
-  const int64_t rows = int64_t(S) * N_;
+  int64_t rows = 0;
   for (int s = 0; s < S; ++s)
     for (int i = 0; i < N_; ++i)
-      scratch_[size_t(s) * size_t(N_) + size_t(i)] = ret_[size_t(order_[size_t(s)]) * size_t(N_) + size_t(i)];
+      if (live(order_[size_t(s)], i)) scratch_[size_t(rows++)] = ret_[size_t(order_[size_t(s)]) * size_t(N_) + size_t(i)];
+  if (rows == 0) return;
   vnorm_.update(scratch_.data(), rows);
   double sv = 0;
+  int64_t n = 0;
   for (int s = 0; s < S; ++s)
     for (int i = 0; i < N_; ++i) {
+      if (!live(order_[size_t(s)], i)) continue;
       const size_t c = size_t(order_[size_t(s)]) * size_t(N_) + size_t(i);
       target_[c] = vnorm_.normalise(ret_[c]);
-      scratch_[size_t(s) * size_t(N_) + size_t(i)] = adv_[c];
+      scratch_[size_t(n++)] = adv_[c];
       sv += vden_[c];
     }
   mean_v_ = sv / double(rows);

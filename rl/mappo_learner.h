@@ -32,8 +32,8 @@
 // the minibatch shuffle (mix_seed(seed, salt + 7)). Checkpoints are taken between
 // rounds, when the storage is empty, so no buffer is saved (buffer_bytes() = 0)
 // and a resume is bit-exact.
-// Not modelled yet (docs: the report of this branch): dead units still count as
-// agents (no death masking), and episodes are not split into shorter rollouts.
+// Death masking: a unit's stream ends at the first step it starts dead (see
+// end_round). Not modelled yet: episodes are not split into shorter rollouts.
 #pragma once
 #include <memory>
 #include <vector>
@@ -89,11 +89,17 @@ class MappoLearner final : public Learner {
   float stored_reward(int t, int env, int i) const { return reward_[idx(t, env) * size_t(N_) + size_t(i)]; }
   float stored_target(int t, int env, int i) const { return ret_[idx(t, env) * size_t(N_) + size_t(i)]; }
   int stored_steps(int env) const { return steps_[size_t(env)]; }
+  // Steps of agent i's stream in env k after end_round (its death ends it).
+  int stream_steps(int env, int i) const { return len_[size_t(env) * size_t(N_) + size_t(i)]; }
   const float* stored_obs(int t, int env) const { return rows_.data() + idx(t, env) * size_t(RO_); }
   const ValueNormaliser& value_normaliser() const { return vnorm_; }
 
  private:
   size_t idx(int t, int env) const { return size_t(t) * size_t(E_) + size_t(env); }
+  // Whether step s = t * E + env of agent i trains (within its stream: alive).
+  bool live(int32_t s, int i) const {
+    return int(s / E_) < len_[size_t(s % E_) * size_t(N_) + size_t(i)];
+  }
   // The values V_i (normalised) of the B critic rows at `rows` [B][D] for agent i.
   const float* values(int i, const float* rows, int B);
   void train_group(int g, const int32_t* steps, int count, PpoLossStats& st);

@@ -15,6 +15,7 @@
 
 #include "rl/checkpoint.h"
 #include "rl/mappo_learner.h"
+#include "rl/opponents.h"
 #include "rl/rollout.h"
 #include "rl/safetensors.h"
 #include "rl/trainer.h"
@@ -133,21 +134,35 @@ TEST(Mappo, ValueTargetsWireToTheirOwnSteps) {
   c.ppo_gae_lambda = 0;
   c.ppo_lr = 1e-20;
   c.max_steps = 400;
+  c.envs = 6;  // enough episodes that some red unit dies (checked below)
   s.max_steps = c.max_steps;
   WorkerPool pool(1);
   sim::VecEnv envs(s, c.envs, c.seed, pool, sim::VecEnvOptions{sim::Episodes::ByCaller, 1});
   MappoLearner l(c, 0, 101, envs.arena(0), &pool);
   Rollout ro(envs, RolloutTasks{&pool, false});
   Learner* ls[] = {&l};
+  ScriptedOpponent blue("rule", "", c.envs);
   RunCounters counters;
   l.begin_round(0);
-  ro.run_round(c.envs, 0, c.seed, ls, nullptr, counters);
+  ro.run_round(c.envs, 0, c.seed, ls, &blue, counters);
   EXPECT_GT(l.updates(), 0);
   int checked = 0, nonzero = 0;
+  int shorter = 0;
   for (int k = 0; k < c.envs; ++k) {
-    const int len = l.stored_steps(k);
-    ASSERT_GT(len, 1);
+    ASSERT_GT(l.stored_steps(k), 1);
     for (int i = 0; i < 5; ++i) {
+      // A unit's stream ends where it is first dead (death masking), else with the episode.
+      const int len = l.stream_steps(k, i);
+      ASSERT_LE(len, l.stored_steps(k));
+      shorter += len < l.stored_steps(k);
+      // Death masking: the stream stops at the first step whose own alive flag is 0.
+      const int alive_at = l.nets().obs_offset(i) + l.spec().slots[size_t(i)].own;
+      for (int t = 0; t < len; ++t) {
+        ASSERT_EQ(l.stored_obs(t, k)[alive_at], 1.0f) << "agent " << i << " step " << t;
+      }
+      if (len < l.stored_steps(k)) {
+        EXPECT_EQ(l.stored_obs(len, k)[alive_at], 0.0f);
+      }
       for (int t = 0; t + 1 < len; ++t) {
         const double want = l.stored_reward(t, k, i) + c.gamma * l.stored_value(t + 1, k, i);
         ASSERT_NEAR(l.stored_target(t, k, i), want, 1e-4 * (1 + std::abs(want)))
@@ -155,13 +170,14 @@ TEST(Mappo, ValueTargetsWireToTheirOwnSteps) {
         ++checked;
         nonzero += l.stored_reward(t, k, i) != 0.0f;
       }
-      if (len < c.max_steps) {
+      if (len > 0 && len < c.max_steps) {
         EXPECT_NEAR(l.stored_target(len - 1, k, i), l.stored_reward(len - 1, k, i), 1e-5);
       }
     }
   }
   EXPECT_GT(checked, 100);
   EXPECT_GT(nonzero, 0);
+  EXPECT_GT(shorter, 0) << "no unit died: the death-masking checks did not run";
   std::vector<float> row(size_t(l.nets().critic_input()), 0.0f);
   for (int k = 0; k < c.envs; ++k)
     for (int t : {0, 1, 7, l.stored_steps(k) - 1}) {
