@@ -1,0 +1,223 @@
+// tests/rl/test_mappo_learner.cpp — MAPPO behind the Learner interface
+// (rl/mappo_learner.h) in tiny training runs on the 5v5 scenario: it trains
+// (updates, moving actors and log-std), the same seed gives the same run for 1
+// and 2 threads, a resume is bit-exact, the checkpoint flies through
+// load_policy, and the config refuses what MAPPO cannot do.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include "rl/checkpoint.h"
+#include "rl/mappo_learner.h"
+#include "rl/opponents.h"
+#include "rl/rollout.h"
+#include "rl/safetensors.h"
+#include "rl/trainer.h"
+#include "sim/scenario.h"
+#include "sim/vec_env.h"
+
+namespace skyisle::rl {
+namespace {
+namespace fs = std::filesystem;
+
+sim::Scenario load(const std::string& name) {
+  auto l = sim::load_scenario_file(std::string(SKYISLE_SOURCE_DIR) + "/scenarios/" + name);
+  EXPECT_TRUE(l.scenario.has_value()) << name;
+  return *l.scenario;
+}
+
+TrainConfig tiny_mappo() {
+  TrainConfig c;
+  c.algo = Algorithm::Mappo;
+  c.arch = Architecture::Entity;
+  c.bc_episodes = 0;
+  c.episodes = 6;
+  c.max_steps = 80;
+  c.envs = 2;
+  c.threads = 2;
+  c.batch_size = 64;
+  c.ppo_epochs = 2;
+  c.ppo_minibatches = 2;
+  c.checkpoint_every = 2;
+  return c;
+}
+
+fs::path fresh_dir(const std::string& name) {
+  fs::path p = fs::temp_directory_path() / ("skyisle_mappo_test_" + name);
+  fs::remove_all(p);
+  return p;
+}
+
+std::string metrics_without_wall(const fs::path& dir) {
+  std::ifstream in(dir / "metrics.csv");
+  std::string line, out;
+  while (std::getline(in, line)) out += line.substr(0, line.rfind(',')) + "\n";
+  return out;
+}
+
+bool same_actors(const fs::path& a, const fs::path& b) {
+  LoadedPolicy pa = load_policy(a.string()), pb = load_policy(b.string());
+  for (int i = 0; i < pa.nets->num_agents(); ++i) {
+    const Network& x = *pa.nets->nets(i).actor;
+    const Network& y = *pb.nets->nets(i).actor;
+    if (x.num_params() != y.num_params() || std::memcmp(x.params(), y.params(), x.num_params() * sizeof(float)))
+      return false;
+  }
+  return true;
+}
+
+TEST(Mappo, TrainsAndFliesThroughLoadPolicy) {
+  const sim::Scenario s = load("5v5_rectangle.json");
+  fs::path d = fresh_dir("trains");
+  TrainSummary sum = Trainer(s, tiny_mappo(), d).run(false);
+  EXPECT_EQ(sum.episodes, 6);
+  // 3 rounds x 2 epochs x 2 minibatches.
+  EXPECT_EQ(sum.updates, 12);
+  LoadedPolicy p = load_policy(d.string());
+  EXPECT_TRUE(p.nets->entity());
+  EXPECT_EQ(p.nets->updates(), 12);
+  // The learned log-std moved from its initial value and is in the checkpoint.
+  SafetensorsFile f = SafetensorsFile::read(resolve_checkpoint_path(d.string()));
+  float ls[2];
+  f.read_f32("red.mappo.type0.log_std", {2}, ls);
+  EXPECT_NE(ls[0], -0.5f);
+  double vn[3];
+  f.read_f64("red.mappo.value_norm", {3}, vn);
+  EXPECT_GT(vn[0], 0.0);  // the value normaliser saw the targets
+}
+
+TEST(Mappo, SameSeedSameRunForOneAndTwoThreads) {
+  const sim::Scenario s = load("5v5_rectangle.json");
+  fs::path a = fresh_dir("det_a"), b = fresh_dir("det_b"), c = fresh_dir("det_c");
+  TrainConfig one = tiny_mappo();
+  one.threads = 1;
+  Trainer(s, tiny_mappo(), a).run(false);
+  Trainer(s, tiny_mappo(), b).run(false);
+  Trainer(s, one, c).run(false);
+  EXPECT_EQ(metrics_without_wall(a), metrics_without_wall(b));
+  EXPECT_EQ(metrics_without_wall(a), metrics_without_wall(c));
+  EXPECT_TRUE(same_actors(a, b));
+  EXPECT_TRUE(same_actors(a, c));
+}
+
+TEST(Mappo, ResumeIsBitExact) {
+  const sim::Scenario s = load("5v5_rectangle.json");
+  fs::path full = fresh_dir("resume_full"), cut = fresh_dir("resume_cut");
+  Trainer(s, tiny_mappo(), full).run(false);
+  {
+    Trainer t(s, tiny_mappo(), cut);
+    t.stop_after(2);
+    t.run(false);
+  }
+  TrainSummary sum = Trainer(s, tiny_mappo(), cut).run(true);
+  EXPECT_TRUE(sum.resumed);
+  EXPECT_TRUE(sum.bit_exact_resume);
+  EXPECT_EQ(metrics_without_wall(full), metrics_without_wall(cut));
+  EXPECT_TRUE(same_actors(full, cut));
+}
+
+// The learner's storage wired into GAE: the value stored for step t is V_i of
+// step t's observations (the networks stay put at ppo_lr = 1e-20), and with
+// lambda = 0 (the value normaliser still the identity in the first round) the
+// target of step t is its own reward plus gamma times the value stored at step
+// t + 1; a terminated episode's last target is its reward alone. Fails if values
+// or targets are stored or read one step off.
+TEST(Mappo, ValueTargetsWireToTheirOwnSteps) {
+  sim::Scenario s = load("5v5_rectangle.json");
+  TrainConfig c = tiny_mappo();
+  c.ppo_gae_lambda = 0;
+  c.ppo_lr = 1e-20;
+  c.max_steps = 400;
+  c.envs = 6;  // enough episodes that some red unit dies (checked below)
+  s.max_steps = c.max_steps;
+  WorkerPool pool(1);
+  sim::VecEnv envs(s, c.envs, c.seed, pool, sim::VecEnvOptions{sim::Episodes::ByCaller, 1});
+  MappoLearner l(c, 0, 101, envs.arena(0), &pool);
+  Rollout ro(envs, RolloutTasks{&pool, false});
+  Learner* ls[] = {&l};
+  ScriptedOpponent blue("rule", "", c.envs);
+  RunCounters counters;
+  l.begin_round(0);
+  ro.run_round(c.envs, 0, c.seed, ls, &blue, counters);
+  EXPECT_GT(l.updates(), 0);
+  int checked = 0, nonzero = 0;
+  int shorter = 0;
+  for (int k = 0; k < c.envs; ++k) {
+    ASSERT_GT(l.stored_steps(k), 1);
+    for (int i = 0; i < 5; ++i) {
+      // A unit's stream ends where it is first dead (death masking), else with the episode.
+      const int len = l.stream_steps(k, i);
+      ASSERT_LE(len, l.stored_steps(k));
+      shorter += len < l.stored_steps(k);
+      // Death masking: the stream stops at the first step whose own alive flag is 0.
+      const int alive_at = l.nets().obs_offset(i) + l.spec().slots[size_t(i)].own;
+      for (int t = 0; t < len; ++t) {
+        ASSERT_EQ(l.stored_obs(t, k)[alive_at], 1.0f) << "agent " << i << " step " << t;
+      }
+      if (len < l.stored_steps(k)) {
+        EXPECT_EQ(l.stored_obs(len, k)[alive_at], 0.0f);
+      }
+      for (int t = 0; t + 1 < len; ++t) {
+        const double want = l.stored_reward(t, k, i) + c.gamma * l.stored_value(t + 1, k, i);
+        ASSERT_NEAR(l.stored_target(t, k, i), want, 1e-4 * (1 + std::abs(want)))
+            << "env " << k << " agent " << i << " step " << t;
+        ++checked;
+        nonzero += l.stored_reward(t, k, i) != 0.0f;
+      }
+      if (len > 0 && len < c.max_steps) {
+        EXPECT_NEAR(l.stored_target(len - 1, k, i), l.stored_reward(len - 1, k, i), 1e-5);
+      }
+    }
+  }
+  EXPECT_GT(checked, 100);
+  EXPECT_GT(nonzero, 0);
+  EXPECT_GT(shorter, 0) << "no unit died: the death-masking checks did not run";
+  std::vector<float> row(size_t(l.nets().critic_input()), 0.0f);
+  for (int k = 0; k < c.envs; ++k)
+    for (int t : {0, 1, 7, l.stored_steps(k) - 1}) {
+      std::copy_n(l.stored_obs(t, k), l.nets().total_obs(), row.data());
+      for (int i = 0; i < 5; ++i)
+        EXPECT_NEAR(l.nets().nets(i).critic->forward(row.data(), 1)[0], l.stored_value(t, k, i), 1e-5)
+            << "env " << k << " agent " << i << " step " << t;
+    }
+}
+
+TEST(Mappo, ConfigRefusesWhatMappoCannotDo) {
+  TrainConfig c = tiny_mappo();
+  c.arch = Architecture::Paper;
+  try {
+    validate_config(c);
+    FAIL() << "arch=paper accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("'algo'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("arch=entity"), std::string::npos) << e.what();
+  }
+  c = tiny_mappo();
+  c.bc_episodes = 8;  // variant rainbow's warm start
+  EXPECT_THROW(validate_config(c), ConfigError);
+  c = tiny_mappo();
+  c.blue = "maddpg";
+  EXPECT_THROW(validate_config(c), ConfigError);
+  EXPECT_NO_THROW(validate_config(tiny_mappo()));
+}
+
+TEST(Mappo, PpoKeysHaveNoEffectUnderMaddpg) {
+  TrainConfig c;
+  apply_setting(c, "ppo_clip=0.3");
+  const auto w = ineffective_settings(c, {"ppo_clip"});
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_NE(w[0].find("ppo_clip=0.3 has no effect: PPO is off (algo=maddpg)"), std::string::npos) << w[0];
+  apply_setting(c, "algo=mappo");
+  EXPECT_TRUE(ineffective_settings(c, {"ppo_clip"}).empty());
+  EXPECT_EQ(config_value_text(c, "algo"), "mappo");
+  EXPECT_THROW(apply_setting(c, "algo=ppo"), ConfigError);
+}
+
+}  // namespace
+}  // namespace skyisle::rl
