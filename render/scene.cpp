@@ -302,19 +302,43 @@ void SceneBuilder::observe(const FrameView& f) {
   last_step_ = f.step;
 }
 
+// One frame's drawing state, shared by the passes of build() in their order.
+struct SceneBuilder::BuildPass {
+  const FrameView& f;
+  const Camera& cam;
+  DrawList& out;
+  Painter pt;
+  float s;   // UI scale of this frame size
+  double k;  // pixels per map unit
+};
+
 void SceneBuilder::build(const FrameView& f, const Camera& cam, DrawList& out) const {
-  const Palette& P = palette_;
   // The clear colour is the water: the map area, most of the frame, then costs
   // no fill (llvmpipe is fill-bound at 1280x720); the margins are painted instead.
-  out.reset(cam.width(), cam.height(), P.water);
+  out.reset(cam.width(), cam.height(), palette_.water);
   if (out.vertices.capacity() < 60000) out.vertices.reserve(60000);
-  Painter pt{out};
-  const float s = ui_scale(cam.height());
-  const double k = cam.scale();
-  auto px = [&](double x, double y) { return cam.to_pixel({x, y}); };
-  const int K = scenario_.ew.frequencies;
+  BuildPass pass{f, cam, out, Painter{out}, ui_scale(cam.height()), cam.scale()};
+  // Back to front: map, islands, sensor ranges, trails, detections, this step's
+  // shots and hits, wrecks, units, labels, and the header on top.
+  draw_map(pass);
+  draw_islands(pass);
+  draw_sensors(pass);
+  draw_trails(pass);
+  draw_detections(pass);
+  draw_events(pass);
+  draw_wrecks(pass);
+  draw_uavs(pass);
+  draw_labels(pass);
+  draw_hud(pass);
+}
 
-  // 1. Water, grid, border.
+// Water, grid, border.
+void SceneBuilder::draw_map(BuildPass& pass) const {
+  const Palette& P = palette_;
+  Painter& pt = pass.pt;
+  const float s = pass.s;
+  const auto px = [&pass](double x, double y) { return pass.cam.to_pixel({x, y}); };
+  const Camera& cam = pass.cam;
   {
     PixelPoint a = px(0, scenario_.map_size.y), b = px(scenario_.map_size.x, 0);
     const float W = float(cam.width()), H = float(cam.height());
@@ -337,10 +361,19 @@ void SceneBuilder::build(const FrameView& f, const Camera& cam, DrawList& out) c
     pt.line(b, c, bw, P.map_border);
     pt.line(c, a, bw, P.map_border);
   }
+}
 
-  // 2. Islands (filled, outlined) and the objective's capture ring (sim/capture.h).
-  //    A captured objective keeps its fill and gets the capturer's hatching and
-  //    outline, so that side's units (same colour) stay visible on it.
+// Islands (filled, outlined) and the objective's capture ring (sim/capture.h).
+// A captured objective keeps its fill and gets the capturer's hatching and
+// outline, so that side's units (same colour) stay visible on it.
+void SceneBuilder::draw_islands(BuildPass& pass) const {
+  const Palette& P = palette_;
+  Painter& pt = pass.pt;
+  const float s = pass.s;
+  const double k = pass.k;
+  const Camera& cam = pass.cam;
+  const FrameView& f = pass.f;
+  DrawList& out = pass.out;
   for (const IslandMesh& m : islands_) {
     uint32_t fc = (m.objective ? P.objective_fill : P.island_fill).packed();
     for (size_t i = 0; i + 2 < m.triangles.size(); i += 3)
@@ -370,10 +403,20 @@ void SceneBuilder::build(const FrameView& f, const Camera& cam, DrawList& out) c
       ++out.stats.capture_rings;
     }
   }
+}
 
-  // 3. Radar ranges (outlines only: overlapping fills would tint the island) and
-  //    jam sectors (README "The world": range and half-angle from the scenario),
-  //    filled in the jammer mode's colour and outlined so they read as sectors.
+// Radar ranges (outlines only: overlapping fills would tint the island) and
+// jam sectors (README "The world": range and half-angle from the scenario),
+// filled in the jammer mode's colour and outlined so they read as sectors.
+void SceneBuilder::draw_sensors(BuildPass& pass) const {
+  const Palette& P = palette_;
+  Painter& pt = pass.pt;
+  const float s = pass.s;
+  const double k = pass.k;
+  const auto px = [&pass](double x, double y) { return pass.cam.to_pixel({x, y}); };
+  const int K = scenario_.ew.frequencies;
+  const FrameView& f = pass.f;
+  DrawList& out = pass.out;
   for (const auto& u : f.uavs) {
     if (!u.alive) continue;
     PixelPoint c = px(u.x, u.y);
@@ -401,8 +444,16 @@ void SceneBuilder::build(const FrameView& f, const Camera& cam, DrawList& out) c
       ++out.stats.jam_sectors;
     }
   }
+}
 
-  // 4. Trails (oldest faintest).
+// Trails (oldest faintest).
+void SceneBuilder::draw_trails(BuildPass& pass) const {
+  const Palette& P = palette_;
+  Painter& pt = pass.pt;
+  const float s = pass.s;
+  const Camera& cam = pass.cam;
+  const FrameView& f = pass.f;
+  DrawList& out = pass.out;
   if (trail_len_ > 0 && trail_uavs_ == f.uavs.size()) {
     for (size_t i = 0; i < trail_uavs_; ++i) {
       int n = trail_count_[i];
@@ -419,9 +470,17 @@ void SceneBuilder::build(const FrameView& f, const Camera& cam, DrawList& out) c
       }
     }
   }
+}
 
-  // 5. Detection links: detector -> detected enemy inside its (jammed) radar range
-  //    and in the team picture (sim/sensing.h).
+// Detection links: detector -> detected enemy inside its (jammed) radar range
+// and in the team picture (sim/sensing.h).
+void SceneBuilder::draw_detections(BuildPass& pass) const {
+  const Palette& P = palette_;
+  Painter& pt = pass.pt;
+  const float s = pass.s;
+  const auto px = [&pass](double x, double y) { return pass.cam.to_pixel({x, y}); };
+  const FrameView& f = pass.f;
+  DrawList& out = pass.out;
   for (int t = 0; t < 2; ++t) {
     for (int i = 0; i < f.team_size[t]; ++i) {
       const sim::UavState* u = f.uav(t, i);
@@ -437,8 +496,16 @@ void SceneBuilder::build(const FrameView& f, const Camera& cam, DrawList& out) c
       }
     }
   }
+}
 
-  // 6. Shots and hits of this step (events, sim/world.h).
+// Shots and hits of this step (events, sim/world.h).
+void SceneBuilder::draw_events(BuildPass& pass) const {
+  const Palette& P = palette_;
+  Painter& pt = pass.pt;
+  const float s = pass.s;
+  const auto px = [&pass](double x, double y) { return pass.cam.to_pixel({x, y}); };
+  const FrameView& f = pass.f;
+  DrawList& out = pass.out;
   for (const auto& ev : f.events) {
     const sim::UavState* a = f.uav(ev.team, ev.unit);
     const sim::UavState* b = f.uav(1 - ev.team, ev.target);
@@ -453,9 +520,17 @@ void SceneBuilder::build(const FrameView& f, const Camera& cam, DrawList& out) c
       ++out.stats.hit_flashes;
     }
   }
+}
 
-  // 7. Kill markers where destroyed units fell: small and in the side's dark
-  //    colour, under the glyphs and labels, so piled-up wrecks stay quiet.
+// Kill markers where destroyed units fell: small and in the side's dark
+// colour, under the glyphs and labels, so piled-up wrecks stay quiet.
+void SceneBuilder::draw_wrecks(BuildPass& pass) const {
+  const Palette& P = palette_;
+  Painter& pt = pass.pt;
+  const float s = pass.s;
+  const auto px = [&pass](double x, double y) { return pass.cam.to_pixel({x, y}); };
+  const FrameView& f = pass.f;
+  DrawList& out = pass.out;
   for (const auto& u : f.uavs) {
     if (u.alive) continue;
     PixelPoint c = px(u.x, u.y);
@@ -466,8 +541,16 @@ void SceneBuilder::build(const FrameView& f, const Camera& cam, DrawList& out) c
     pt.line({c.x - h, c.y + h}, {c.x + h, c.y - h}, w, P.kill_marker);
     ++out.stats.kill_markers;
   }
+}
 
-  // 8. UAV glyphs (fighter = notched arrow, recon = diamond with a hub) and HP bars.
+// UAV glyphs (fighter = notched arrow, recon = diamond with a hub) and HP bars.
+void SceneBuilder::draw_uavs(BuildPass& pass) const {
+  const Palette& P = palette_;
+  Painter& pt = pass.pt;
+  const float s = pass.s;
+  const auto px = [&pass](double x, double y) { return pass.cam.to_pixel({x, y}); };
+  const FrameView& f = pass.f;
+  DrawList& out = pass.out;
   for (const auto& u : f.uavs) {
     if (!u.alive) continue;
     PixelPoint c = px(u.x, u.y);
@@ -500,10 +583,18 @@ void SceneBuilder::build(const FrameView& f, const Camera& cam, DrawList& out) c
     pt.rect(c.x - bw * 0.5f, top, c.x - bw * 0.5f + bw * frac, top + bh, frac < 0.35f ? P.hp_low : P.hp_fill);
     ++out.stats.hp_bars;
   }
+}
 
-  // 8b. Unit labels: type letter + unit index in its side (the index events and
-  //     CSV exports use), below right of the glyph on a dark plate; a fallen
-  //     unit's label is dimmed beside its cross.
+// Unit labels: type letter + unit index in its side (the index events and
+//  CSV exports use), below right of the glyph on a dark plate; a fallen
+//  unit's label is dimmed beside its cross.
+void SceneBuilder::draw_labels(BuildPass& pass) const {
+  const Palette& P = palette_;
+  Painter& pt = pass.pt;
+  const float s = pass.s;
+  const auto px = [&pass](double x, double y) { return pass.cam.to_pixel({x, y}); };
+  const FrameView& f = pass.f;
+  DrawList& out = pass.out;
   if (labels_) {
     const float ls = P.hud_font * s * kLabelFont, pad = 1.5f * s;
     char lb[16];
@@ -524,10 +615,18 @@ void SceneBuilder::build(const FrameView& f, const Camera& cam, DrawList& out) c
       }
     }
   }
+}
 
-  // 9. HUD strip, two rows: step and each side (alive, rewards); the island
-  //    (units inside per side, holder, progress gauge). The result banner on
-  //    the last frame sits below it, over the map.
+// HUD strip, two rows: step and each side (alive, rewards); the island
+// (units inside per side, holder, progress gauge). The result banner on
+// the last frame sits below it, over the map.
+void SceneBuilder::draw_hud(BuildPass& pass) const {
+  const Palette& P = palette_;
+  Painter& pt = pass.pt;
+  const float s = pass.s;
+  const Camera& cam = pass.cam;
+  const FrameView& f = pass.f;
+  DrawList& out = pass.out;
   {
     const HudText ht = hud_text(f);
     const float W = float(cam.width()), hh = hud_height(cam.height());

@@ -105,6 +105,18 @@ class SceneBuilder {
   const std::vector<sim::Vec2>& island_outline(size_t i) const { return islands_[i].outline; }
 
  private:
+  // build()'s passes, back to front (scene.cpp).
+  struct BuildPass;
+  void draw_map(BuildPass& pass) const;
+  void draw_islands(BuildPass& pass) const;
+  void draw_sensors(BuildPass& pass) const;
+  void draw_trails(BuildPass& pass) const;
+  void draw_detections(BuildPass& pass) const;
+  void draw_events(BuildPass& pass) const;
+  void draw_wrecks(BuildPass& pass) const;
+  void draw_uavs(BuildPass& pass) const;
+  void draw_labels(BuildPass& pass) const;
+  void draw_hud(BuildPass& pass) const;
   struct IslandMesh {
     std::vector<sim::Vec2> outline;
     std::vector<sim::Vec2> triangles;
