@@ -26,14 +26,14 @@ namespace {
 constexpr ConfigFlag kKeyFlags[] = {
     {"--variant", "variant", "V",
      "The paper's ablation (Figure 6), one config key: maddpg | maddpg+per (adds PER) | maddpg+per+nstep "
-     "(adds n-step returns) | rainbow (adds the BC warm start and dynamic reward allocation)"},
+     "(adds n-step returns) | rainbow (adds the BC warm start and dynamic reward allocation; the default)"},
     {"--blue", "blue", "P",
      "Blue side: idle | random | rule | maddpg (learning alongside) | self (snapshots of red, docs/training.md) | "
-     "CHECKPOINT"},
-    {"--episodes", "episodes", "N", "Episodes (paper Table 2: 100)"},
-    {"--max-steps", "max_steps", "T", "Steps per episode (paper Table 2: 13000)"},
-    {"--seed", "seed", "S", "Seed of the run"},
-    {"--threads", "threads", "N", "Worker threads (default 2)"},
+     "CHECKPOINT (default rule)"},
+    {"--episodes", "episodes", "N", "Episodes (default recipe: 1500; paper Table 2: 100)"},
+    {"--max-steps", "max_steps", "T", "Steps per episode (default recipe: 1000; paper Table 2: 13000)"},
+    {"--seed", "seed", "S", "Seed of the run (default recipe: 12; otherwise 1)"},
+    {"--threads", "threads", "N", "Worker threads (default recipe: 1; otherwise 2)"},
     {"--max-memory", "max_memory_gb", "GB",
      "Refuse to start when the run's estimated memory (printed at start) exceeds this many GB "
      "(config key max_memory_gb; default: 80 % of the memory available)"},
@@ -68,6 +68,28 @@ std::string format_eta(double s) {
   return buf;
 }
 
+// The recipe `train` runs when given neither --recipe nor --config
+// (docs/training.md "The default recipe"): residual-capture-NvN when one is
+// shipped for the scenario's red team size N, residual-capture otherwise.
+std::string default_recipe_name(const sim::Scenario& scenario) {
+  const std::string n = std::to_string(scenario.red.size);
+  const std::string sized = "residual-capture-" + n + "v" + n;
+  for (const rl::Recipe& r : rl::shipped_recipes())
+    if (r.name == sized) return sized;
+  return "residual-capture";
+}
+
+// gamma against the capture: 1/(1-gamma) is the look-ahead of the discounted
+// return; a capture pays capture_steps held steps after the island is reached.
+std::string horizon_line(const rl::TrainConfig& cfg, const sim::Scenario& scenario) {
+  const double look_ahead = cfg.gamma < 1 ? 1.0 / (1.0 - cfg.gamma) : 1e300;
+  const int capture = scenario.capture.capture_steps;
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "gamma %g looks about %.0f steps ahead, %s the %d-step capture", cfg.gamma,
+                look_ahead, look_ahead >= capture ? "past" : "short of", capture);
+  return buf;
+}
+
 // A recipe or config file must make a valid config on what lies below it; the
 // message names the file.
 void validate_layer(const rl::TrainConfig& cfg, const std::string& source) {
@@ -84,13 +106,22 @@ void validate_layer(const rl::TrainConfig& cfg, const std::string& source) {
 // collects in `given` the keys named by a recipe, a partial config file or the
 // command line.
 rl::TrainConfig resolve_config(const TrainArgs& a, const sim::Scenario& scenario, std::string& out,
-                               std::vector<std::string>& given) {
+                               std::vector<std::string>& given, std::string& recipe_used) {
   namespace fs = std::filesystem;
   rl::TrainConfig cfg;
   if (!a.recipe.empty()) {
     const rl::Recipe r = rl::find_recipe(a.recipe);
     rl::apply_recipe(cfg, r, &given);
     validate_layer(cfg, r.name);
+    recipe_used = r.name;
+  } else if (a.config_file.empty()) {
+    // No recipe and no config: the default recipe, one that beats the rule
+    // expert (docs/training.md "The default recipe"). Its keys are defaults,
+    // not the user's choice, so they draw no no-effect warnings.
+    const rl::Recipe r = rl::find_recipe(default_recipe_name(scenario));
+    rl::apply_recipe(cfg, r, nullptr);
+    validate_layer(cfg, r.name);
+    recipe_used = r.name + " (the default)";
   }
   if (!a.config_file.empty()) {
     std::vector<std::string> file_keys;
@@ -111,6 +142,7 @@ rl::TrainConfig resolve_config(const TrainArgs& a, const sim::Scenario& scenario
   if (a.resume && a.config_file.empty() && fs::exists(fs::path(out) / "config.json")) {
     cfg = rl::load_config_file((fs::path(out) / "config.json").string());
     given.clear();
+    recipe_used = (fs::path(out) / "config.json").string();
   }
   a.flags->apply(cfg, &given);
   for (const auto& kv : a.sets) {
@@ -131,8 +163,9 @@ void run_train(const TrainArgs& a) {
   std::string out = a.out;
   std::vector<std::string> given;
   rl::TrainConfig cfg;
+  std::string recipe_used;
   try {
-    cfg = resolve_config(a, scenario, out, given);
+    cfg = resolve_config(a, scenario, out, given, recipe_used);
   } catch (const rl::ConfigError& e) {
     throw CliError(e.what(), 2);
   }
@@ -141,6 +174,14 @@ void run_train(const TrainArgs& a) {
   std::fprintf(stderr, "train: %s, variant %s, blue %s, %d episodes x <= %d steps, seed %llu -> %s\n",
                scenario.name.c_str(), rl::variant_name(cfg.variant), cfg.blue.c_str(), cfg.episodes, cfg.max_steps,
                (unsigned long long)cfg.seed, out.c_str());
+  // What a user cannot see from the flags (docs/training.md "Horizon and update
+  // cadence"): the recipe, and whether the discount reaches a capture.
+  std::fprintf(stderr, "train: config %s; %s\n", recipe_used.empty() ? "from the defaults and flags" : recipe_used.c_str(),
+               horizon_line(cfg, scenario).c_str());
+  if (1.0 / (1.0 - cfg.gamma) < scenario.capture.capture_steps)
+    std::fprintf(stderr,
+                 "warning: with this gamma a capture is out of sight; the agents learn to avoid losses, and they "
+                 "rarely win against blue=rule (docs/training.md \"Horizon and update cadence\")\n");
   try {
     rl::Trainer trainer(scenario, cfg, out);
     trainer.stop_when(&g_stop);
@@ -191,13 +232,21 @@ std::string train_footer() {
     std::snprintf(line, sizeof line, "  %-22s %s\n", r.name.c_str(), r.description.c_str());
     f += line;
   }
-  f += "Settings apply in this order, later ones winning: defaults < --recipe < --config < the flags above < --set.\n"
+  f += "Without --recipe or --config, train runs the default recipe, which beats the rule expert: residual-capture-5v5\n"
+       "at 5v5, residual-capture-7v7 at 7v7, residual-capture at other team sizes (docs/training.md \"The default\n"
+       "recipe\"): variant rainbow, blue rule, 1500 episodes x <= 1000 steps, gamma 0.999 (0.99 at 7v7), seed 12,\n"
+       "1 thread, a checkpoint every 125 episodes (the replay buffer in the latest only). Under the recipes, the keys'\n"
+       "defaults are the paper's Table 2 (--recipe paper-table2: rainbow, blue rule, 100 episodes x <= 13000 steps,\n"
+       "gamma 0.95, seed 1, 2 threads), whose agents hide and lose to the expert. The start of a run prints the config,\n"
+       "horizon and checkpoint sizes it uses.\n"
+       "Settings apply in this order, later ones winning: defaults (or the default recipe) < --recipe < --config <\n"
+       "the flags above < --set.\n"
        "--variant is one config key (the ablation switch), not a recipe; recipes set many keys. Every key, its\n"
        "range and when it has an effect: docs/train-config-reference.md (--config-reference); a key set where it\n"
        "has no effect draws a warning.\n"
-       "Example: skyisle train scenarios/5v5_rectangle.json --recipe residual-capture-5v5 --seed 12 --out runs/cap5\n"
-       "Example: skyisle train scenarios/5v5_rectangle.json --variant rainbow --blue rule --episodes 150 "
-       "--max-steps 1000 --seed 1 --out runs/r1   (docs/training.md)";
+       "Example: skyisle train scenarios/5v5_rectangle.json --out runs/cap5   (the default recipe; then\n"
+       "         skyisle eval runs/cap5 --blue rule --episodes 100 --seed 999)\n"
+       "Example: skyisle train scenarios/5v5_rectangle.json --recipe paper-table2 --episodes 2 --out runs/paper";
   return f;
 }
 

@@ -92,6 +92,7 @@ class Learner {
   // Throws CheckpointError when the checkpoint's team differs from this one.
   virtual void check_spec(const SafetensorsFile& f, const std::string& path) const = 0;
   virtual size_t buffer_bytes() const = 0;  // what with_buffer adds to a checkpoint
+  virtual size_t full_buffer_bytes() const = 0;  // the same once the buffer is full
   virtual void save(SafetensorsWriter& w, bool with_buffer) const = 0;
   virtual void load(const SafetensorsFile& f, bool with_buffer) = 0;
 

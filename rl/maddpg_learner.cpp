@@ -201,6 +201,7 @@ void MaddpgLearner::check_spec(const SafetensorsFile& f, const std::string& path
 }
 
 size_t MaddpgLearner::buffer_bytes() const { return ReplayStateIO::state_bytes(*replay_); }
+size_t MaddpgLearner::full_buffer_bytes() const { return ReplayStateIO::full_state_bytes(*replay_); }
 
 void MaddpgLearner::save(SafetensorsWriter& w, bool with_buffer) const {
   const std::string side = sim::team_name(team());

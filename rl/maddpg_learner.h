@@ -52,6 +52,7 @@ class MaddpgLearner final : public Learner {
   void save_spec(SafetensorsWriter& w) const override;
   void check_spec(const SafetensorsFile& f, const std::string& path) const override;
   size_t buffer_bytes() const override;
+  size_t full_buffer_bytes() const override;
   void save(SafetensorsWriter& w, bool with_buffer) const override;
   void load(const SafetensorsFile& f, bool with_buffer) override;
 

@@ -15,10 +15,16 @@ std::vector<int64_t> column_shape(bool scalar, size_t n, size_t width) {
 
 }  // namespace
 
-size_t ReplayStateIO::state_bytes(const PrioritizedReplay& r) {
+size_t ReplayStateIO::slot_bytes(const PrioritizedReplay& r) {
   size_t slot = sizeof(double);  // the sum tree's leaf ("{prefix}.leaves")
   for (const auto& c : PrioritizedReplay::columns()) slot += c.width(r.sizes_) * c.element_bytes();
-  return r.size_ * slot;
+  return slot;
+}
+
+size_t ReplayStateIO::state_bytes(const PrioritizedReplay& r) { return r.size_ * slot_bytes(r); }
+
+size_t ReplayStateIO::full_state_bytes(const PrioritizedReplay& r) {
+  return r.cfg_.capacity * slot_bytes(r);
 }
 
 void ReplayStateIO::save(const PrioritizedReplay& r, const std::string& p, SafetensorsWriter& w) {

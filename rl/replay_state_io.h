@@ -19,11 +19,16 @@ namespace skyisle::rl {
 struct ReplayStateIO {
   // Bytes the state would take in a checkpoint (for the size policy).
   static size_t state_bytes(const PrioritizedReplay& r);
+  // The same once the buffer is full (for the size printed when a run starts).
+  static size_t full_state_bytes(const PrioritizedReplay& r);
   // Adds the buffer's arrays as views: `r` must not change until w.write() returns.
   static void save(const PrioritizedReplay& r, const std::string& prefix, SafetensorsWriter& w);
   // The buffer must have been constructed with the same ReplayConfig; throws
   // SafetensorsError (via the reader) or std::runtime_error naming the mismatch.
   static void load(PrioritizedReplay& r, const std::string& prefix, const SafetensorsFile& f);
+
+ private:
+  static size_t slot_bytes(const PrioritizedReplay& r);  // one slot's share of the state
 };
 
 }  // namespace skyisle::rl

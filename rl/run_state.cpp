@@ -31,8 +31,40 @@ void load_rngs(const SafetensorsFile& f, const std::string& name, const std::vec
   for (size_t i = 0; i < rngs.size(); ++i) rngs[i]->set_raw(raw[2 * i], raw[2 * i + 1]);
 }
 
+bool checkpoint_holds_buffer(const TrainConfig& cfg, const std::vector<const Learner*>& learners) {
+  if (cfg.checkpoint_buffer != CheckpointBuffer::Auto) return cfg.checkpoint_buffer == CheckpointBuffer::Always;
+  size_t bytes = 0;
+  for (const Learner* l : learners) bytes += l->buffer_bytes();
+  return bytes <= size_t(cfg.checkpoint_buffer_max_mb) * 1024u * 1024u;
+}
+
 SafetensorsWriter save_run_state(const TrainConfig& cfg, const sim::Scenario& scenario, const RunCounters& c,
                                  const std::vector<const Learner*>& learners) {
+  return save_run_state(cfg, scenario, c, learners, checkpoint_holds_buffer(cfg, learners));
+}
+
+void drop_checkpoint_buffer(const std::string& path) {
+  try {
+    const SafetensorsFile f = SafetensorsFile::read(path);
+    if (f.metadata_value("replay_included") != "1") return;
+    SafetensorsWriter w;
+    for (const auto& [key, value] : f.metadata()) w.set_metadata(key, value);
+    w.set_metadata("replay_included", "0");
+    // The buffer's tensors are SIDE.replay.* (MaddpgLearner::save).
+    for (const std::string& name : f.names()) {
+      if (name.find(".replay.") != std::string::npos) continue;
+      const TensorInfo& t = f.info(name);
+      const std::span<const uint8_t> b = f.bytes(name);
+      w.add_view(name, t.dtype, t.shape, b.data(), b.size());
+    }
+    w.write(path);
+  } catch (const SafetensorsError& e) {
+    throw CheckpointError(e.what());
+  }
+}
+
+SafetensorsWriter save_run_state(const TrainConfig& cfg, const sim::Scenario& scenario, const RunCounters& c,
+                                 const std::vector<const Learner*>& learners, bool with_buffer) {
   SafetensorsWriter w;
   w.set_metadata("format", kCheckpointFormat);
   w.set_metadata("version", kCheckpointVersion);
@@ -42,12 +74,6 @@ SafetensorsWriter save_run_state(const TrainConfig& cfg, const sim::Scenario& sc
   w.set_metadata("env_steps", std::to_string(c.env_steps));
   w.set_metadata("variant", variant_name(cfg.variant));
   for (const Learner* l : learners) l->save_spec(w);
-  bool with_buffer = cfg.checkpoint_buffer == CheckpointBuffer::Always;
-  if (cfg.checkpoint_buffer == CheckpointBuffer::Auto) {
-    size_t bytes = 0;
-    for (const Learner* l : learners) bytes += l->buffer_bytes();
-    with_buffer = bytes <= size_t(cfg.checkpoint_buffer_max_mb) * 1024u * 1024u;
-  }
   w.set_metadata("replay_included", with_buffer ? "1" : "0");
   int64_t counters[3] = {c.episodes_done, c.env_steps, c.steps_since_update};
   w.add_i64("trainer.counters", {3}, counters);

@@ -37,9 +37,21 @@ std::span<const char* const> resume_keys();
 void save_rngs(SafetensorsWriter& w, const std::string& name, const std::vector<const sim::Rng*>& rngs);
 void load_rngs(const SafetensorsFile& f, const std::string& name, const std::vector<sim::Rng*>& rngs);
 
-// learners: red first, then blue when it learns.
+// Whether a checkpoint written now holds the replay buffer (checkpoint_buffer;
+// auto: while it is at most checkpoint_buffer_max_mb).
+bool checkpoint_holds_buffer(const TrainConfig& cfg, const std::vector<const Learner*>& learners);
+
+// learners: red first, then blue when it learns. With the buffer when
+// checkpoint_holds_buffer, or as `with_buffer` says.
 SafetensorsWriter save_run_state(const TrainConfig& cfg, const sim::Scenario& scenario, const RunCounters& counters,
                                  const std::vector<const Learner*>& learners);
+SafetensorsWriter save_run_state(const TrainConfig& cfg, const sim::Scenario& scenario, const RunCounters& counters,
+                                 const std::vector<const Learner*>& learners, bool with_buffer);
+
+// Rewrites checkpoint `path` (atomically) without its replay buffer, so that with
+// checkpoint_buffer = auto only the latest checkpoint carries it (docs/training.md
+// "Run-folder behaviour"); a file without one is left as it is. Throws CheckpointError.
+void drop_checkpoint_buffer(const std::string& path);
 // Restores counters and learners from `path`; returns whether the replay was in
 // the checkpoint (else the continuation is not bit-identical). Throws CheckpointError.
 bool load_run_state(const std::string& path, const TrainConfig& cfg, RunCounters& counters,

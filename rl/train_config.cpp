@@ -254,9 +254,10 @@ const std::vector<Field>& fields() {
       {"keep_checkpoints", &TrainConfig::keep_checkpoints, G::Checkpoints, at_least(1),
        "Checkpoints kept; older ones are removed (the latest always kept)."},
       {"checkpoint_buffer", &TrainConfig::checkpoint_buffer, G::Checkpoints, any(),
-       "Whether checkpoints include the replay buffer (bit-exact resume needs it): auto, always, never."},
+       "Whether checkpoints include the replay buffer (bit-exact resume needs it): auto = the latest checkpoint "
+       "only (older kept ones are rewritten without it), always = every kept one, never."},
       {"checkpoint_buffer_max_mb", &TrainConfig::checkpoint_buffer_max_mb, G::Checkpoints, at_least(0),
-       "auto includes the buffer while it is at most this big.", &kBufferAuto},
+       "auto includes the buffer (in the latest checkpoint) while it is at most this big.", &kBufferAuto},
   };
   return f;
 }

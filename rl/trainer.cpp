@@ -106,8 +106,46 @@ struct Trainer::Impl {
 
   void save_checkpoint() {
     const std::vector<const Learner*> parts(learners.begin(), learners.end());
+    const std::string previous = last_ckpt;
     last_ckpt = folder.write_checkpoint(save_run_state(cfg, scenario, counters, parts), counters.episodes_done,
                                         cfg.keep_checkpoints);
+    // auto: the replay buffer stays in the latest checkpoint only (docs/training.md
+    // "Run-folder behaviour"); the one before is rewritten without it, once the
+    // new one is complete and named by checkpoints/latest.
+    if (cfg.checkpoint_buffer == CheckpointBuffer::Auto && !previous.empty() && previous != last_ckpt &&
+        std::filesystem::exists(previous))
+      drop_checkpoint_buffer(previous);
+  }
+
+  // The "checkpoints: ..." line printed when the run starts: the size of one,
+  // how often one is written and the disk the kept ones take (docs/training.md
+  // "Run-folder behaviour").
+  std::string checkpoint_line() const {
+    const std::vector<const Learner*> parts(learners.begin(), learners.end());
+    const double mb = 1024.0 * 1024.0;
+    const double state = double(save_run_state(cfg, scenario, counters, parts, false).serialize().size()) / mb;
+    double buffer = 0;
+    for (const Learner* l : parts) buffer += double(l->full_buffer_bytes()) / mb;
+    const int writes = (cfg.episodes + cfg.checkpoint_every - 1) / cfg.checkpoint_every;
+    const int kept = std::max(1, std::min(cfg.keep_checkpoints, writes));
+    char line[512];
+    int n = std::snprintf(line, sizeof line, "checkpoints: every %d episodes and at the end (%d, the newest %d kept), ",
+                          cfg.checkpoint_every, writes, kept);
+    const size_t rest = sizeof line - size_t(n);
+    const bool auto_fits = buffer <= double(cfg.checkpoint_buffer_max_mb);
+    if (cfg.checkpoint_buffer == CheckpointBuffer::Never ||
+        (cfg.checkpoint_buffer == CheckpointBuffer::Auto && !auto_fits))
+      std::snprintf(line + n, rest, "%.1f MB each without the replay buffer (%.0f MB full): at most %.0f MB on disk",
+                    state, buffer, kept * state);
+    else if (cfg.checkpoint_buffer == CheckpointBuffer::Always)
+      std::snprintf(line + n, rest, "up to %.0f MB each with the replay buffer: at most %.0f MB on disk",
+                    state + buffer, kept * (state + buffer));
+    else
+      std::snprintf(line + n, rest,
+                    "the latest up to %.0f MB with the replay buffer (for --resume), older ones %.1f MB: "
+                    "at most %.0f MB on disk",
+                    state + buffer, state, state + buffer + (kept - 1) * state);
+    return line;
   }
 
   // resume = true: continue from checkpoints/latest, metrics.csv cut back to it.
@@ -253,6 +291,7 @@ void Trainer::stop_when(const std::atomic<bool>* flag) { impl_->stop_flag = flag
 TrainSummary Trainer::run(bool resume, const EpisodeCallback& on_episode, const MessageCallback& on_message) {
   Impl& t = *impl_;
   if (on_message && !t.memory_line.empty()) on_message(t.memory_line);
+  if (on_message) on_message(t.checkpoint_line());
   t.folder.create();
   if (resume)
     t.resume_session(on_message);
