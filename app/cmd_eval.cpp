@@ -59,13 +59,14 @@ void run_eval(const EvalArgs& a) {
     s.max_steps = a.max_steps;
   else if (lp.config.max_steps > 0)
     s.max_steps = lp.config.max_steps;
+  s.rewards = sim::evaluation_rewards(s.rewards);  // one definition of the reported reward
   sim::Arena arena(s);
   try {
     rl::fit_policy_to(lp, rl::make_team_spec(arena, 0, lp.spec.expert), "scenario " + scenario_source);
   } catch (const rl::CheckpointError& e) {
     throw CliError(e.what());
   }
-  const std::string red_label = "maddpg:" + lp.path;
+  const std::string red_label = rl::checkpoint_label(lp, "red");
   rl::ActorPolicy red(*lp.nets, lp.spec, red_label);
   SidePolicy blue = make_side_policy(a.blue, 1, arena, "--blue", a.checkpoint);
   if (!a.record.empty()) prepare_record(a.record);
@@ -108,6 +109,8 @@ void run_eval(const EvalArgs& a) {
   if (text) {
     std::printf("eval %s on %s vs %s, %d missions of <= %d steps (seed %llu)\n", lp.path.c_str(), s.name.c_str(),
                 blue.label.c_str(), a.episodes, s.max_steps, (unsigned long long)a.seed);
+    std::printf("  reward: the reward table of %s, individual allocation, no shaping (docs/evaluation.md)\n",
+                scenario_source.c_str());
     auto line = [](const char* what, const MeanCi& m, int count, int n) {
       if (count >= 0)
         std::printf("  %-18s %8.3f  95%% CI [%.3f, %.3f]  (%d of %d)\n", what, m.mean, m.lo, m.hi, count, n);
@@ -132,6 +135,7 @@ void run_eval(const EvalArgs& a) {
         {"blue", blue.label},
         {"seed", a.seed},
         {"max_steps", s.max_steps},
+        {"reward_table", scenario_source + ": individual allocation, no shaping"},
         {"missions", a.episodes},
         {"wins", wins},
         {"captures", captures},

@@ -54,6 +54,7 @@ void run_simulate(const SimulateOptions& o, CommandResult& result) {
       throw CliError(std::string("--render: ") + e.what());
     }
   }
+  scenario.rewards = sim::evaluation_rewards(scenario.rewards);  // the reward eval reports too
   sim::Arena arena(scenario);
   SidePolicy red = make_side_policy(o.red.empty() ? scenario.red.policy : o.red, 0, arena, "--red");
   SidePolicy blue = make_side_policy(o.blue.empty() ? scenario.blue.policy : o.blue, 1, arena, "--blue");

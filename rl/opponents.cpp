@@ -28,12 +28,16 @@ std::unique_ptr<LoadedPolicy> load_side_networks(const std::string& path, const 
   return lp;
 }
 
+std::string checkpoint_label(const LoadedPolicy& lp, const std::string& stored_side) {
+  return std::string(variant_name(lp.config.variant)) + (stored_side == "blue" ? "(blue):" : ":") + lp.path;
+}
+
 SidePolicy checkpoint_side_policy(const std::string& path, const std::string& stored_side, int team,
                                   const sim::Arena& arena, const std::string& what, std::string label) {
   SidePolicy sp;
   sp.nets = load_side_networks(path, stored_side, team, arena, what, 1);
   sp.checkpoint = sp.nets->path;
-  sp.label = label.empty() ? (stored_side == "blue" ? "maddpg(blue):" : "maddpg:") + sp.nets->path : std::move(label);
+  sp.label = label.empty() ? checkpoint_label(*sp.nets, stored_side) : std::move(label);
   sp.policy = std::make_unique<ActorPolicy>(*sp.nets->nets, sp.nets->spec, sp.label);
   return sp;
 }

@@ -35,7 +35,7 @@ namespace skyisle::rl {
 struct SidePolicy {
   std::unique_ptr<LoadedPolicy> nets;  // set for neural policies (owns the actors)
   std::unique_ptr<sim::Policy> policy;
-  std::string label;                   // "rule", "maddpg:PATH", ... for output and replays
+  std::string label;                   // "rule", "rainbow:PATH", ... for output and replays
   std::string checkpoint;              // resolved file, empty for scripted policies
 };
 
@@ -51,8 +51,12 @@ std::unique_ptr<LoadedPolicy> load_side_networks(const std::string& path, const 
                                                  const sim::Arena& arena, const std::string& what, int max_batch,
                                                  TeamSpec* fitted_spec = nullptr);
 
-// load_side_networks flying through an ActorPolicy. label empty: "maddpg:PATH"
-// ("maddpg(blue):PATH" for a stored blue side), the resolved file.
+// How output and recordings name a checkpoint's side: its variant and the
+// resolved file, "rainbow:PATH" ("maddpg(blue):PATH" for a stored blue side of
+// a maddpg run). Older recordings' "maddpg:PATH" labels stay plain strings.
+std::string checkpoint_label(const LoadedPolicy& lp, const std::string& stored_side);
+
+// load_side_networks flying through an ActorPolicy. label empty: checkpoint_label.
 SidePolicy checkpoint_side_policy(const std::string& path, const std::string& stored_side, int team,
                                   const sim::Arena& arena, const std::string& what, std::string label = {});
 

@@ -5,6 +5,14 @@
 
 namespace skyisle::sim {
 
+RewardParams evaluation_rewards(const RewardParams& table) {
+  RewardParams r = table;
+  r.allocation = RewardAllocation::Individual;
+  r.approach = 0.0;
+  r.hold = 0.0;
+  return r;
+}
+
 EpisodeSeeds episode_seeds(uint64_t base_seed, uint64_t episode) {
   EpisodeSeeds s;
   s.arena = mix_seed(base_seed, episode);

@@ -39,6 +39,15 @@ struct EpisodeResult {
   EpisodeMetrics metrics[2];   // red, blue (final)
 };
 
+// The reward table every evaluated battle is scored with (`simulate`, `eval`
+// and so `experiment`; docs/evaluation.md "Average reward"): the scenario's own
+// table with individual allocation and without the shaping terms (approach,
+// hold). Those two are what a training run changes in the scenario it embeds
+// (dynamic allocation for rainbow, shaping_gamma = its gamma), so one battle
+// scores the same whichever copy of the scenario is used and whatever the
+// training reward was.
+RewardParams evaluation_rewards(const RewardParams& table);
+
 // Resets `arena` with seeds.arena (and the policies with theirs), then steps
 // until the episode ends (the arena enforces the scenario's max_steps: set
 // Scenario::max_steps before building the arena to shorten missions).
