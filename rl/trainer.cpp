@@ -158,7 +158,8 @@ struct Trainer::Impl {
       throw TrainError(dir + ": bc_reg_lr > 0 cannot resume (the demonstrations of the BC term are "
                        "not in the checkpoint))");
     folder.drop_partial_writes();
-    bit_exact = load_run_state(resolve_checkpoint_path(dir), cfg, counters, learners);
+    last_ckpt = resolve_checkpoint_path(dir);  // its buffer goes once a newer checkpoint is written
+    bit_exact = load_run_state(last_ckpt, cfg, counters, learners);
     resumed = true;
     folder.cut_metrics(counters.episodes_done, recent);
     // The resumed run's own settings (e.g. more episodes) replace the old ones.

@@ -15,8 +15,12 @@ if(TARGET skyisle)
             scenario_from_checkpoint policy_export policy_act_errors bad_checkpoints)
   # `validate` and `edit`.
   cli_cases(scenario_cli_test.sh scenario_ validate_ranges validate_reference edit_usage edit_video)
-  # `train`: recipes, warnings for keys without effect, the config reference.
-  cli_cases(train_cli_test.sh train_ recipe recipe_errors warning config_reference)
+  # `train`: recipes, the default recipe, warnings for keys without effect, checkpoint buffers, the config reference.
+  cli_cases(train_cli_test.sh train_ recipe recipe_errors warning default_recipe checkpoint_buffer config_reference)
+  # The figures assets/policies/README.md quotes reproduce (one seed, under a minute).
+  add_test(NAME cli_readme_figures COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_figures_test.sh
+                                           $<TARGET_FILE:skyisle> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(cli_readme_figures PROPERTIES TIMEOUT 300)
   # Every command's --help shows an example and cites only the repository's own documents.
   add_test(NAME cli_help_examples COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/help_cli_test.sh $<TARGET_FILE:skyisle>)
 endif()

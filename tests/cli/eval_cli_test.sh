@@ -8,7 +8,7 @@ scen=$src/scenarios/5v5_rectangle.json
 fail() { echo "FAIL ($case): $*"; exit 1; }
 # A small real run to evaluate (red learns, blue is the rule expert).
 run=$work/run
-"$bin" train "$scen" --variant maddpg --episodes 2 --max-steps 40 --seed 1 --threads 1 \
+"$bin" train "$scen" --recipe paper-table2 --variant maddpg --episodes 2 --max-steps 40 --seed 1 --threads 1 \
   --set warmup_steps=16 --set batch_size=8 --set checkpoint_every=2 --set bc_episodes=0 --out "$run" \
   > "$work/train.log" 2>&1 || fail "training the fixture run failed: $(tail -3 "$work/train.log")"
 ck=$(ls "$run"/checkpoints/*.safetensors | tail -1)
@@ -74,7 +74,7 @@ blue_maddpg)
   expect_error "$(basename "$ck").*no trained blue side" \
     "$bin" eval "$run" --scenario "$scen" --blue maddpg --episodes 1 --max-steps 20
   # A run whose blue side was co-trained flies it.
-  ok "$bin" train "$src/scenarios/5v5_rectangle.json" --variant maddpg --episodes 2 --max-steps 40 --seed 1 \
+  ok "$bin" train "$src/scenarios/5v5_rectangle.json" --recipe paper-table2 --variant maddpg --episodes 2 --max-steps 40 --seed 1 \
      --threads 1 --set blue=maddpg --set warmup_steps=16 --set batch_size=8 --set checkpoint_every=2 \
      --set bc_episodes=0 --out "$work/co"
   ok "$bin" eval "$work/co" --blue maddpg --episodes 2 --max-steps 40 --json "$work/co.json"
@@ -84,7 +84,7 @@ blue_checkpoint)
   # red's actors of another checkpoint fly blue; the battle differs from blue=rule
   ok "$bin" eval "$run" --scenario "$scen" --blue "$ck" --episodes 2 --seed 4 \
      --max-steps 80 --json "$work/ck.json"
-  grep -q '"blue": "maddpg:.*safetensors' "$work/ck.json" || fail "blue label"
+  grep -q '"blue": "maddpg:.*safetensors' "$work/ck.json" || fail "blue label (the checkpoint's variant)"
   ok "$bin" simulate "$scen" --red "$run" --blue "$ck" --episodes 1 --max-steps 40
   expect_error "--blue: .*nope.*neither a policy" "$bin" eval "$run" --scenario "$scen" --blue nope --episodes 1
   ;;

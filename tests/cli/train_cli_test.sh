@@ -16,8 +16,8 @@ case $case in
     run 0 "$bin" train "$S5" --recipe residual-capture-5v5 --seed 12 --out by_recipe $tiny
     ! grep -q "^warning:" err.txt || fail "a shipped recipe drew a warning: $(cat err.txt)"
     # (its --episodes 1500 --max-steps 1000 shrunk to the tiny run's)
-    run 0 "$bin" train "$S5" --variant rainbow --blue rule --episodes 2 --max-steps 20 --seed 12 --threads 1 \
-        --out by_set --set envs=2 --set gamma=0.999 --set nstep=5 --set train_every=10 \
+    run 0 "$bin" train "$S5" --recipe paper-table2 --variant rainbow --blue rule --episodes 2 --max-steps 20 \
+        --seed 12 --threads 1 --out by_set --set envs=2 --set gamma=0.999 --set nstep=5 --set train_every=10 \
         --set residual=rule-capture --set residual_logit=20 --set bc_episodes=0 --set warmup_steps=5000 \
         --set critic_warmup_updates=3000 --set explore_noise=0.1 --set actor_lr=1e-5 --set checkpoint_every=125 \
         --set keep_checkpoints=20 $small_buffer
@@ -33,7 +33,7 @@ case $case in
     ;;
   recipe_errors)
     run 2 "$bin" train "$S5" --recipe no-such-recipe --out x
-    grep -q "unknown recipe 'no-such-recipe' (shipped: entity-50v50, paper-table2, residual-capture-5v5" err.txt ||
+    grep -q "unknown recipe 'no-such-recipe' (shipped: entity-50v50, paper-table2, residual-capture, residual-capture-5v5" err.txt ||
       fail "$(cat err.txt)"
     printf '{"description": "bad", "gama": 0.9}\n' > bad.json
     run 2 "$bin" train "$S5" --recipe bad.json --out x
@@ -45,19 +45,51 @@ case $case in
     [ ! -e x ] || fail "a refused run wrote its folder"
     ;;
   warning)
-    run 0 "$bin" train "$S5" --variant maddpg --set nstep=5 --set per_alpha=0.7 --out w $tiny
+    run 0 "$bin" train "$S5" --set variant=maddpg --set nstep=5 --set per_alpha=0.7 --out w $tiny --recipe paper-table2
     grep -q "^warning: nstep=5 has no effect: n-step returns are off for variant maddpg$" err.txt || fail "$(cat err.txt)"
     grep -q "^warning: per_alpha=0.7 has no effect: prioritized replay is off for variant maddpg$" err.txt ||
       fail "$(cat err.txt)"
-    run 0 "$bin" train "$S5" --variant rainbow --set nstep=5 --out q $tiny --set bc_episodes=1 --set bc_epochs=1
-    ! grep -q "^warning:" err.txt || fail "warning for keys that apply: $(cat err.txt)"
+    run 0 "$bin" train "$S5" --recipe paper-table2 --set nstep=5 --out q $tiny --set bc_episodes=1 --set bc_epochs=1
+    grep -q "^warning: with this gamma a capture is out of sight" err.txt || fail "no horizon warning: $(cat err.txt)"
+    ! grep "^warning:" err.txt | grep -vq "capture is out of sight" || fail "warning for keys that apply: $(cat err.txt)"
     # A run's whole config.json names every key; only values off the defaults count.
     run 0 "$bin" train "$S5" --config q/config.json --out q2 $tiny
-    ! grep -q "^warning:" err.txt || fail "warnings for a whole config.json: $(cat err.txt)"
+    ! grep "^warning:" err.txt | grep -vq "capture is out of sight" || fail "warnings for a whole config.json: $(cat err.txt)"
     printf '{"variant": "maddpg", "nstep": 3}\n' > part.json
     run 0 "$bin" train "$S5" --config part.json --out q3 $tiny
     grep -q "^warning: nstep=3 has no effect: n-step returns are off for variant maddpg$" err.txt ||
       fail "no warning for a key a partial --config names: $(cat err.txt)"
+    ;;
+  default_recipe)
+    # Neither --recipe nor --config: the default recipe of the team size, named at the start (docs/training.md
+    # "The default recipe"), with the horizon and the checkpoint sizes.
+    run 0 "$bin" train "$S5" --out d5 $tiny
+    grep -q "^train: config residual-capture-5v5 (the default); gamma 0.999 looks about 1000 steps ahead" err.txt ||
+      fail "5v5 default not named: $(cat err.txt)"
+    grep -q "^train: checkpoints: every 125 episodes.*MB on disk" err.txt || fail "no checkpoint line: $(cat err.txt)"
+    ! grep -q "^warning:" err.txt || fail "the default drew a warning: $(cat err.txt)"
+    grep -q '"residual": "rule-capture",' d5/config.json || fail "default recipe not applied"
+    run 0 "$bin" train "$src/scenarios/7v7_rectangle.json" --out d7 $tiny
+    grep -q "^train: config residual-capture-7v7 (the default); gamma 0.99 " err.txt || fail "7v7: $(cat err.txt)"
+    run 0 "$bin" train "$src/scenarios/6v6_rectangle.json" --out d6 $tiny
+    grep -q "^train: config residual-capture (the default)" err.txt || fail "6v6: $(cat err.txt)"
+    # The paper's setup stays one recipe away, and says that its horizon cannot see a capture.
+    run 0 "$bin" train "$S5" --recipe paper-table2 --out p $tiny
+    grep -q "^train: config paper-table2; gamma 0.95 looks about 20 steps ahead, short of the 200-step capture" \
+      err.txt || fail "paper-table2: $(cat err.txt)"
+    grep -q "^warning: with this gamma a capture is out of sight" err.txt || fail "no horizon warning: $(cat err.txt)"
+    ;;
+  checkpoint_buffer)
+    # auto: the replay buffer only in the latest checkpoint; always: in every one.
+    for mode in auto always; do
+      run 0 "$bin" train "$S5" --recipe paper-table2 --out "$mode" $tiny --episodes 3 --set checkpoint_every=1 \
+          --set bc_episodes=0 --set checkpoint_buffer=$mode
+      for e in 1 2 3; do
+        f=$mode/checkpoints/ckpt_00000$e.safetensors
+        want=1; [ "$mode" = auto ] && [ "$e" != 3 ] && want=0
+        head -c 4000 "$f" | grep -aq "\"replay_included\":\"$want\"" || fail "$f: replay_included is not $want"
+      done
+    done
     ;;
   config_reference)
     run 0 "$bin" train --config-reference

@@ -41,7 +41,7 @@ def data_path(*parts):
 def checkpoint(tmp_path_factory):
     """A real (briefly trained) 5 v 5 MADDPG run folder, made with `skyisle train`."""
     out = tmp_path_factory.mktemp("train") / "run"
-    run_cli("train", scenario_path("5v5_rectangle.json"), "--variant", "maddpg", "--blue", "rule",
+    run_cli("train", scenario_path("5v5_rectangle.json"), "--recipe", "paper-table2", "--variant", "maddpg", "--blue", "rule",
             "--episodes", 1, "--max-steps", 40, "--seed", 3, "--threads", 1, "--out", out,
             "--set", "bc_episodes=0")
     ckpts = sorted((out / "checkpoints").glob("*.safetensors"))

@@ -7,7 +7,7 @@
 set -euo pipefail
 bin=$1; scen=$2; work=$3
 rm -rf "$work"; mkdir -p "$work"
-common=(--variant rainbow --episodes 24 --max-steps 400 --seed 7 --threads 2
+common=(--recipe paper-table2 --variant rainbow --episodes 24 --max-steps 400 --seed 7 --threads 2
         --set envs=2 --set buffer_size=30000 --set batch_size=64 --set warmup_steps=128
         --set train_every=2 --set checkpoint_every=2 --set bc_episodes=2 --set bc_epochs=2)
 

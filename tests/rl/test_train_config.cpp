@@ -269,11 +269,12 @@ TEST(TrainRecipe, PaperTable2IsTheDefaults) {
 }
 
 // The shipped residual policies' commands (assets/policies/README.md "How each
-// was produced"), minus scenario, seed and out, are the residual-capture recipes.
+// was produced"), minus scenario and out, are the residual-capture recipes (seed
+// 12 included, so the default `train SCEN` reproduces the shipped file).
 TEST(TrainRecipe, ResidualCaptureIsTheShippedCommand) {
   for (const char* gamma : {"0.999", "0.99"}) {
     TrainConfig by_set;
-    for (const char* kv : {"variant=rainbow", "blue=rule", "episodes=1500", "max_steps=1000", "threads=1", "envs=2",
+    for (const char* kv : {"variant=rainbow", "blue=rule", "seed=12", "episodes=1500", "max_steps=1000", "threads=1", "envs=2",
                            "nstep=5", "train_every=10", "residual=rule-capture", "residual_logit=20",
                            "bc_episodes=0", "warmup_steps=5000", "critic_warmup_updates=3000", "explore_noise=0.1",
                            "actor_lr=1e-5", "checkpoint_every=125", "keep_checkpoints=20"})
@@ -299,7 +300,7 @@ TEST(TrainRecipe, ShippedRecipesAreValidAndDescribed) {
     // A recipe sets only keys that have an effect under it.
     EXPECT_TRUE(ineffective_settings(c, given).empty()) << r.name << ": " << ineffective_settings(c, given)[0];
   }
-  for (const char* n : {"entity-50v50", "paper-table2", "residual-capture-5v5", "residual-capture-7v7"})
+  for (const char* n : {"entity-50v50", "paper-table2", "residual-capture", "residual-capture-5v5", "residual-capture-7v7"})
     EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
   try {
     find_recipe("paper-table");
