@@ -126,7 +126,9 @@ std::vector<std::vector<std::string>> job_commands(const ExperimentPlan& plan, c
   const ExperimentSetting& st = plan_setting(plan, o.setting);
   const std::string dir = job_dir(o, job);
   const std::string scenario = job_scenario(plan, o, job);
-  std::vector<std::string> train = {"train", scenario, "--variant", job.spec.variant,
+  // The plan's settings lie over the keys' defaults (the paper's Table 2), not
+  // over train's default recipe (docs/training.md "The default recipe").
+  std::vector<std::string> train = {"train", scenario, "--recipe", "paper-table2", "--variant", job.spec.variant,
                                     "--blue", st.blue,
                                     "--seed", std::to_string(job.seed),
                                     "--episodes", std::to_string(b.episodes),

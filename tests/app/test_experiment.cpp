@@ -92,6 +92,8 @@ TEST(ExperimentRunner, CommandsCarryBudgetSeedAndOverrides) {
     return std::find(v.begin(), v.end(), s) != v.end();
   };
   EXPECT_EQ(train[0], "train");
+  // The plan's settings lie over the key defaults, not over train's default recipe.
+  EXPECT_TRUE(has(train, "paper-table2"));
   // rule-blue pins the `default` reward profile: a per-run copy of the scenario.
   EXPECT_TRUE(has(train, "/tmp/x/runs/" + jobs[0].id + "/scenario.json"));
   EXPECT_TRUE(has(train, std::to_string(p.budgets["smoke"].episodes)));
