@@ -80,13 +80,13 @@ case $case in
     grep -q "^warning: with this gamma a capture is out of sight" err.txt || fail "no horizon warning: $(cat err.txt)"
     ;;
   checkpoint_buffer)
-    # auto: the replay buffer only in the latest checkpoint; always: in every one.
+    # auto: the replay buffer only in the latest checkpoint; always: in every one (two envs: episodes end in pairs).
     for mode in auto always; do
-      run 0 "$bin" train "$S5" --recipe paper-table2 --out "$mode" $tiny --episodes 3 --set checkpoint_every=1 \
-          --set bc_episodes=0 --set checkpoint_buffer=$mode
-      for e in 1 2 3; do
+      run 0 "$bin" train "$S5" --recipe paper-table2 --out "$mode" --episodes 6 --max-steps 20 $small_buffer \
+          --set checkpoint_every=2 --set bc_episodes=0 --set checkpoint_buffer=$mode
+      for e in 2 4 6; do
         f=$mode/checkpoints/ckpt_00000$e.safetensors
-        want=1; [ "$mode" = auto ] && [ "$e" != 3 ] && want=0
+        want=1; [ "$mode" = auto ] && [ "$e" != 6 ] && want=0
         head -c 4000 "$f" | grep -aq "\"replay_included\":\"$want\"" || fail "$f: replay_included is not $want"
       done
     done
