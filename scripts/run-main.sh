@@ -21,4 +21,4 @@ if ./build/skyisle render --help >/dev/null 2>&1; then
   command -v ffmpeg >/dev/null 2>&1 && video_args=(--video out/main.mp4)
   ./build/skyisle render out/main.skyrep --out out/frames --every 2 --fps 15 "${video_args[@]}"
 fi
-echo "measure it over 100 missions (README \"Shipped red policies\"): ./build/skyisle eval $policy --blue rule --episodes 100 --seed 999"
+echo "measure it over 100 missions (assets/policies/README.md): ./build/skyisle eval $policy --blue rule --episodes 100 --seed 999"
