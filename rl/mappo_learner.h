@@ -78,6 +78,7 @@ class MappoLearner final : public Learner {
   void save_spec(SafetensorsWriter& w) const override;
   void check_spec(const SafetensorsFile& f, const std::string& path) const override;
   size_t buffer_bytes() const override { return 0; }
+  size_t full_buffer_bytes() const override { return 0; }
   void save(SafetensorsWriter& w, bool with_buffer) const override;
   void load(const SafetensorsFile& f, bool with_buffer) override;
   const Maddpg* actor_networks() const override { return nets_.get(); }
