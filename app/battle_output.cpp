@@ -6,7 +6,7 @@
 
 #include "app/commands.h"
 #include "rl/trainer.h"
-#include "sim/atomic_file.h"
+#include "sim/io/atomic_file.h"
 
 namespace skyisle::app {
 namespace fs = std::filesystem;

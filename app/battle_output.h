@@ -7,12 +7,12 @@
 //  * `--json OUT`: a path in both commands ("-" prints to stdout); the file is
 //    written atomically once every battle has run.
 //  * one JSON row per battle: episode, seeds, winner, end, length and both
-//    sides' metrics (sim/metrics.h, paper 3.4).
+//    sides' metrics (sim/world/metrics.h, paper 3.4).
 #pragma once
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "sim/episode.h"
+#include "sim/world/episode.h"
 
 namespace skyisle::app {
 

@@ -18,9 +18,9 @@
 #include "app/commands.h"
 #include "app/scenario_arg.h"
 #include "app/statistics.h"
-#include "sim/box2d_baseline.h"
-#include "sim/scenario.h"
-#include "sim/vec_env.h"
+#include "sim/world/box2d_baseline.h"
+#include "sim/scenario/scenario.h"
+#include "sim/world/vec_env.h"
 
 namespace skyisle::app {
 namespace {

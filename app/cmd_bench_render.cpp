@@ -33,9 +33,9 @@
 #include "render/frame_renderer.h"
 #include "render/replay_renderer.h"
 #include "render/video_writer.h"
-#include "sim/recording.h"
-#include "sim/arena.h"
-#include "sim/policy.h"
+#include "sim/recording/recording.h"
+#include "sim/world/arena.h"
+#include "sim/policy/policy.h"
 
 namespace skyisle::app {
 namespace {

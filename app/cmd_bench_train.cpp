@@ -31,8 +31,8 @@
 #include "rl/prioritized_replay.h"
 #include "rl/trainer.h"
 #include "rl/worker_pool.h"
-#include "sim/arena.h"
-#include "sim/policy.h"
+#include "sim/world/arena.h"
+#include "sim/policy/policy.h"
 
 namespace skyisle::app {
 namespace {

@@ -3,7 +3,7 @@
 // win, capture, loss and draw rates with Wilson 95 % intervals, average reward
 // and preservation rate with Student-t 95 % intervals (app/statistics.h), kills
 // and losses per mission, and one JSON row per mission. Battles run through
-// sim::run_episode (sim/episode.h), the same loop and seeds as `skyisle simulate`.
+// sim::run_episode (sim/world/episode.h), the same loop and seeds as `skyisle simulate`.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -18,9 +18,9 @@
 #include "app/statistics.h"
 #include "rl/actor_policy.h"
 #include "rl/checkpoint.h"
-#include "sim/arena.h"
-#include "sim/episode.h"
-#include "sim/recording.h"
+#include "sim/world/arena.h"
+#include "sim/world/episode.h"
+#include "sim/recording/recording.h"
 
 namespace skyisle::app {
 namespace {
@@ -163,7 +163,7 @@ void add_eval_command(CLI::App& app, CommandResult&) {
   c->add_option("--scenario", a->scenario, "Scenario JSON file (default: the scenario stored in the checkpoint)");
   c->add_option("--episodes", a->episodes, "Missions (default 100)");
   c->add_option("--seed", a->seed,
-                "Base seed; mission e: arena seed mix_seed(seed, e), policy seeds as in sim/episode.h "
+                "Base seed; mission e: arena seed mix_seed(seed, e), policy seeds as in sim/world/episode.h "
                 "(the same battles as `simulate --seed`)");
   c->add_option("--blue", a->blue,
                 "Blue side: idle | random | rule (default) | maddpg (the co-trained blue side stored in "

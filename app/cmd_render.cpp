@@ -20,7 +20,7 @@
 #include "render/camera.h"
 #include "render/png_writer.h"
 #include "render/replay_renderer.h"
-#include "sim/recording.h"
+#include "sim/recording/recording.h"
 
 namespace skyisle::app {
 namespace {

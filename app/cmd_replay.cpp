@@ -1,4 +1,4 @@
-// app/cmd_replay.cpp — `skyisle replay info|verify|export FILE` (format: sim/recording.h).
+// app/cmd_replay.cpp — `skyisle replay info|verify|export FILE` (format: sim/recording/recording.h).
 // Every failure (missing, truncated, corrupted file; a re-simulation mismatch; an
 // unwritable output) becomes a CliError: one clear line on stderr and exit 1.
 #include <CLI/CLI.hpp>
@@ -12,8 +12,8 @@
 
 #include "app/battle_output.h"
 #include "app/commands.h"
-#include "sim/atomic_file.h"
-#include "sim/recording.h"
+#include "sim/io/atomic_file.h"
+#include "sim/recording/recording.h"
 
 namespace skyisle::app {
 namespace {
@@ -107,7 +107,7 @@ void run_verify(const ReplayOptions& o, CommandResult& result) {
   result.exit_code = 0;
 }
 
-// OUT.tmp then rename (sim/atomic_file.h): a failed export never leaves a half-written OUT.
+// OUT.tmp then rename (sim/io/atomic_file.h): a failed export never leaves a half-written OUT.
 void write_atomically(const std::string& path, const std::string& text) {
   try {
     sim::write_file_atomic(path, text);

@@ -1,6 +1,6 @@
 // app/cmd_simulate.cpp — `skyisle simulate`: battles between scripted or trained
 // sides, printed metrics, optional recording. Battles run through
-// sim::run_episode with its seed derivation (sim/episode.h), the same as
+// sim::run_episode with its seed derivation (sim/world/episode.h), the same as
 // `skyisle eval`, so the same seed and policies fight the same battle in both.
 #include <CLI/CLI.hpp>
 
@@ -15,10 +15,10 @@
 #include "app/policy_arg.h"
 #include "app/scenario_arg.h"
 #include "render/replay_renderer.h"
-#include "sim/arena.h"
-#include "sim/episode.h"
-#include "sim/policy.h"
-#include "sim/recording.h"
+#include "sim/world/arena.h"
+#include "sim/world/episode.h"
+#include "sim/policy/policy.h"
+#include "sim/recording/recording.h"
 
 namespace skyisle::app {
 namespace {
@@ -151,7 +151,7 @@ void add_simulate_command(CLI::App& app, CommandResult& result) {
                   std::string("blue policy: ") + sim::scripted_policy_names() +
                       ", or a checkpoint / run folder / policy file whose red actors fly blue (side-symmetric frame)");
   cmd->add_option("--episodes", opts->episodes, "number of episodes")->capture_default_str();
-  cmd->add_option("--seed", opts->seed, "base seed; episode e: arena seed mix_seed(seed, e), policy seeds as in sim/episode.h")->capture_default_str();
+  cmd->add_option("--seed", opts->seed, "base seed; episode e: arena seed mix_seed(seed, e), policy seeds as in sim/world/episode.h")->capture_default_str();
   cmd->add_option("--max-steps", opts->max_steps, "override the scenario's max_steps");
   cmd->add_option("--record", opts->record, "OUT.skyrep (OUT_0000.skyrep, OUT_0001.skyrep, ... when several episodes) or a folder (battle_0000.skyrep, ...); numbered by episode from 0");
   cmd->add_option("--render", opts->render_dir, "render each recorded battle to PNG frames in DIR");

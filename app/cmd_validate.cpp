@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "app/commands.h"
-#include "sim/scenario.h"
-#include "sim/scenario_fields.h"
+#include "sim/scenario/scenario.h"
+#include "sim/scenario/scenario_fields.h"
 
 namespace skyisle::app {
 

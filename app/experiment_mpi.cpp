@@ -11,7 +11,7 @@
 #include <unistd.h>
 
 #include "rl/trainer.h"
-#include "sim/atomic_file.h"
+#include "sim/io/atomic_file.h"
 
 #ifdef SKYISLE_HAVE_MPI
 // The C API only: OpenMPI's deprecated C++ bindings warn under -Wextra.

@@ -13,7 +13,7 @@
 #include "render/gl_renderer.h"
 #include "render/png_writer.h"
 #include "rl/trainer.h"
-#include "sim/atomic_file.h"
+#include "sim/io/atomic_file.h"
 
 namespace skyisle::app {
 namespace fs = std::filesystem;

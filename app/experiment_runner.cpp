@@ -17,7 +17,7 @@
 #include <thread>
 
 #include "rl/trainer.h"
-#include "sim/atomic_file.h"
+#include "sim/io/atomic_file.h"
 
 extern char** environ;
 

@@ -1,20 +1,20 @@
 // app/policy_arg.h — one side's policy named on the command line (`--red`,
 // `--blue` of simulate and eval), the same words everywhere:
-//   idle | random | rule     the scripted policies (sim/policy.h, paper 3.3)
+//   idle | random | rule     the scripted policies (sim/policy/policy.h, paper 3.3)
 //   maddpg                   the co-trained blue side stored in the evaluated
 //                            checkpoint (eval), an error naming the file when
 //                            the checkpoint has none
 //   PATH.safetensors | DIR   a checkpoint, run folder or exported policy file:
 //                            its red actors fly this side; on blue they fly
-//                            through the side-symmetric frame (sim/side_frame.h)
+//                            through the side-symmetric frame (sim/world/side_frame.h)
 #pragma once
 #include <memory>
 #include <string>
 
 #include "rl/checkpoint.h"
 #include "rl/opponents.h"
-#include "sim/arena.h"
-#include "sim/policy.h"
+#include "sim/world/arena.h"
+#include "sim/policy/policy.h"
 
 namespace skyisle::app {
 

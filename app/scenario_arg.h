@@ -3,7 +3,7 @@
 #pragma once
 #include <string>
 
-#include "sim/scenario.h"
+#include "sim/scenario/scenario.h"
 
 namespace skyisle::app {
 

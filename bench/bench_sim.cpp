@@ -1,7 +1,7 @@
 // bench/bench_sim.cpp — the simulation against its floor (README "Performance":
 // an env step should cost at most about twice a bare Box2D step): a bare Box2D
 // 2.4.1 b2World::Step with the same number of moving circle bodies, one sensor
-// island and map walls at our scale (sim/box2d_baseline.h), versus a full
+// island and map walls at our scale (sim/world/box2d_baseline.h), versus a full
 // Arena::step with random actions (physics, sensing, EW, combat, capture,
 // rewards) plus every unit's observation, at 10 v 10 and 50 v 50, and VecEnv on
 // 1 or 2 threads.
@@ -10,10 +10,10 @@
 
 #include <vector>
 
-#include "sim/arena.h"
-#include "sim/box2d_baseline.h"
-#include "sim/scenario.h"
-#include "sim/vec_env.h"
+#include "sim/world/arena.h"
+#include "sim/world/box2d_baseline.h"
+#include "sim/scenario/scenario.h"
+#include "sim/world/vec_env.h"
 
 namespace {
 

@@ -5,7 +5,7 @@
 #pragma once
 #include <string>
 
-#include "sim/types.h"
+#include "sim/world/types.h"
 
 namespace skyisle::render {
 

@@ -22,7 +22,7 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "sim/atomic_file.h"
+#include "sim/io/atomic_file.h"
 
 namespace skyisle::render {
 
@@ -142,7 +142,7 @@ void write_png(const std::string& path, const Image& img, bool flip_rows) {
 }
 
 void write_png_file(const std::string& path, const std::vector<unsigned char>& png) {
-  // Frames are cheap to render again: renamed into place, not fsync'ed (sim/atomic_file.h).
+  // Frames are cheap to render again: renamed into place, not fsync'ed (sim/io/atomic_file.h).
   try {
     sim::write_file_atomic(path, png, sim::Sync::RenameOnly);
   } catch (const sim::FileError& e) {

@@ -16,12 +16,12 @@
 #include "render/frame_selection.h"
 #include "render/png_writer.h"
 #include "render/video_writer.h"
-#include "sim/arena.h"
+#include "sim/world/arena.h"
 
 namespace skyisle::render {
 
 namespace {
-// View of frame i; adds the rewards received arriving at it (sim/recording.h) to the
+// View of frame i; adds the rewards received arriving at it (sim/recording/recording.h) to the
 // running per-side score. Frames must be visited in order from 0.
 FrameView replay_view(const sim::Recording& replay, int i, double score[2]) {
   const sim::RecordingFrame& f = replay.frames[size_t(i)];

@@ -11,7 +11,7 @@
 #include "render/palette.h"
 #include "render/png_writer.h"
 #include "render/video_writer.h"
-#include "sim/recording.h"
+#include "sim/recording/recording.h"
 
 namespace skyisle::render {
 

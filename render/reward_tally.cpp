@@ -4,12 +4,12 @@
 #include <algorithm>
 #include <cmath>
 
-#include "sim/geometry.h"
+#include "sim/scenario/geometry.h"
 
 namespace skyisle::render {
 
 RewardTally::RewardTally(const sim::Scenario& scenario) : params_(scenario.rewards) {
-  // The same objective point and scale the arena gives the reward (sim/arena.cpp).
+  // The same objective point and scale the arena gives the reward (sim/world/arena.cpp).
   const int obj = scenario.objective_index();
   inputs_.has_objective = obj >= 0;
   if (obj >= 0) inputs_.objective = sim::centroid(sim::island_outline(scenario.islands[size_t(obj)]));

@@ -1,6 +1,6 @@
 // render/reward_tally.h — each side's reward so far without the
 // potential-based shaping, for the HUD. A recording (and a live world) holds
-// the rewards the learner received (sim/rewards.h: with profile `mission` they
+// the rewards the learner received (sim/world/rewards.h: with profile `mission` they
 // include F_i = shaping_gamma * Phi_i(s') - Phi_i(s)); Phi_i depends only on
 // what a frame records (positions, alive, capture holder and progress), so the
 // shaping of every step can be recomputed and taken out, leaving the reward
@@ -9,9 +9,9 @@
 #include <span>
 #include <vector>
 
-#include "sim/rewards.h"
-#include "sim/scenario.h"
-#include "sim/world.h"
+#include "sim/world/rewards.h"
+#include "sim/scenario/scenario.h"
+#include "sim/world/world.h"
 
 namespace skyisle::render {
 

@@ -14,7 +14,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "sim/geometry.h"
+#include "sim/scenario/geometry.h"
 
 namespace skyisle::render {
 
@@ -278,7 +278,7 @@ void SceneBuilder::clear_trails() {
 
 void SceneBuilder::observe(const FrameView& f) {
   // Elimination and capture end the battle in a terminal state (Phi = 0); the
-  // time limit does not (sim/rewards.h).
+  // time limit does not (sim/world/rewards.h).
   const bool terminal = f.done && (f.end_reason == sim::EndReason::Elimination || f.end_reason == sim::EndReason::Capture);
   tally_.add(f.step, f.uavs, f.capture_holder, f.capture_progress, f.rewards, terminal);
   if (trail_len_ == 0) return;
@@ -338,7 +338,7 @@ void SceneBuilder::build(const FrameView& f, const Camera& cam, DrawList& out) c
     pt.line(c, a, bw, P.map_border);
   }
 
-  // 2. Islands (filled, outlined) and the objective's capture ring (sim/capture.h).
+  // 2. Islands (filled, outlined) and the objective's capture ring (sim/world/capture.h).
   //    A captured objective keeps its fill and gets the capturer's hatching and
   //    outline, so that side's units (same colour) stay visible on it.
   for (const IslandMesh& m : islands_) {
@@ -421,7 +421,7 @@ void SceneBuilder::build(const FrameView& f, const Camera& cam, DrawList& out) c
   }
 
   // 5. Detection links: detector -> detected enemy inside its (jammed) radar range
-  //    and in the team picture (sim/sensing.h).
+  //    and in the team picture (sim/world/sensing.h).
   for (int t = 0; t < 2; ++t) {
     for (int i = 0; i < f.team_size[t]; ++i) {
       const sim::UavState* u = f.uav(t, i);
@@ -438,7 +438,7 @@ void SceneBuilder::build(const FrameView& f, const Camera& cam, DrawList& out) c
     }
   }
 
-  // 6. Shots and hits of this step (events, sim/world.h).
+  // 6. Shots and hits of this step (events, sim/world/world.h).
   for (const auto& ev : f.events) {
     const sim::UavState* a = f.uav(ev.team, ev.unit);
     const sim::UavState* b = f.uav(1 - ev.team, ev.target);
@@ -619,7 +619,7 @@ HudText SceneBuilder::hud_text(const FrameView& f) const {
       h.status_team = f.captured_by & 1;
       h.gauge = 1;
     } else if (p.inside[0] > 0 && p.inside[1] > 0) {
-      // sim/capture.h: both inside freezes the stored progress.
+      // sim/world/capture.h: both inside freezes the stored progress.
       if (prog >= 0 && f.capture_progress > 0)
         std::snprintf(h.status, sizeof h.status, "contested, %s progress frozen", names[prog]);
       else

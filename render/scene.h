@@ -12,9 +12,9 @@
 #include "render/palette.h"
 #include "render/reward_tally.h"
 #include "render/text.h"
-#include "sim/recording.h"
-#include "sim/scenario.h"
-#include "sim/world.h"
+#include "sim/recording/recording.h"
+#include "sim/scenario/scenario.h"
+#include "sim/world/world.h"
 
 namespace skyisle::render {
 
@@ -48,7 +48,7 @@ FrameView view_of(const sim::WorldState& w);
 FrameView view_of(const sim::RecordingFrame& f, const int team_size[2], const double score[2]);
 
 // Alive units of each side whose centre is inside the objective island — the
-// counts the capture rule reads (sim/capture.h, the arena's inside test).
+// counts the capture rule reads (sim/world/capture.h, the arena's inside test).
 struct IslandPresence {
   bool has_objective = false;
   int inside[2] = {0, 0};
@@ -89,7 +89,7 @@ class SceneBuilder {
   IslandPresence presence(const FrameView& frame) const;
   HudText hud_text(const FrameView& frame) const;
   // The scenario's rewards carry potential-based shaping (profile `mission`,
-  // sim/rewards.h), so recorded rewards differ from the reward table's.
+  // sim/world/rewards.h), so recorded rewards differ from the reward table's.
   bool shaping() const;
 
   // Cameras that leave room for the HUD strip at the top.

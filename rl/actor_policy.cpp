@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <stdexcept>
 
-#include "sim/policy.h"
-#include "sim/side_frame.h"
+#include "sim/policy/policy.h"
+#include "sim/world/side_frame.h"
 
 namespace skyisle::rl {
 
@@ -99,7 +99,7 @@ void ActorPolicy::act(const sim::Arena& arena, int team, std::span<sim::UavActio
       arena.observe(team, u, obs_.data());
     const float* raw = nets_.actor_forward(u, obs_.data(), 1);
     deterministic_action(spec_.heads[size_t(u)], raw, act_.data());
-    // The actor acts in its team's frame (sim/side_frame.h); the world gets it back.
+    // The actor acts in its team's frame (sim/world/side_frame.h); the world gets it back.
     out[size_t(u)] = sim::to_world_action(to_uav_action(spec_.heads[size_t(u)], act_.data()), team);
   }
 }

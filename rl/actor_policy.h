@@ -2,7 +2,7 @@
 // execution, paper section 2 CTDE): each unit observes from its team's picture
 // and its own actor picks the action deterministically (tanh, argmax). On team 1
 // the observation is already in blue's mirrored frame and the action goes back
-// through sim::to_world_action (sim/side_frame.h), so red's actors fly blue. Used by
+// through sim::to_world_action (sim/world/side_frame.h), so red's actors fly blue. Used by
 // `eval`, by a frozen-checkpoint blue side and as a behaviour-cloning expert.
 #pragma once
 #include <memory>
@@ -11,7 +11,7 @@
 
 #include "rl/env_adapter.h"
 #include "rl/maddpg.h"
-#include "sim/policy.h"
+#include "sim/policy/policy.h"
 
 namespace skyisle::rl {
 

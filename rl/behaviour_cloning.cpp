@@ -8,7 +8,7 @@
 
 #include "rl/adam.h"
 #include "rl/gumbel_softmax.h"
-#include "sim/episode.h"
+#include "sim/world/episode.h"
 
 namespace skyisle::rl {
 

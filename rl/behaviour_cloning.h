@@ -20,8 +20,8 @@
 #include "rl/actor_policy.h"
 #include "rl/maddpg.h"
 #include "rl/prioritized_replay.h"
-#include "sim/policy.h"
-#include "sim/scenario.h"
+#include "sim/policy/policy.h"
+#include "sim/scenario/scenario.h"
 
 namespace skyisle::rl {
 

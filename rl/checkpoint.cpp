@@ -10,7 +10,7 @@
 #include <variant>
 
 #include "rl/network_config.h"
-#include "sim/policy.h"
+#include "sim/policy/policy.h"
 
 namespace skyisle::rl {
 namespace fs = std::filesystem;

@@ -49,7 +49,7 @@ void check_backward_batch(const char* who, int batch, int last_batch) {
                                 str(last_batch) + ")");
 }
 
-// The observation's blocks must add up to its size and tile it (sim/observation.cpp
+// The observation's blocks must add up to its size and tile it (sim/world/observation.cpp
 // index map); the strides must be positive because every encoder exists whatever
 // the counts (parameters do not depend on the number of units).
 void validate_slots(const std::string& who, const EntitySlots& s) {

@@ -11,7 +11,7 @@
 // Notation (per row; W = entity_width, H = hidden; ReLU after every encoder and
 // hidden layer; masked mean over slots: sum(m_k u_k) / max(1, sum m_k)):
 //
-// EntityActor, input one unit's observation (sim/observation.cpp index map):
+// EntityActor, input one unit's observation (sim/world/observation.cpp index map):
 //   s      = [own block | objective block]
 //   h      = ReLU(W_self s + b_self)                                   [H]
 //   u_f    = ReLU(W_friend x_f + b_friend), m_f = x_f[0] (alive)       [W] per friend slot

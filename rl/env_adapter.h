@@ -10,9 +10,9 @@
 #pragma once
 #include <array>
 
-#include "sim/action.h"
-#include "sim/random.h"
-#include "sim/types.h"
+#include "sim/world/action.h"
+#include "sim/world/random.h"
+#include "sim/world/types.h"
 
 namespace skyisle::rl {
 

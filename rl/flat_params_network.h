@@ -14,7 +14,7 @@
 
 #include "rl/aligned_allocator.h"
 #include "rl/network.h"
-#include "sim/random.h"
+#include "sim/world/random.h"
 
 namespace skyisle::rl {
 

@@ -13,7 +13,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "sim/random.h"
+#include "sim/world/random.h"
 
 namespace skyisle::rl {
 

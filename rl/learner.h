@@ -35,9 +35,9 @@
 #include "rl/maddpg.h"
 #include "rl/network_side.h"
 #include "rl/safetensors.h"
-#include "sim/action.h"
-#include "sim/arena.h"
-#include "sim/scenario.h"
+#include "sim/world/action.h"
+#include "sim/world/arena.h"
+#include "sim/scenario/scenario.h"
 
 namespace skyisle::rl {
 

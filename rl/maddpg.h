@@ -63,7 +63,7 @@
 #include "rl/mlp.h"
 #include "rl/prioritized_replay.h"
 #include "rl/worker_pool.h"
-#include "sim/random.h"
+#include "sim/world/random.h"
 
 namespace skyisle::rl {
 

@@ -8,7 +8,7 @@
 #include "rl/replay_state_io.h"
 #include "rl/run_state.h"
 #include "rl/warm_start.h"
-#include "sim/types.h"
+#include "sim/world/types.h"
 
 namespace skyisle::rl {
 

@@ -12,7 +12,7 @@
 
 #include "rl/actor_policy.h"
 #include "rl/train_config.h"
-#include "sim/arena.h"
+#include "sim/world/arena.h"
 
 namespace skyisle::rl {
 

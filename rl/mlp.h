@@ -21,7 +21,7 @@
 
 #include "rl/aligned_allocator.h"
 #include "rl/flat_params_network.h"
-#include "sim/random.h"
+#include "sim/world/random.h"
 
 namespace skyisle::rl {
 

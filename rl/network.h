@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/random.h"
+#include "sim/world/random.h"
 
 namespace skyisle::rl {
 

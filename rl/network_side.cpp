@@ -4,7 +4,7 @@
 #include <algorithm>
 
 #include "rl/gumbel_softmax.h"
-#include "sim/side_frame.h"
+#include "sim/world/side_frame.h"
 
 namespace skyisle::rl {
 

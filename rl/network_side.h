@@ -6,7 +6,7 @@
 // what a side learns from the rows is the learner's business.
 //
 // Row layout ([E][...], env-major): each unit's observation at obs_off[u] (the
-// team picture of paper 2.1.1, in the side-symmetric frame of sim/side_frame.h),
+// team picture of paper 2.1.1, in the side-symmetric frame of sim/world/side_frame.h),
 // then the critic-only block of the opponents' own observations
 // (critic_opponent_obs, docs/training.md "Critics that see the opponents").
 #pragma once
@@ -18,9 +18,9 @@
 #include "rl/env_adapter.h"
 #include "rl/maddpg.h"
 #include "rl/worker_pool.h"
-#include "sim/action.h"
-#include "sim/arena.h"
-#include "sim/random.h"
+#include "sim/world/action.h"
+#include "sim/world/arena.h"
+#include "sim/world/random.h"
 
 namespace skyisle::rl {
 

@@ -8,7 +8,7 @@
 //                             (docs/training.md "Opponent curriculum")
 //   self                      SelfPlayOpponent: red's own actors of a pool of
 //                             snapshots, one drawn uniformly per round, flying
-//                             blue through the side-symmetric frame (sim/side_frame.h)
+//                             blue through the side-symmetric frame (sim/world/side_frame.h)
 //   PATH(.safetensors) | DIR  FrozenOpponent: a checkpoint's red actors
 //   maddpg                    a co-trained MaddpgLearner (paper 3.3: the opponent
 //                             learns with standard MADDPG at the same time)
@@ -25,8 +25,8 @@
 #include "rl/maddpg_learner.h"
 #include "rl/network_side.h"
 #include "rl/train_config.h"
-#include "sim/arena.h"
-#include "sim/policy.h"
+#include "sim/world/arena.h"
+#include "sim/policy/policy.h"
 
 namespace skyisle::rl {
 
@@ -39,7 +39,7 @@ struct SidePolicy {
   std::string checkpoint;              // resolved file, empty for scripted policies
 };
 
-// The scripted policy `name` (sim/policy.h), labelled so; policy is null when
+// The scripted policy `name` (sim/policy/policy.h), labelled so; policy is null when
 // `name` is none of them.
 SidePolicy scripted_side_policy(const std::string& name);
 

@@ -31,7 +31,7 @@
 //   w = (N P(i))^-beta / max w with beta passed by the caller (annealed 0.4 -> 1).
 // Uniform mode (prioritized = false): every sampleable slot has tree value 1, so
 //   stratified sampling is uniform; IS weights are all 1; update_priorities is a no-op.
-// Columns: each per-slot array is one row of columns() (the sim/scenario_fields.h
+// Columns: each per-slot array is one row of columns() (the sim/scenario/scenario_fields.h
 //   habit): its checkpoint name and dtype, its member and its elements per slot.
 //   Allocation, clear(), memory_bytes(), slot_bytes() and the checkpoint tensors
 //   (rl/replay_state_io.cpp) all walk that table, so a new column is one member,
@@ -43,7 +43,7 @@
 #include <variant>
 #include <vector>
 
-#include "sim/random.h"
+#include "sim/world/random.h"
 #include "rl/aligned_allocator.h"
 #include "rl/safetensors.h"
 #include "rl/sum_tree.h"

@@ -1,7 +1,7 @@
 // rl/rollout.cpp — see rollout.h.
 #include "rl/rollout.h"
 
-#include "sim/arena.h"
+#include "sim/world/arena.h"
 
 namespace skyisle::rl {
 

@@ -15,9 +15,9 @@
 #include "rl/network_side.h"
 #include "rl/opponents.h"
 #include "rl/run_state.h"
-#include "sim/action.h"
-#include "sim/types.h"
-#include "sim/vec_env.h"
+#include "sim/world/action.h"
+#include "sim/world/types.h"
+#include "sim/world/vec_env.h"
 
 namespace skyisle::rl {
 

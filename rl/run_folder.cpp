@@ -10,7 +10,7 @@
 #include <sstream>
 #include <vector>
 
-#include "sim/atomic_file.h"
+#include "sim/io/atomic_file.h"
 
 namespace skyisle::rl {
 namespace fs = std::filesystem;

@@ -6,7 +6,7 @@
 //   summary.json                 the end of a session
 //   checkpoints/ckpt_EPISODE.safetensors, checkpoints/latest
 //                                the newest keep_checkpoints files, latest naming the newest
-// Every file is written atomically (sim/atomic_file.h: temp file + rename), a
+// Every file is written atomically (sim/io/atomic_file.h: temp file + rename), a
 // failure reported as a TrainError naming the file.
 #pragma once
 #include <cstdio>

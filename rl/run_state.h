@@ -17,8 +17,8 @@
 #include "rl/learner.h"
 #include "rl/safetensors.h"
 #include "rl/train_config.h"
-#include "sim/random.h"
-#include "sim/scenario.h"
+#include "sim/world/random.h"
+#include "sim/scenario/scenario.h"
 
 namespace skyisle::rl {
 

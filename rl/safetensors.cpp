@@ -12,8 +12,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "sim/atomic_file.h"
-#include "sim/json_depth.h"
+#include "sim/io/atomic_file.h"
+#include "sim/io/json_depth.h"
 
 namespace skyisle::rl {
 

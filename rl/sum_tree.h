@@ -11,7 +11,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "sim/random.h"
+#include "sim/world/random.h"
 
 namespace skyisle::rl {
 

@@ -15,7 +15,7 @@
 #include <type_traits>
 #include <variant>
 
-#include "sim/close_names.h"
+#include "sim/io/close_names.h"
 
 namespace skyisle::rl {
 namespace {

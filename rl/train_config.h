@@ -185,7 +185,7 @@ struct TrainConfig {
   // behaviour cloning needed). residual_logit: the logit the expert's discrete
   // choices get (4: about 85 % of Gumbel samples at temperature 1 keep them).
   // rule-capture: the same on the rule expert with its capture doctrine
-  // (sim/policy_rule.h RuleParams::secure_objective).
+  // (sim/policy/policy_rule.h RuleParams::secure_objective).
   Residual residual = Residual::None;
   double residual_logit = 4.0;
   // --- reward allocation: auto = dynamic for rainbow (paper 2.1.3), the scenario's otherwise ---

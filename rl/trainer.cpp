@@ -23,7 +23,7 @@
 #include "rl/run_folder.h"
 #include "rl/run_state.h"
 #include "rl/worker_pool.h"
-#include "sim/vec_env.h"
+#include "sim/world/vec_env.h"
 
 namespace skyisle::rl {
 

@@ -30,7 +30,7 @@
 #include "rl/learner.h"        // MessageCallback
 #include "rl/memory_plan.h"    // auto_buffer_slots
 #include "rl/train_config.h"
-#include "sim/scenario.h"
+#include "sim/scenario/scenario.h"
 
 namespace skyisle::rl {
 

@@ -7,7 +7,7 @@
 #include "rl/actor_policy.h"
 #include "rl/checkpoint.h"
 #include "rl/trainer.h"
-#include "sim/policy.h"
+#include "sim/policy/policy.h"
 
 namespace skyisle::rl {
 namespace {

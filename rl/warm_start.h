@@ -23,7 +23,7 @@
 #include "rl/network_side.h"
 #include "rl/prioritized_replay.h"
 #include "rl/train_config.h"
-#include "sim/scenario.h"
+#include "sim/scenario/scenario.h"
 
 namespace skyisle::rl {
 

@@ -9,8 +9,8 @@
 #include <variant>
 
 #include "app/ui/widget_registry.h"
-#include "sim/geometry.h"
-#include "sim/scenario_fields.h"
+#include "sim/scenario/geometry.h"
+#include "sim/scenario/scenario_fields.h"
 
 namespace skyisle::app::ui {
 namespace {
@@ -129,7 +129,7 @@ bool begin_param_table(const char* id) {
   return true;
 }
 
-// One editor row per field of the table (sim/scenario_fields.h), labelled by its
+// One editor row per field of the table (sim/scenario/scenario_fields.h), labelled by its
 // JSON path. Vec2 fields get one row per component ("center.x", "size.w");
 // the optional spawn centre a "(custom)" checkbox and, when set, its two rows.
 // Vertices are edited in the polygon table of the inspector instead.

@@ -6,7 +6,7 @@
 #include <limits>
 #include <vector>
 
-#include "sim/geometry.h"
+#include "sim/scenario/geometry.h"
 
 namespace skyisle::app::ui {
 

@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "sim/types.h"
+#include "sim/world/types.h"
 
 namespace skyisle::app::ui {
 

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "app/ui/layout.h"
-#include "sim/recording.h"
+#include "sim/recording/recording.h"
 
 namespace skyisle::render {
 class SceneBuilder;

@@ -7,7 +7,7 @@
 
 #include "app/ui/widget_registry.h"
 #include "render/palette.h"
-#include "sim/geometry.h"
+#include "sim/scenario/geometry.h"
 
 namespace skyisle::app::ui {
 namespace {

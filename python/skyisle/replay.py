@@ -1,4 +1,4 @@
-"""``.skyrep`` replays (sim/recording.h; README "Replays") as numpy arrays.
+"""``.skyrep`` replays (sim/recording/recording.h; README "Replays") as numpy arrays.
 
 ``Replay(path)``: ``header`` (dict; ``header["scenario"]`` the embedded scenario as a
 dict), ``num_frames``, ``step`` (frames,), ``uavs[field]`` (frames, uavs) for x, y,
@@ -70,5 +70,5 @@ class Replay:
         return f"Replay({self.path!r}, {self.num_frames} frames)"
 
 
-# The C++ side calls the file a recording (sim/recording.h); both names work.
+# The C++ side calls the file a recording (sim/recording/recording.h); both names work.
 Recording = Replay

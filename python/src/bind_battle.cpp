@@ -18,10 +18,10 @@
 #include "rl/actor_policy.h"
 #include "rl/checkpoint.h"
 #include "rl/opponents.h"
-#include "sim/arena.h"
-#include "sim/episode.h"
-#include "sim/policy.h"
-#include "sim/recording.h"
+#include "sim/world/arena.h"
+#include "sim/world/episode.h"
+#include "sim/policy/policy.h"
+#include "sim/recording/recording.h"
 
 namespace skyisle::py {
 namespace {

@@ -1,7 +1,7 @@
-// python/src/bind_recording.cpp — .skyrep recordings (sim/recording.h) as numpy
+// python/src/bind_recording.cpp — .skyrep recordings (sim/recording/recording.h) as numpy
 // arrays: one (frames, uavs) array per UAV field, (frames, enemies) per track field
 // and team, the actions as ACTION_DTYPE, the events as flat columns with their
-// frame. The columns are the rows of sim/recording_fields.h, in row order.
+// frame. The columns are the rows of sim/recording/recording_fields.h, in row order.
 #include <pybind11/stl.h>
 
 #include <memory>
@@ -12,8 +12,8 @@
 
 #include "python/src/bindings.h"
 #include "python/src/convert.h"
-#include "sim/recording.h"
-#include "sim/recording_fields.h"
+#include "sim/recording/recording.h"
+#include "sim/recording/recording_fields.h"
 
 namespace skyisle::py {
 namespace {
@@ -123,7 +123,7 @@ pyb::dict recording_arrays(const sim::Recording& r) {
   d["rewards"] = rewards;
   d["has_rewards"] = has_rewards;
   // Events: flat columns over every frame's events, with the frame they belong to;
-  // the type as its name (sim/world.h event_name).
+  // the type as its name (sim/world/world.h event_name).
   std::vector<int32_t> ef;
   std::vector<const sim::Event*> events;
   for (size_t f = 0; f < F; ++f)

@@ -1,5 +1,5 @@
 // python/src/bind_scenario.cpp — scenario files and JSON text: load, validate,
-// canonical form (sim/scenario.h; field reference: docs/scenario-reference.md).
+// canonical form (sim/scenario/scenario.h; field reference: docs/scenario-reference.md).
 #include <pybind11/stl.h>
 
 #include <utility>

@@ -6,7 +6,7 @@
 // Gymnasium-style infos built in python/skyisle/vec_env.py.
 //
 // Python calls step() once per step with its policy in between, so the pool is
-// made for that (sim/worker_pool.h): workers spin a bounded time after a step
+// made for that (sim/world/worker_pool.h): workers spin a bounded time after a step
 // to be awake for the next, and a step is a stealable job, so a worker that
 // slept anyway (or lost its core to another process) never stalls a step.
 #include <pybind11/stl.h>
@@ -19,8 +19,8 @@
 
 #include "python/src/bindings.h"
 #include "python/src/convert.h"
-#include "sim/vec_env.h"
-#include "sim/worker_pool.h"
+#include "sim/world/vec_env.h"
+#include "sim/world/worker_pool.h"
 
 namespace skyisle::py {
 namespace {

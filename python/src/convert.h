@@ -7,10 +7,10 @@
 
 #include <string>
 
-#include "sim/action.h"
-#include "sim/metrics.h"
-#include "sim/scenario.h"
-#include "sim/world.h"
+#include "sim/world/action.h"
+#include "sim/world/metrics.h"
+#include "sim/scenario/scenario.h"
+#include "sim/world/world.h"
 
 namespace skyisle::py {
 

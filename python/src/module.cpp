@@ -5,7 +5,7 @@
 #include "python/src/bindings.h"
 #include "python/src/convert.h"
 #include "rl/checkpoint.h"
-#include "sim/recording.h"
+#include "sim/recording/recording.h"
 
 PYBIND11_MODULE(_core, m) {
   namespace py = skyisle::py;

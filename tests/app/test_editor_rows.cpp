@@ -1,5 +1,5 @@
 // tests/app/test_editor_rows.cpp — the editor's parameter rows come from the
-// scenario field table (sim/scenario_fields.h): every row of every section has
+// scenario field table (sim/scenario/scenario_fields.h): every row of every section has
 // a widget labelled by its JSON path, and every island row one in the inspector.
 #include <gtest/gtest.h>
 
@@ -7,8 +7,8 @@
 #include <string>
 #include <variant>
 
-#include "sim/geometry.h"
-#include "sim/scenario_fields.h"
+#include "sim/scenario/geometry.h"
+#include "sim/scenario/scenario_fields.h"
 #include "ui_test_util.h"
 
 namespace skyisle::app::ui {

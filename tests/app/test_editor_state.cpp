@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "app/ui/editor_state.h"
-#include "sim/geometry.h"
+#include "sim/scenario/geometry.h"
 #include "ui_test_util.h"
 
 namespace skyisle::app::ui {

@@ -3,7 +3,7 @@
 // step errors.
 #include <gtest/gtest.h>
 
-#include "sim/scenario.h"
+#include "sim/scenario/scenario.h"
 #include "ui_test_util.h"
 
 namespace skyisle::app::ui {

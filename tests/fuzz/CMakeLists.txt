@@ -2,7 +2,7 @@
 # files: scenario JSON, .skyrep replays, safetensors checkpoints, and scenario ->
 # arena. Added by the top-level CMakeLists.txt only when the C++ compiler is a
 # clang with libFuzzer (Debian 12: clang-19 + libclang-rt-19-dev; clang-14 cannot
-# compile sim/scenario_json.cpp). scripts/fuzz.sh configures such a build and runs
+# compile sim/scenario/scenario_json.cpp). scripts/fuzz.sh configures such a build and runs
 # each harness on its seed corpus for a while (README "Fuzzing").
 set(SKYISLE_FUZZ_FLAGS -O1 -g -fno-omit-frame-pointer -fsanitize=fuzzer-no-link,address,undefined
                        -fno-sanitize-recover=undefined)
@@ -17,7 +17,7 @@ add_library(skyisle_sim_fuzz STATIC ${FUZZ_SIM_SOURCES})
 target_compile_options(skyisle_sim_fuzz PUBLIC ${SKYISLE_FUZZ_FLAGS})
 target_link_libraries(skyisle_sim_fuzz PUBLIC box2d::box2d glm::glm nlohmann_json::nlohmann_json Threads::Threads)
 
-add_library(skyisle_safetensors_fuzz STATIC ${CMAKE_SOURCE_DIR}/rl/safetensors.cpp ${CMAKE_SOURCE_DIR}/sim/atomic_file.cpp)
+add_library(skyisle_safetensors_fuzz STATIC ${CMAKE_SOURCE_DIR}/rl/safetensors.cpp ${CMAKE_SOURCE_DIR}/sim/io/atomic_file.cpp)
 target_compile_options(skyisle_safetensors_fuzz PUBLIC ${SKYISLE_FUZZ_FLAGS})
 target_link_libraries(skyisle_safetensors_fuzz PUBLIC nlohmann_json::nlohmann_json)
 

@@ -1,11 +1,11 @@
 // tests/fuzz/fuzz_replay.cpp — libFuzzer harness for the .skyrep reader
-// (sim/recording.cpp): any bytes parse or throw RecordingError, never a crash or a
+// (sim/recording/recording.cpp): any bytes parse or throw RecordingError, never a crash or a
 // sanitizer report.
 #include <cstddef>
 #include <cstdint>
 #include <span>
 
-#include "sim/recording.h"
+#include "sim/recording/recording.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {

@@ -1,6 +1,6 @@
 // tests/fuzz/fuzz_scenario_arena.cpp — libFuzzer harness for scenario -> arena: a
 // scenario that `validate` accepts must build an Arena, spawn both teams and
-// step (sim/arena.h) without a crash, an assertion, a sanitizer report or an
+// step (sim/world/arena.h) without a crash, an assertion, a sanitizer report or an
 // exception. Input: the scenario JSON, optionally after 8 bytes of episode seed
 // (taken when the input does not start with '{', so plain scenario files seed it).
 // A few steps with every unit flying straight at full throttle and, on odd
@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "sim/arena.h"
-#include "sim/scenario.h"
+#include "sim/world/arena.h"
+#include "sim/scenario/scenario.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   uint64_t seed = 0;

@@ -1,5 +1,5 @@
 // tests/fuzz/fuzz_scenario_json.cpp — libFuzzer harness for the scenario JSON
-// reader (sim/scenario_json.cpp): any bytes either load or come back as problems,
+// reader (sim/scenario/scenario_json.cpp): any bytes either load or come back as problems,
 // never a crash, a sanitizer report or an exception; a scenario that loads saves
 // to canonical JSON that loads again to the same canonical JSON (docs/scenario-reference.md).
 #include <cstddef>
@@ -8,7 +8,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "sim/scenario.h"
+#include "sim/scenario/scenario.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

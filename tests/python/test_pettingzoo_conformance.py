@@ -157,7 +157,7 @@ def test_parallel_seed_test_points(ctor):
 # -- api_test(parallel_to_aec(env)) --------------------------------------------------
 def _check_observation(observation, may_be_zeros=False):
     """api_test's test_observation; all zeros (a warning there) is allowed only for a
-    destroyed UAV, whose observation sim/observation.cpp leaves all zeros."""
+    destroyed UAV, whose observation sim/world/observation.cpp leaves all zeros."""
     assert isinstance(observation, np.ndarray)
     assert np.all(np.isfinite(observation)), "observation contains inf or NaN"
     assert observation.shape not in ((0,), (1,)) and len(observation.shape) <= 3

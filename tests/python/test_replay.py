@@ -111,7 +111,7 @@ def test_bad_replays_raise_value_error(tmp_path):
 
 
 def test_column_names_and_dtypes():
-    # The columns are the rows of sim/recording_fields.cpp; their names and numpy
+    # The columns are the rows of sim/recording/recording_fields.cpp; their names and numpy
     # types are what scripts index, so they are pinned here.
     assert skyisle.Recording is skyisle.Replay
     rep = skyisle.Recording(data_path("replays", "mid_battle_7v7.skyrep"))

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <vector>
 
-#include "sim/scenario.h"
-#include "sim/world.h"
+#include "sim/scenario/scenario.h"
+#include "sim/world/world.h"
 
 namespace skyisle::render::testing {
 

@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
-#include "sim/arena.h"
-#include "sim/policy.h"
-#include "sim/recording.h"
-#include "sim/scenario.h"
+#include "sim/world/arena.h"
+#include "sim/policy/policy.h"
+#include "sim/recording/recording.h"
+#include "sim/scenario/scenario.h"
 
 using namespace skyisle::sim;
 

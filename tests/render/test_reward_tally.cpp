@@ -7,9 +7,9 @@
 #include <filesystem>
 
 #include "render/reward_tally.h"
-#include "sim/arena.h"
-#include "sim/policy.h"
-#include "sim/recording.h"
+#include "sim/world/arena.h"
+#include "sim/policy/policy.h"
+#include "sim/recording/recording.h"
 
 namespace skyisle::render {
 namespace {

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "render/scene.h"
-#include "sim/geometry.h"
+#include "sim/scenario/geometry.h"
 #include "tests/render/fixtures.h"
 
 namespace skyisle::render {
@@ -169,7 +169,7 @@ TEST_F(SceneTest, HudShowsTheHolderInItsColour) {
                                  std::string("50%").size()));
 }
 
-// The header's island line counts what the capture rule counts (sim/capture.h):
+// The header's island line counts what the capture rule counts (sim/world/capture.h):
 // alive units whose centre is inside the objective's outline.
 TEST_F(SceneTest, PresenceCountsAliveUnitsInsideTheObjective) {
   sim::Scenario s = one_island_scenario();  // ellipse 160 x 100 at (400, 250)

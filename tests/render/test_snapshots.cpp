@@ -13,7 +13,7 @@
 #include "render/image_compare.h"
 #include "render/png_writer.h"
 #include "render/replay_renderer.h"
-#include "sim/recording.h"
+#include "sim/recording/recording.h"
 
 namespace skyisle::render {
 namespace {

@@ -6,8 +6,8 @@
 
 #include "rl/actor_policy.h"
 #include "rl/behaviour_cloning.h"
-#include "sim/arena.h"
-#include "sim/policy.h"
+#include "sim/world/arena.h"
+#include "sim/policy/policy.h"
 
 namespace skyisle::rl {
 namespace {

@@ -12,8 +12,8 @@
 #include <string>
 
 #include "rl/replay_state_io.h"
-#include "sim/arena.h"
-#include "sim/scenario.h"
+#include "sim/world/arena.h"
+#include "sim/scenario/scenario.h"
 
 namespace skyisle::rl {
 namespace {

@@ -18,10 +18,10 @@
 #include "rl/checkpoint.h"
 #include "rl/maddpg.h"
 #include "rl/trainer.h"
-#include "sim/arena.h"
-#include "sim/episode.h"
-#include "sim/policy.h"
-#include "sim/scenario.h"
+#include "sim/world/arena.h"
+#include "sim/world/episode.h"
+#include "sim/policy/policy.h"
+#include "sim/scenario/scenario.h"
 
 namespace skyisle::rl {
 namespace {

@@ -38,7 +38,7 @@ HeadLayout heads_for(bool fighter, int enemies) {
   return h;
 }
 
-// sim/observation.cpp: own 15 (recon 10), friends stride 4, enemies stride 11
+// sim/world/observation.cpp: own 15 (recon 10), friends stride 4, enemies stride 11
 // (recon observer 10), objective 6, contiguous in that order.
 EntitySlots slots_for(bool fighter, int friends, int enemies) {
   EntitySlots s;

@@ -3,8 +3,8 @@
 #include <gtest/gtest.h>
 
 #include "rl/memory_plan.h"
-#include "sim/arena.h"
-#include "sim/scenario.h"
+#include "sim/world/arena.h"
+#include "sim/scenario/scenario.h"
 
 namespace skyisle::rl {
 namespace {

@@ -4,8 +4,8 @@
 
 #include "rl/maddpg_learner.h"
 #include "rl/opponents.h"
-#include "sim/arena.h"
-#include "sim/scenario.h"
+#include "sim/world/arena.h"
+#include "sim/scenario/scenario.h"
 
 namespace skyisle::rl {
 namespace {

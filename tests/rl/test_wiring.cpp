@@ -16,7 +16,7 @@
 #include "rl/checkpoint.h"
 #include "rl/safetensors.h"
 #include "rl/trainer.h"
-#include "sim/scenario.h"
+#include "sim/scenario/scenario.h"
 
 namespace skyisle::rl {
 namespace {

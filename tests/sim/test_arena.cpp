@@ -8,7 +8,7 @@
 #include <new>
 #include <vector>
 
-#include "sim/spawn.h"
+#include "sim/scenario/spawn.h"
 #include "tests/sim/world_fixtures.h"
 
 // Counting allocator for the no-allocation test; counts only while armed.

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/atomic_file.h"
+#include "sim/io/atomic_file.h"
 
 namespace skyisle::sim {
 namespace {

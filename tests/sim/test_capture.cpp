@@ -1,8 +1,8 @@
 // tests/sim/test_capture.cpp — capture progress, freeze while contested, decay,
-// flip, and capture ending the episode (sim/capture.h).
+// flip, and capture ending the episode (sim/world/capture.h).
 #include <gtest/gtest.h>
 
-#include "sim/capture.h"
+#include "sim/world/capture.h"
 #include "tests/sim/world_fixtures.h"
 
 namespace skyisle::sim {

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "sim/combat.h"
+#include "sim/world/combat.h"
 #include "tests/sim/world_fixtures.h"
 
 namespace skyisle::sim {

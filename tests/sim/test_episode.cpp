@@ -1,4 +1,4 @@
-// tests/sim/test_episode.cpp — the one battle loop (sim/episode.h): its seed
+// tests/sim/test_episode.cpp — the one battle loop (sim/world/episode.h): its seed
 // derivation, determinism, the observer, and that it spawns the battle of the
 // committed replay fixture recorded by `skyisle simulate` (tests/data/replays/README.md).
 #include <gtest/gtest.h>
@@ -6,8 +6,8 @@
 #include <filesystem>
 #include <vector>
 
-#include "sim/episode.h"
-#include "sim/recording.h"
+#include "sim/world/episode.h"
+#include "sim/recording/recording.h"
 
 namespace skyisle::sim {
 namespace {

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "sim/electronic_warfare.h"
+#include "sim/world/electronic_warfare.h"
 #include "tests/sim/world_fixtures.h"
 
 namespace skyisle::sim {

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "sim/flight.h"
+#include "sim/world/flight.h"
 #include "tests/sim/world_fixtures.h"
 
 namespace skyisle::sim {

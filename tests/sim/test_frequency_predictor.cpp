@@ -4,8 +4,8 @@
 
 #include <vector>
 
-#include "sim/frequency_predictor.h"
-#include "sim/random.h"
+#include "sim/policy/frequency_predictor.h"
+#include "sim/world/random.h"
 
 namespace skyisle::sim {
 namespace {

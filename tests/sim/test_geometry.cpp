@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "sim/geometry.h"
+#include "sim/scenario/geometry.h"
 
 namespace skyisle::sim {
 namespace {

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <vector>
 
-#include "sim/observation_writer.h"
+#include "sim/world/observation_writer.h"
 #include "tests/sim/world_fixtures.h"
 
 namespace skyisle::sim {

@@ -1,5 +1,5 @@
 // tests/sim/test_observation_side_frame.cpp — the side-symmetric frame
-// (sim/side_frame.h): blue observes the battle mirrored in x, so that a policy
+// (sim/world/side_frame.h): blue observes the battle mirrored in x, so that a policy
 // written or trained for red flies blue through to_world_action.
 #include <gtest/gtest.h>
 
@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "sim/observation_writer.h"
-#include "sim/side_frame.h"
+#include "sim/world/observation_writer.h"
+#include "sim/world/side_frame.h"
 #include "tests/sim/world_fixtures.h"
 
 namespace skyisle::sim {

@@ -8,10 +8,10 @@
 #include <cstdio>
 #include <vector>
 
-#include "sim/flight.h"
-#include "sim/policy.h"
-#include "sim/policy_rule.h"
-#include "sim/steering.h"
+#include "sim/world/flight.h"
+#include "sim/policy/policy.h"
+#include "sim/policy/policy_rule.h"
+#include "sim/policy/steering.h"
 
 namespace skyisle::sim {
 namespace {

@@ -4,7 +4,7 @@
 
 #include <vector>
 
-#include "sim/target_assignment.h"
+#include "sim/policy/target_assignment.h"
 
 namespace skyisle::sim {
 namespace {

@@ -1,5 +1,5 @@
 // tests/sim/test_recording.cpp — the `.skyrep` recorder on real battles (format:
-// sim/recording.h): round trip against the live states, byte-identical files
+// sim/recording/recording.h): round trip against the live states, byte-identical files
 // for identical inputs, re-simulation verify (and its failure on an altered action),
 // truncated and corrupted real files, exports, and the writer's atomic rename.
 #include <gtest/gtest.h>
@@ -14,11 +14,11 @@
 #include <string>
 #include <vector>
 
-#include "sim/arena.h"
-#include "sim/crc32.h"
-#include "sim/random.h"
-#include "sim/recording.h"
-#include "sim/recording_fields.h"
+#include "sim/world/arena.h"
+#include "sim/io/crc32.h"
+#include "sim/world/random.h"
+#include "sim/recording/recording.h"
+#include "sim/recording/recording_fields.h"
 
 namespace skyisle::sim {
 namespace {
@@ -108,7 +108,7 @@ LiveEpisode record(const std::string& path, const Scenario& s, uint64_t seed, ui
 
 uint32_t bits(float f) { return std::bit_cast<uint32_t>(f); }
 
-// Every field of the recording table (sim/recording_fields.h), floats bit for bit.
+// Every field of the recording table (sim/recording/recording_fields.h), floats bit for bit.
 template <class S>
 void expect_item_eq(std::span<const RecordingField<S>> rows, const S& a, const S& b, const std::string& where) {
   for (const RecordingField<S>& f : rows) {

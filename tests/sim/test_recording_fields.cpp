@@ -1,5 +1,5 @@
 // tests/sim/test_recording_fields.cpp — the recording field table
-// (sim/recording_fields.h) against the version-1 file format: every item's byte
+// (sim/recording/recording_fields.h) against the version-1 file format: every item's byte
 // count, and the frame records of a committed file and of a fresh one walked with
 // the table's sizes. A row added, removed or retyped without a format version bump
 // fails here.
@@ -14,10 +14,10 @@
 #include <string>
 #include <vector>
 
-#include "sim/arena.h"
-#include "sim/binary_io.h"
-#include "sim/recording.h"
-#include "sim/recording_fields.h"
+#include "sim/world/arena.h"
+#include "sim/io/binary_io.h"
+#include "sim/recording/recording.h"
+#include "sim/recording/recording_fields.h"
 #include "tests/sim/world_fixtures.h"
 
 namespace skyisle::sim {
@@ -36,7 +36,7 @@ std::set<std::string> names(std::span<const RecordingField<S>> rows) {
 }
 
 TEST(RecordingFields, ItemBytesAreTheVersion1Layout) {
-  // sim/recording.h documents these sizes; a change is a new format version.
+  // sim/recording/recording.h documents these sizes; a change is a new format version.
   EXPECT_EQ(item_bytes(recording_uav_fields()), 41u);
   EXPECT_EQ(item_bytes(recording_track_fields()), 24u);
   EXPECT_EQ(item_bytes(recording_action_fields()), 14u);

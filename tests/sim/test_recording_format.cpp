@@ -1,4 +1,4 @@
-// tests/sim/test_recording_format.cpp — the binary layer under `.skyrep` (sim/recording.h):
+// tests/sim/test_recording_format.cpp — the binary layer under `.skyrep` (sim/recording/recording.h):
 // CRC-32, little-endian field coding, and the reader's framing checks (magic,
 // version, truncation, checksum, absurd lengths) on hand-built byte streams, so
 // they hold independently of the arena.
@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "sim/binary_io.h"
-#include "sim/crc32.h"
-#include "sim/recording.h"
+#include "sim/io/binary_io.h"
+#include "sim/io/crc32.h"
+#include "sim/recording/recording.h"
 
 namespace skyisle::sim {
 namespace {

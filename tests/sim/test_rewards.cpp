@@ -6,7 +6,7 @@
 #include <cmath>
 #include <vector>
 
-#include "sim/rewards.h"
+#include "sim/world/rewards.h"
 #include "tests/sim/world_fixtures.h"
 
 namespace skyisle::sim {

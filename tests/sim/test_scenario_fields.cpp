@@ -1,5 +1,5 @@
 // tests/sim/test_scenario_fields.cpp — walks the scenario field table
-// (sim/scenario_fields.h): every row is read, written and range-checked, and
+// (sim/scenario/scenario_fields.h): every row is read, written and range-checked, and
 // docs/scenario-reference.md is the text generated from it.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -11,8 +11,8 @@
 #include <string>
 #include <variant>
 
-#include "sim/scenario.h"
-#include "sim/scenario_fields.h"
+#include "sim/scenario/scenario.h"
+#include "sim/scenario/scenario_fields.h"
 
 using namespace skyisle::sim;
 

@@ -9,8 +9,8 @@
 #include <set>
 #include <sstream>
 
-#include "sim/geometry.h"
-#include "sim/scenario.h"
+#include "sim/scenario/geometry.h"
+#include "sim/scenario/scenario.h"
 
 namespace skyisle::sim {
 namespace {

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "sim/sensing.h"
+#include "sim/world/sensing.h"
 #include "tests/sim/world_fixtures.h"
 
 namespace skyisle::sim {

@@ -1,12 +1,12 @@
 // tests/sim/test_vec_env.cpp — VecEnv seeding, auto-reset and thread-count
-// independence (sim/vec_env.h).
+// independence (sim/world/vec_env.h).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <stdexcept>
 #include <vector>
 
-#include "sim/vec_env.h"
+#include "sim/world/vec_env.h"
 #include "tests/sim/world_fixtures.h"
 
 namespace skyisle::sim {

@@ -3,8 +3,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "sim/arena.h"
-#include "sim/scenario.h"
+#include "sim/world/arena.h"
+#include "sim/scenario/scenario.h"
 
 namespace skyisle::sim::testing {
 
