@@ -14,7 +14,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "sim/geometry.h"
+#include "sim/scenario/geometry.h"
 
 namespace skyisle::render {
 
@@ -278,7 +278,7 @@ void SceneBuilder::clear_trails() {
 
 void SceneBuilder::observe(const FrameView& f) {
   // Elimination and capture end the battle in a terminal state (Phi = 0); the
-  // time limit does not (sim/rewards.h).
+  // time limit does not (sim/world/rewards.h).
   const bool terminal = f.done && (f.end_reason == sim::EndReason::Elimination || f.end_reason == sim::EndReason::Capture);
   tally_.add(f.step, f.uavs, f.capture_holder, f.capture_progress, f.rewards, terminal);
   if (trail_len_ == 0) return;
@@ -363,7 +363,7 @@ void SceneBuilder::draw_map(BuildPass& pass) const {
   }
 }
 
-// Islands (filled, outlined) and the objective's capture ring (sim/capture.h).
+// Islands (filled, outlined) and the objective's capture ring (sim/world/capture.h).
 // A captured objective keeps its fill and gets the capturer's hatching and
 // outline, so that side's units (same colour) stay visible on it.
 void SceneBuilder::draw_islands(BuildPass& pass) const {
@@ -473,7 +473,7 @@ void SceneBuilder::draw_trails(BuildPass& pass) const {
 }
 
 // Detection links: detector -> detected enemy inside its (jammed) radar range
-// and in the team picture (sim/sensing.h).
+// and in the team picture (sim/world/sensing.h).
 void SceneBuilder::draw_detections(BuildPass& pass) const {
   const Palette& P = palette_;
   Painter& pt = pass.pt;
@@ -498,7 +498,7 @@ void SceneBuilder::draw_detections(BuildPass& pass) const {
   }
 }
 
-// Shots and hits of this step (events, sim/world.h).
+// Shots and hits of this step (events, sim/world/world.h).
 void SceneBuilder::draw_events(BuildPass& pass) const {
   const Palette& P = palette_;
   Painter& pt = pass.pt;
@@ -718,7 +718,7 @@ HudText SceneBuilder::hud_text(const FrameView& f) const {
       h.status_team = f.captured_by & 1;
       h.gauge = 1;
     } else if (p.inside[0] > 0 && p.inside[1] > 0) {
-      // sim/capture.h: both inside freezes the stored progress.
+      // sim/world/capture.h: both inside freezes the stored progress.
       if (prog >= 0 && f.capture_progress > 0)
         std::snprintf(h.status, sizeof h.status, "contested, %s progress frozen", names[prog]);
       else

@@ -7,8 +7,8 @@
 #include "rl/checkpoint.h"
 #include "rl/network_config.h"
 #include "rl/run_state.h"
-#include "sim/side_frame.h"
-#include "sim/types.h"
+#include "sim/world/side_frame.h"
+#include "sim/world/types.h"
 
 namespace skyisle::rl {
 
@@ -243,7 +243,7 @@ void MappoLearner::end_round() {
     for (int t = 0; t < steps_[size_t(k)]; ++t) order_[size_t(S++)] = int32_t(idx(t, k));
   if (S == 0) return;
   // Death masking (Yu et al. 2022, section 4): a unit's stream ends at the first
-  // step it starts dead (own alive flag 0, sim/observation.cpp); its actions after
+  // step it starts dead (own alive flag 0, sim/world/observation.cpp); its actions after
   // that change nothing, so those steps train neither its policy nor its value,
   // and its last live step is terminal for it.
   for (int k = 0; k < E_; ++k)

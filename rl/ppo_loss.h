@@ -34,7 +34,7 @@
 #include <cstdint>
 
 #include "rl/env_adapter.h"
-#include "sim/random.h"
+#include "sim/world/random.h"
 
 namespace skyisle::rl {
 

@@ -19,8 +19,8 @@
 #include "rl/rollout.h"
 #include "rl/safetensors.h"
 #include "rl/trainer.h"
-#include "sim/scenario.h"
-#include "sim/vec_env.h"
+#include "sim/scenario/scenario.h"
+#include "sim/world/vec_env.h"
 
 namespace skyisle::rl {
 namespace {
