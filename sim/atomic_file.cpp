@@ -12,8 +12,8 @@
 
 namespace skyisle::sim {
 
-AtomicFile::AtomicFile(std::filesystem::path path, Sync sync)
-    : path_(std::move(path)), tmp_(path_.string() + ".tmp"), sync_(sync) {
+AtomicFile::AtomicFile(std::filesystem::path path, Sync sync, FsyncFn fsync)
+    : path_(std::move(path)), tmp_(path_.string() + ".tmp"), sync_(sync), fsync_(std::move(fsync)) {
   fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd_ < 0)
     throw FileError(path_.string() + ": cannot create temporary file " + tmp_.filename().string() + ": " +
@@ -26,6 +26,8 @@ AtomicFile::~AtomicFile() {
     ::unlink(tmp_.c_str());
   }
 }
+
+int AtomicFile::sync_fd(int fd) const { return fsync_ ? fsync_(fd) : ::fsync(fd); }
 
 void AtomicFile::fail(const char* what) {
   const std::string err = std::strerror(errno);
@@ -51,7 +53,7 @@ void AtomicFile::write(const void* data, size_t n) {
 
 void AtomicFile::commit() {
   if (fd_ < 0) throw FileError(path_.string() + ": committed twice");
-  if (sync_ == Sync::Durable && ::fsync(fd_) != 0) fail("fsync failed");
+  if (sync_ == Sync::Durable && sync_fd(fd_) != 0) fail("fsync failed");
   const int fd = fd_;
   fd_ = -1;
   if (::close(fd) != 0) {
@@ -69,20 +71,22 @@ void AtomicFile::commit() {
     const std::filesystem::path dir = path_.has_parent_path() ? path_.parent_path() : ".";
     const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     if (dfd >= 0) {
-      ::fsync(dfd);
+      sync_fd(dfd);
       ::close(dfd);
     }
   }
 }
 
-void write_file_atomic(const std::filesystem::path& path, std::string_view bytes, Sync sync) {
-  AtomicFile f(path, sync);
+void write_file_atomic(const std::filesystem::path& path, std::string_view bytes, Sync sync,
+                       const FsyncFn& fsync) {
+  AtomicFile f(path, sync, fsync);
   f.write(bytes.data(), bytes.size());
   f.commit();
 }
 
-void write_file_atomic(const std::filesystem::path& path, std::span<const unsigned char> bytes, Sync sync) {
-  AtomicFile f(path, sync);
+void write_file_atomic(const std::filesystem::path& path, std::span<const unsigned char> bytes, Sync sync,
+                       const FsyncFn& fsync) {
+  AtomicFile f(path, sync, fsync);
   f.write(bytes.data(), bytes.size());
   f.commit();
 }

@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <span>
 #include <stdexcept>
 #include <string_view>
@@ -23,11 +24,17 @@ class FileError : public std::runtime_error {
 
 enum class Sync : uint8_t { Durable, RenameOnly };
 
+// The call that flushes a descriptor to disk: ::fsync unless one is given. The
+// seam lets a test see that Durable syncs the file and its directory and that
+// RenameOnly syncs neither (a missing fsync is otherwise invisible until a
+// power loss); it returns 0 or -1 with errno set, like fsync(2).
+using FsyncFn = std::function<int(int fd)>;
+
 // A file written piece by piece (a checkpoint streamed tensor by tensor).
 class AtomicFile {
  public:
   // Creates PATH.tmp (truncating a stale one). Throws FileError.
-  explicit AtomicFile(std::filesystem::path path, Sync sync = Sync::Durable);
+  explicit AtomicFile(std::filesystem::path path, Sync sync = Sync::Durable, FsyncFn fsync = {});
   ~AtomicFile();  // without commit(): closes and removes PATH.tmp
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
@@ -39,12 +46,15 @@ class AtomicFile {
  private:
   std::filesystem::path path_, tmp_;
   Sync sync_;
+  FsyncFn fsync_;  // empty: ::fsync
   int fd_ = -1;
+  int sync_fd(int fd) const;
   void fail(const char* what);  // closes, removes PATH.tmp, throws
 };
 
-void write_file_atomic(const std::filesystem::path& path, std::string_view bytes, Sync sync = Sync::Durable);
+void write_file_atomic(const std::filesystem::path& path, std::string_view bytes, Sync sync = Sync::Durable,
+                       const FsyncFn& fsync = {});
 void write_file_atomic(const std::filesystem::path& path, std::span<const unsigned char> bytes,
-                       Sync sync = Sync::Durable);
+                       Sync sync = Sync::Durable, const FsyncFn& fsync = {});
 
 }  // namespace skyisle::sim
