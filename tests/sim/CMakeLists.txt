@@ -16,6 +16,7 @@ set(SIM_WORLD_TESTS
   test_rewards.cpp
   test_observation.cpp
   test_observation_side_frame.cpp
+  test_observation_mirror.cpp
   test_arena.cpp
   test_vec_env.cpp
   test_episode.cpp
