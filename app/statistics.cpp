@@ -3,20 +3,33 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 
 namespace skyisle::app {
 
 double t_critical_95(int dof) {
-  // Quantile t_{0.975, dof}; beyond 30 the normal approximation is within 2 %.
+  // Quantile t_{0.975, dof}: exact to 3 decimals up to 30 degrees of freedom.
   static constexpr double table[] = {0,      12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365,
                                      2.306,  2.262,  2.228, 2.201, 2.179, 2.160, 2.145, 2.131,
                                      2.120,  2.110,  2.101, 2.093, 2.086, 2.080, 2.074, 2.069,
                                      2.064,  2.060,  2.056, 2.052, 2.048, 2.045, 2.042};
   if (dof < 1) return 0;
   if (dof <= 30) return table[dof];
-  if (dof <= 60) return 2.000 + (2.042 - 2.000) * (60.0 - dof) / 30.0;
-  if (dof <= 120) return 1.980 + (2.000 - 1.980) * (120.0 - dof) / 60.0;
-  return 1.960;
+  // Beyond 30 the printed tables give 40, 60, 120 and infinity; between them the
+  // quantile is nearly linear in 1/dof (the standard way to read such a table),
+  // which stays within 1e-3 of the exact value where linear-in-dof is 0.016 off.
+  struct Knot {
+    double dof, t;
+  };
+  static constexpr Knot knots[] = {{30, 2.042}, {40, 2.021}, {60, 2.000}, {120, 1.980}};
+  constexpr double t_infinity = 1.960;
+  const double inv = 1.0 / dof;
+  for (size_t i = 0; i + 1 < std::size(knots); ++i) {
+    const Knot a = knots[i], b = knots[i + 1];
+    if (dof <= b.dof) return a.t + (b.t - a.t) * (1.0 / a.dof - inv) / (1.0 / a.dof - 1.0 / b.dof);
+  }
+  const Knot last = knots[std::size(knots) - 1];
+  return t_infinity + (last.t - t_infinity) * inv * last.dof;
 }
 
 MeanCi mean_ci95(const std::vector<double>& xs) {

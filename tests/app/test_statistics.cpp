@@ -27,7 +27,24 @@ TEST(Statistics, SingleValueHasNoSpread) {
 TEST(Statistics, TCriticalValues) {
   EXPECT_NEAR(t_critical_95(1), 12.706, 1e-3);
   EXPECT_NEAR(t_critical_95(2), 4.303, 1e-3);
-  EXPECT_NEAR(t_critical_95(1000), 1.960, 1e-3);
+  EXPECT_NEAR(t_critical_95(1000), 1.9623, 1e-3);  // not yet the normal 1.960
+}
+
+TEST(Statistics, TCriticalBetweenTabulatedDegreesOfFreedom) {
+  // t_{0.975} from standard tables (to 4 decimals) at degrees of freedom the
+  // table does not list: an interpolation that runs the wrong way between its
+  // knots, or ends at 1.960 too early, is off by more than 0.002 somewhere.
+  struct Known {
+    int dof;
+    double t;
+  };
+  for (const Known k : {Known{31, 2.0395}, Known{35, 2.0301}, Known{40, 2.0211}, Known{45, 2.0141},
+                        Known{50, 2.0086}, Known{59, 2.0010}, Known{60, 2.0003}, Known{70, 1.9944},
+                        Known{80, 1.9901}, Known{100, 1.9840}, Known{120, 1.9799}, Known{150, 1.9759},
+                        Known{200, 1.9719}, Known{500, 1.9647}, Known{100000, 1.9600}})
+    EXPECT_NEAR(t_critical_95(k.dof), k.t, 2e-3) << "dof " << k.dof;
+  // Monotone: more degrees of freedom, a narrower interval.
+  for (int d = 1; d < 400; ++d) EXPECT_GE(t_critical_95(d), t_critical_95(d + 1)) << "dof " << d;
 }
 
 TEST(Statistics, WilsonIntervalForRates) {
