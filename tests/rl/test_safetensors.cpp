@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -184,6 +185,51 @@ TEST(Safetensors, MissingFileAndTruncations) {
     FAIL();
   } catch (const SafetensorsError& e) {
     EXPECT_EQ(std::string(e.what()).rfind(p.string() + ": header length", 0), 0u) << e.what();
+  }
+  fs::remove_all(dir);
+}
+
+TEST(Safetensors, HeaderLengthJustPastTheEndIsRefused) {
+  // The cuts above land deep inside the header; here the length field itself
+  // overshoots by a few bytes, the off-by-one a reader gets wrong first (n > size
+  // instead of n > size - 8), and by amounts that wrap n + 8 around 2^64.
+  const fs::path dir = temp_dir();
+  const std::vector<uint8_t> good = sample_writer().serialize();
+  const uint64_t room = good.size() - 8;  // the largest header length that fits
+  auto with_length = [&](uint64_t n) {
+    std::vector<uint8_t> b = good;
+    std::memcpy(b.data(), &n, 8);
+    return b;
+  };
+  std::vector<uint64_t> lengths;
+  for (uint64_t k = 1; k <= 16; ++k) lengths.push_back(room + k);
+  for (uint64_t k = 0; k < 9; ++k) lengths.push_back(UINT64_MAX - k);  // n + 8 wraps to 0..8
+  lengths.push_back(uint64_t(1) << 63);
+  for (uint64_t n : lengths) {
+    const std::string err = error_of(with_length(n));
+    EXPECT_EQ(err.rfind("ck.safetensors: header length " + std::to_string(n) + " runs past the end of the file", 0),
+              0u)
+        << "length " << n << ": " << err;
+  }
+  // Exactly the rest of the file is not past the end: refused for its content instead.
+  EXPECT_EQ(error_of(with_length(room)).find("runs past the end"), std::string::npos);
+  EXPECT_NE(error_of(with_length(room)), "");
+  // A file of only the length field: any header length runs past it.
+  std::vector<uint8_t> bare(8, 0);
+  bare[0] = 1;
+  EXPECT_NE(error_of(bare).find("header length 1 runs past the end of the file (8 bytes)"), std::string::npos);
+  // Through a real file: the message names it.
+  const fs::path p = dir / "long_header.safetensors";
+  for (uint64_t k : {1u, 8u}) {
+    const std::vector<uint8_t> b = with_length(room + k);
+    std::ofstream(p, std::ios::binary).write(reinterpret_cast<const char*>(b.data()), std::streamsize(b.size()));
+    try {
+      SafetensorsFile::read(p);
+      ADD_FAILURE() << "header length room+" << k << " accepted";
+    } catch (const SafetensorsError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(p.string() + ": header length " + std::to_string(room + k), 0), 0u)
+          << e.what();
+    }
   }
   fs::remove_all(dir);
 }
