@@ -199,7 +199,7 @@ void run_bench_render(BenchRenderOptions o) {
   if (o.repeat < 1) throw CliError("--repeat: must be >= 1");
   if (!o.replay.empty()) return run_bench_replay(o, w, h);
   sim::Scenario s = o.scenario.empty() ? builtin_7v7() : load_scenario_or_throw(o.scenario);
-  s.max_steps = 1 << 30;
+  s.max_steps = 1000000;  // the largest valid (sim/scenario_fields.cpp): never a truncation mid-bench
   sim::Arena arena(s);
   arena.reset(1);
   auto red = sim::make_policy("rule"), blue = sim::make_policy("rule");
