@@ -67,7 +67,7 @@ ImVec2 ScriptRunner::point(const nlohmann::json& p) const {
     std::string why;
     const WidgetRecord* c = ui_.app().registry.find("Arena canvas", &why);
     if (!c) fail("map coordinates need the editor's arena canvas on screen: " + why);
-    const sim::Vec2 map = ui_.app().editor.scenario.map_size;
+    const sim::Vec2 map = MapView::view_extent(ui_.app().editor.scenario.map_size);  // what the canvas shows
     const float sx = (c->max.x - c->min.x) / float(map.x), sy = (c->max.y - c->min.y) / float(map.y);
     s = ImVec2(c->min.x + p["map"][0].get<float>() * sx, c->min.y + (float(map.y) - p["map"][1].get<float>()) * sy);
   } else {

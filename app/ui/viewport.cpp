@@ -64,15 +64,17 @@ sim::Vec2 rotate_handle_position(const sim::Island& is) {
 
 void draw_arena(ImDrawList* dl, const MapView& view, const sim::Scenario& s, int selected) {
   const render::Palette& P = palette();
-  const ImVec2 a = view.to_screen({0, s.map_size.y}), b = view.to_screen({s.map_size.x, 0});
+  const ImVec2 a = view.to_screen({0, view.map_size.y}), b = view.to_screen({view.map_size.x, 0});
   dl->AddRectFilled(a, b, im_colour(P.water));
-  // Grid as in rendered frames, but never denser than one line per 4 pixels.
+  // Grid as in rendered frames, but never denser than one line per 4 pixels, over
+  // the shown map only (MapView): at most a quarter of the canvas pixels in lines.
   double spacing = std::max<double>(P.grid_spacing_u, 1.0);
   while (spacing * view.scale < 4.0) spacing *= 10.0;
-  for (double x = spacing; x < s.map_size.x; x += spacing)
-    dl->AddLine(view.to_screen({x, 0}), view.to_screen({x, s.map_size.y}), im_colour(P.grid));
-  for (double y = spacing; y < s.map_size.y; y += spacing)
-    dl->AddLine(view.to_screen({0, y}), view.to_screen({s.map_size.x, y}), im_colour(P.grid));
+  const sim::Vec2 shown = view.map_size;
+  for (double x = spacing; x < shown.x; x += spacing)
+    dl->AddLine(view.to_screen({x, 0}), view.to_screen({x, shown.y}), im_colour(P.grid));
+  for (double y = spacing; y < shown.y; y += spacing)
+    dl->AddLine(view.to_screen({0, y}), view.to_screen({shown.x, y}), im_colour(P.grid));
   for (size_t i = 0; i < s.islands.size(); ++i) {
     const sim::Island& is = s.islands[i];
     const sim::Polygon outline = sim::island_outline(is);
@@ -93,7 +95,7 @@ void draw_arena(ImDrawList* dl, const MapView& view, const sim::Scenario& s, int
   for (int t = 0; t < 2; ++t) {
     const sim::Vec2 sc = s.spawn_center(t);
     const ImU32 team = im_colour(P.team(t));
-    dl->AddCircle(view.to_screen(sc), float(s.team(t).spawn_radius) * view.scale, team, 32, 2.0f);
+    dl->AddCircle(view.to_screen(sc), MapView::clamp_px(float(s.team(t).spawn_radius) * view.scale), team, 32, 2.0f);
     const std::string n = (t == 0 ? "red " : "blue ") + std::to_string(s.team(t).size);
     dl->AddText(view.to_screen({sc.x - 12, sc.y + 6}), team, n.c_str());
   }
@@ -266,7 +268,7 @@ void draw_editor_viewport(EditorState& ed, ViewportDrag& drag, const Layout& lay
   const ImVec2 avail = ImGui::GetContentRegionAvail();
   const MapView view = MapView::fit(ImGui::GetCursorScreenPos(), ImVec2(avail.x, avail.y - 22.0f), s.map_size);
   ImGui::SetCursorScreenPos(view.origin);
-  const ImVec2 canvas(float(s.map_size.x) * view.scale, float(s.map_size.y) * view.scale);
+  const ImVec2 canvas = view.canvas_size();
   ImGui::InvisibleButton("Arena canvas", canvas);
   track_item("Arena canvas", WidgetKind::Canvas);
   const bool hovered = ImGui::IsItemHovered();
