@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer harnesses of tests/fuzz/ with clang-19 (ASan + UBSan) into
+# Builds the libFuzzer harnesses of tests/fuzz/ (scenario JSON, replay,
+# safetensors, scenario -> arena, scenario -> editor) with clang-19 (ASan + UBSan) into
 # ./build-fuzz and runs each for SECONDS (default 60) on its seed corpus: the
 # committed seeds (tests/fuzz/corpus/), the test data and the shipped scenarios.
 # Exits non-zero when a harness finds a crash, leak, sanitizer report or timeout;
@@ -32,10 +33,12 @@ seeds_for() {
     scenario_arena) echo tests/fuzz/corpus/scenario tests/data/good tests/data/render scenarios ;;
     replay) echo tests/data/replays ;;
     safetensors) echo tests/fuzz/corpus/safetensors ;;
+    editor) echo tests/fuzz/corpus/scenario tests/data/bad tests/data/good scenarios ;;
   esac
 }
 failed=0
-for h in scenario_json replay safetensors scenario_arena; do
+harnesses=(scenario_json replay safetensors scenario_arena editor)
+for h in "${harnesses[@]}"; do
   work=build-fuzz/corpus/$h
   mkdir -p "$work"
   dirs=()
@@ -52,6 +55,6 @@ for h in scenario_json replay safetensors scenario_arena; do
     grep -E "^stat::number_of_executed_units|^#[0-9]+.*DONE" "build-fuzz/fuzz_$h.log" | tail -2
   fi
 done
-passed=$((4 - failed))
+passed=$((${#harnesses[@]} - failed))
 echo "fuzz: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -1,6 +1,6 @@
 # tests/fuzz/ — libFuzzer + ASan/UBSan harnesses for the readers of untrusted
-# files: scenario JSON, .skyrep replays, safetensors checkpoints, and scenario ->
-# arena. Added by the top-level CMakeLists.txt only when the C++ compiler is a
+# files: scenario JSON, .skyrep replays, safetensors checkpoints, scenario ->
+# arena, and scenario -> the editor's first frames (headless ImGui on OSMesa). Added by the top-level CMakeLists.txt only when the C++ compiler is a
 # clang with libFuzzer (Debian 12: clang-19 + libclang-rt-19-dev; clang-14 cannot
 # compile sim/scenario_json.cpp). scripts/fuzz.sh configures such a build and runs
 # each harness on its seed corpus for a while (README "Fuzzing").
@@ -32,4 +32,24 @@ foreach(h scenario_json replay scenario_arena safetensors)
   endif()
   list(APPEND SKYISLE_FUZZERS fuzz_${h})
 endforeach()
+
+# The editor: app/ui instrumented, drawing through the project's render/ and sim/
+# libraries as they are (their readers have the harnesses above) and Debian's
+# libimgui, whose assertions stay on, so an ImGui assertion is a finding too.
+if(TARGET skyisle_ui)
+  get_target_property(_ui_sources skyisle_ui SOURCES)
+  set(FUZZ_UI_SOURCES)
+  foreach(src ${_ui_sources})
+    list(APPEND FUZZ_UI_SOURCES ${CMAKE_SOURCE_DIR}/app/ui/${src})
+  endforeach()
+  add_library(skyisle_ui_fuzz STATIC ${FUZZ_UI_SOURCES})
+  target_compile_options(skyisle_ui_fuzz PUBLIC ${SKYISLE_FUZZ_FLAGS})
+  target_include_directories(skyisle_ui_fuzz PUBLIC $<TARGET_PROPERTY:skyisle_ui,INCLUDE_DIRECTORIES>)
+  target_compile_definitions(skyisle_ui_fuzz PRIVATE $<TARGET_PROPERTY:skyisle_ui,COMPILE_DEFINITIONS>)
+  target_link_libraries(skyisle_ui_fuzz PUBLIC $<TARGET_PROPERTY:skyisle_ui,LINK_LIBRARIES>)
+  add_executable(fuzz_editor fuzz_editor.cpp)
+  target_link_options(fuzz_editor PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(fuzz_editor PRIVATE skyisle_ui_fuzz)
+  list(APPEND SKYISLE_FUZZERS fuzz_editor)
+endif()
 add_custom_target(fuzzers DEPENDS ${SKYISLE_FUZZERS})
