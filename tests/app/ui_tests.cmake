@@ -6,6 +6,7 @@ add_executable(ui_tests
   ${CMAKE_CURRENT_LIST_DIR}/test_dashboard.cpp
   ${CMAKE_CURRENT_LIST_DIR}/test_ui_script.cpp
   ${CMAKE_CURRENT_LIST_DIR}/test_ui_snapshots.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/test_map_view.cpp
 )
 target_compile_options(ui_tests PRIVATE ${SKYISLE_WARNINGS})
 target_link_libraries(ui_tests PRIVATE skyisle_ui GTest::gtest_main)
