@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # tests/cli/editor_extremes_test.sh — `skyisle edit` opens a scenario that fails
-# validation so the user can mend it (README "Scenario editor"); so every file
+# validation so the user can mend it (tests/ui/README.md "Scenarios that fail validation"); so every file
 # the JSON reader takes must open, draw, take clicks and drags, and close without
 # a crash, whatever its numbers (a map 1e39 or 1e-300 wide, islands at 1e300,
 # spawn radii of 1e30), at every window size `--size` accepts (16..8192 a side).
