@@ -36,9 +36,8 @@ struct Layout {
 // Map units <-> screen pixels for the arena canvas (map y is up, screen y down).
 // The editor opens scenarios that failed validation so they can be mended
 // (tests/ui/README.md "Scenarios that fail validation"), so the view never
-// trusts the numbers it is given:
-// it shows at most kMaxViewSide map units a side and at least kMinViewSide, and
-// keeps every screen coordinate within kMaxScreenPx. A map 1e39 or 1e-300 wide,
+// trusts the numbers it is given: it shows at most kMaxViewSide map units a side
+// and at least kMinViewSide, and keeps every screen coordinate within kMaxScreenPx. A map 1e39 or 1e-300 wide,
 // an island at 1e300 or a spawn radius of 1e30 then draw as a clamped view (the
 // Problems panel names the field) instead of infinite sizes that ImGui asserts
 // on or a grid of billions of lines.

@@ -1,11 +1,11 @@
 // tests/fuzz/fuzz_editor.cpp — libFuzzer harness for the scenario editor: the
 // bytes are opened as a scenario file the way `skyisle edit FILE --script S`
-// does (a file that fails validation opens so it can be mended,
-// tests/ui/README.md "Scenarios that fail validation") and the editor's first frames are drawn headless, with a
-// click, a drag and an undo on the canvas. Whatever the file holds, no ImGui
-// assertion, crash or sanitizer report. One off-screen UI (an OSMesa context and
-// an ImGui context, costly to make) serves every input; the editor state is new
-// for each.
+// does (a file that fails validation opens so it can be mended, tests/ui/README.md
+// "Scenarios that fail validation") and the editor's first frames are drawn
+// headless, with a click, a drag and an undo on the canvas. Whatever the file
+// holds: no ImGui assertion, crash or sanitizer report. One off-screen UI (an
+// OSMesa context and an ImGui context, costly to make) serves every input; the
+// editor state is new for each.
 #include <unistd.h>
 
 #include <cstddef>
