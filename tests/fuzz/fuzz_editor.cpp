@@ -35,10 +35,22 @@ const nlohmann::json& first_frames() {
   return steps;
 }
 
+ui::HeadlessUi* g_ui = nullptr;  // made once in LLVMFuzzerInitialize, lives for the process
+
 }  // namespace
 
+// Mesa's software rasterizer keeps a few hundred bytes of its own per context
+// and frame that LeakSanitizer cannot see referenced (libOSMesa is not ours, and
+// is not instrumented); leaks in our code are still reported.
+extern "C" const char* __lsan_default_suppressions() { return "leak:libOSMesa.so\n"; }
+
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  g_ui = new ui::HeadlessUi(kWidth, kHeight);
+  return 0;
+}
+
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  static ui::HeadlessUi* hui = new ui::HeadlessUi(kWidth, kHeight);  // lives for the process
+  ui::HeadlessUi* hui = g_ui;
   static const std::string path =
       (std::filesystem::temp_directory_path() / ("skyisle_fuzz_editor_" + std::to_string(::getpid()) + ".json"))
           .string();

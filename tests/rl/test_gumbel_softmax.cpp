@@ -143,3 +143,28 @@ TEST(GumbelSoftmax, TanhAndMseGradients) {
 
 }  // namespace
 }  // namespace skyisle::rl
+
+namespace skyisle::rl {
+namespace {
+
+TEST(GumbelSoftmax, AUniformDrawOfZeroStillGivesEveryClassAChance) {
+  // uniform() returns exactly 0 once in 2^24 draws; log(-log(0)) is infinite, so
+  // the sampler keeps u inside [1e-7, 1 - 1e-7] and every class a positive,
+  // finite probability. Seed 30181604's first draw is that 0 (found by search).
+  constexpr uint64_t kSeedWhoseFirstDrawIsZero = 30181604;
+  ASSERT_EQ(sim::Rng(kSeedWhoseFirstDrawIsZero).uniform(), 0.0f);
+  sim::Rng rng(kSeedWhoseFirstDrawIsZero);
+  const float logits[3] = {0.0f, 0.0f, 0.0f};
+  float y[3] = {};
+  gumbel_softmax_sample(logits, 1, 3, 3, 1.0f, rng, y, 3);
+  float sum = 0.0f;
+  for (float p : y) {
+    EXPECT_TRUE(std::isfinite(p));
+    EXPECT_GT(p, 0.0f);
+    sum += p;
+  }
+  EXPECT_NEAR(sum, 1.0f, 1e-5f);
+}
+
+}  // namespace
+}  // namespace skyisle::rl
