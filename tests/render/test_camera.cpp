@@ -1,6 +1,8 @@
 // tests/render/test_camera.cpp — aspect-preserving fit, zoom and the CLI parsers.
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include "render/camera.h"
 
 namespace skyisle::render {
@@ -45,6 +47,24 @@ TEST(Camera, ParsesSizesAndRejectsBadOnesWithTheOptionName) {
   }
   for (const char* bad : {"", "x720", "1280*720", "-5x10", "1280x720x3", "8x8", "99999x10"})
     EXPECT_THROW(parse_size(bad, "--size", &w, &h), std::invalid_argument) << bad;
+}
+
+TEST(Camera, SizeLimitsAre16To8192OnBothSides) {
+  int w = 0, h = 0;
+  for (const char* ok : {"16x16", "8192x8192", "16x8192", "8192x16"}) {
+    EXPECT_NO_THROW(parse_size(ok, "--size", &w, &h)) << ok;
+  }
+  parse_size("8192x16", "--size", &w, &h);
+  EXPECT_EQ(w, 8192);
+  EXPECT_EQ(h, 16);
+  for (const char* bad : {"15x16", "16x15", "8193x16", "16x8193", "0x0"}) {
+    try {
+      parse_size(bad, "--size", &w, &h);
+      ADD_FAILURE() << bad << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_EQ(std::string(e.what()), std::string("--size: width and height must be 16..8192, got '") + bad + "'");
+    }
+  }
 }
 
 TEST(Camera, ParsesRegions) {

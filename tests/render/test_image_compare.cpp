@@ -42,6 +42,24 @@ TEST(ImageCompare, ChannelThresholdAndFractionDecide) {
   EXPECT_NE(r.summary().find("2 of 100 pixels"), std::string::npos) << r.summary();
 }
 
+TEST(ImageCompare, ADeltaOfExactlyTheThresholdIsWithinIt) {
+  // "differs by more than channel_threshold" (image_compare.h): the threshold
+  // itself is still a match, one more is not, in any of R, G, B; alpha never counts.
+  for (int channel = 0; channel < 3; ++channel) {
+    Image a = flat(4, 4, 100), b = flat(4, 4, 100);
+    CompareOptions opt;
+    opt.channel_threshold = 16;
+    b.pixel(1, 1)[channel] = 116;
+    b.pixel(2, 2)[channel] = 84;
+    EXPECT_EQ(compare_images(a, b, opt).differing, 0) << "channel " << channel;
+    b.pixel(1, 1)[channel] = 117;
+    EXPECT_EQ(compare_images(a, b, opt).differing, 1) << "channel " << channel;
+  }
+  Image a = flat(4, 4, 100), b = flat(4, 4, 100);
+  b.pixel(0, 0)[3] = 0;
+  EXPECT_EQ(compare_images(a, b, CompareOptions{}).differing, 0);
+}
+
 TEST(ImageCompare, DifferentSizesNeverMatch) {
   CompareResult r = compare_images(flat(10, 10, 0), flat(10, 11, 0));
   EXPECT_FALSE(r.match);
