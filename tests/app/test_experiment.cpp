@@ -70,6 +70,9 @@ TEST(ExperimentPlan, ErrorsNameTheFieldAndTheFile) {
   expect_error("{", "malformed JSON");
   expect_error(R"({"format":"x","version":1})", "format");
   expect_error(R"({"format":"skyisle.experiment","version":1,"seeds":[]})", "seeds");
+  // A seed listed twice would train one run twice and count it twice in the confidence interval.
+  expect_error(R"({"format":"skyisle.experiment","version":1,"seeds":[1,2,1],"budgets":{"smoke":{"episodes":1,"max_steps":5}},"runs":[{"group":"a","scenario":"s.json","variant":"maddpg"}]})",
+               "seeds[2]: seed 1 listed twice");
   expect_error(R"({"format":"skyisle.experiment","version":1,"seeds":[1],"budgets":{"smoke":{"episodes":0,"max_steps":5}},"runs":[]})",
                "budgets.smoke.episodes");
   expect_error(R"({"format":"skyisle.experiment","version":1,"seeds":[1],"budgets":{"smoke":{"episodes":1,"max_steps":5}},"runs":[{"group":"a","scenario":3,"variant":"maddpg"}]})",
