@@ -214,7 +214,9 @@ TEST(Safetensors, HeaderLengthJustPastTheEndIsRefused) {
   // Exactly the rest of the file is not past the end: refused for its content instead.
   EXPECT_EQ(error_of(with_length(room)).find("runs past the end"), std::string::npos);
   EXPECT_NE(error_of(with_length(room)), "");
-  // A file of only the length field: any header length runs past it.
+  // A file of only the length field: a zero length is refused as such (the
+  // reader must not look at a header byte that is not there), any other runs past it.
+  EXPECT_EQ(error_of(std::vector<uint8_t>(8, 0)), "ck.safetensors: header length is 0");
   std::vector<uint8_t> bare(8, 0);
   bare[0] = 1;
   EXPECT_NE(error_of(bare).find("header length 1 runs past the end of the file (8 bytes)"), std::string::npos);
