@@ -33,27 +33,28 @@ struct EvalArgs {
 
 nlohmann::ordered_json ci_json(const MeanCi& m) { return {{"mean", m.mean}, {"lo", m.lo}, {"hi", m.hi}}; }
 
+// The evaluated scenario: --scenario, else the one stored in the checkpoint;
+// `source` names where it came from (messages and the JSON).
+sim::Scenario evaluated_scenario(const EvalArgs& a, const rl::LoadedPolicy& lp, std::string& source) {
+  source = a.scenario;
+  if (!a.scenario.empty()) return load_scenario_or_throw(a.scenario);
+  if (lp.scenario_json.empty()) throw CliError(lp.path + ": metadata key 'scenario' absent; give --scenario");
+  source = lp.path + " (metadata scenario)";
+  sim::ScenarioLoad load = sim::parse_scenario(lp.scenario_json, source);
+  if (!load.scenario) {
+    std::string msg = "cannot use the checkpoint's scenario; give --scenario:";
+    for (const auto& p : load.problems) msg += "\n  " + sim::format_problem(source, p);
+    throw CliError(msg);
+  }
+  return *load.scenario;
+}
+
 void run_eval(const EvalArgs& a) {
   if (a.episodes < 1) throw CliError("--episodes must be >= 1", 2);
   if (a.max_steps < 0) throw CliError("--max-steps: must be >= 1, got " + std::to_string(a.max_steps), 2);
   rl::LoadedPolicy lp = load_policy_or_throw(a.checkpoint, "red", "");
-  // The scenario: --scenario, else the one stored in the checkpoint.
-  sim::Scenario s;
-  std::string scenario_source = a.scenario;
-  if (!a.scenario.empty()) {
-    s = load_scenario_or_throw(a.scenario);
-  } else {
-    if (lp.scenario_json.empty())
-      throw CliError(lp.path + ": metadata key 'scenario' absent; give --scenario");
-    scenario_source = lp.path + " (metadata scenario)";
-    sim::ScenarioLoad load = sim::parse_scenario(lp.scenario_json, scenario_source);
-    if (!load.scenario) {
-      std::string msg = "cannot use the checkpoint's scenario; give --scenario:";
-      for (const auto& p : load.problems) msg += "\n  " + sim::format_problem(scenario_source, p);
-      throw CliError(msg);
-    }
-    s = *load.scenario;
-  }
+  std::string scenario_source;
+  sim::Scenario s = evaluated_scenario(a, lp, scenario_source);
   // Missions as long as the training episodes unless asked otherwise.
   if (a.max_steps > 0)
     s.max_steps = a.max_steps;

@@ -334,11 +334,9 @@ void SceneBuilder::build(const FrameView& f, const Camera& cam, DrawList& out) c
 
 // Water, grid, border.
 void SceneBuilder::draw_map(BuildPass& pass) const {
+  auto& [f, cam, out, pt, s, k] = pass;  // this frame's drawing state
   const Palette& P = palette_;
-  Painter& pt = pass.pt;
-  const float s = pass.s;
   const auto px = [&pass](double x, double y) { return pass.cam.to_pixel({x, y}); };
-  const Camera& cam = pass.cam;
   {
     PixelPoint a = px(0, scenario_.map_size.y), b = px(scenario_.map_size.x, 0);
     const float W = float(cam.width()), H = float(cam.height());
@@ -367,13 +365,8 @@ void SceneBuilder::draw_map(BuildPass& pass) const {
 // A captured objective keeps its fill and gets the capturer's hatching and
 // outline, so that side's units (same colour) stay visible on it.
 void SceneBuilder::draw_islands(BuildPass& pass) const {
+  auto& [f, cam, out, pt, s, k] = pass;  // this frame's drawing state
   const Palette& P = palette_;
-  Painter& pt = pass.pt;
-  const float s = pass.s;
-  const double k = pass.k;
-  const Camera& cam = pass.cam;
-  const FrameView& f = pass.f;
-  DrawList& out = pass.out;
   for (const IslandMesh& m : islands_) {
     uint32_t fc = (m.objective ? P.objective_fill : P.island_fill).packed();
     for (size_t i = 0; i + 2 < m.triangles.size(); i += 3)
@@ -409,14 +402,10 @@ void SceneBuilder::draw_islands(BuildPass& pass) const {
 // jam sectors (README "The world": range and half-angle from the scenario),
 // filled in the jammer mode's colour and outlined so they read as sectors.
 void SceneBuilder::draw_sensors(BuildPass& pass) const {
+  auto& [f, cam, out, pt, s, k] = pass;  // this frame's drawing state
   const Palette& P = palette_;
-  Painter& pt = pass.pt;
-  const float s = pass.s;
-  const double k = pass.k;
   const auto px = [&pass](double x, double y) { return pass.cam.to_pixel({x, y}); };
   const int K = scenario_.ew.frequencies;
-  const FrameView& f = pass.f;
-  DrawList& out = pass.out;
   for (const auto& u : f.uavs) {
     if (!u.alive) continue;
     PixelPoint c = px(u.x, u.y);
@@ -448,12 +437,8 @@ void SceneBuilder::draw_sensors(BuildPass& pass) const {
 
 // Trails (oldest faintest).
 void SceneBuilder::draw_trails(BuildPass& pass) const {
+  auto& [f, cam, out, pt, s, k] = pass;  // this frame's drawing state
   const Palette& P = palette_;
-  Painter& pt = pass.pt;
-  const float s = pass.s;
-  const Camera& cam = pass.cam;
-  const FrameView& f = pass.f;
-  DrawList& out = pass.out;
   if (trail_len_ > 0 && trail_uavs_ == f.uavs.size()) {
     for (size_t i = 0; i < trail_uavs_; ++i) {
       int n = trail_count_[i];
@@ -475,12 +460,9 @@ void SceneBuilder::draw_trails(BuildPass& pass) const {
 // Detection links: detector -> detected enemy inside its (jammed) radar range
 // and in the team picture (sim/world/sensing.h).
 void SceneBuilder::draw_detections(BuildPass& pass) const {
+  auto& [f, cam, out, pt, s, k] = pass;  // this frame's drawing state
   const Palette& P = palette_;
-  Painter& pt = pass.pt;
-  const float s = pass.s;
   const auto px = [&pass](double x, double y) { return pass.cam.to_pixel({x, y}); };
-  const FrameView& f = pass.f;
-  DrawList& out = pass.out;
   for (int t = 0; t < 2; ++t) {
     for (int i = 0; i < f.team_size[t]; ++i) {
       const sim::UavState* u = f.uav(t, i);
@@ -500,12 +482,9 @@ void SceneBuilder::draw_detections(BuildPass& pass) const {
 
 // Shots and hits of this step (events, sim/world/world.h).
 void SceneBuilder::draw_events(BuildPass& pass) const {
+  auto& [f, cam, out, pt, s, k] = pass;  // this frame's drawing state
   const Palette& P = palette_;
-  Painter& pt = pass.pt;
-  const float s = pass.s;
   const auto px = [&pass](double x, double y) { return pass.cam.to_pixel({x, y}); };
-  const FrameView& f = pass.f;
-  DrawList& out = pass.out;
   for (const auto& ev : f.events) {
     const sim::UavState* a = f.uav(ev.team, ev.unit);
     const sim::UavState* b = f.uav(1 - ev.team, ev.target);
@@ -525,12 +504,9 @@ void SceneBuilder::draw_events(BuildPass& pass) const {
 // Kill markers where destroyed units fell: small and in the side's dark
 // colour, under the glyphs and labels, so piled-up wrecks stay quiet.
 void SceneBuilder::draw_wrecks(BuildPass& pass) const {
+  auto& [f, cam, out, pt, s, k] = pass;  // this frame's drawing state
   const Palette& P = palette_;
-  Painter& pt = pass.pt;
-  const float s = pass.s;
   const auto px = [&pass](double x, double y) { return pass.cam.to_pixel({x, y}); };
-  const FrameView& f = pass.f;
-  DrawList& out = pass.out;
   for (const auto& u : f.uavs) {
     if (u.alive) continue;
     PixelPoint c = px(u.x, u.y);
@@ -545,12 +521,9 @@ void SceneBuilder::draw_wrecks(BuildPass& pass) const {
 
 // UAV glyphs (fighter = notched arrow, recon = diamond with a hub) and HP bars.
 void SceneBuilder::draw_uavs(BuildPass& pass) const {
+  auto& [f, cam, out, pt, s, k] = pass;  // this frame's drawing state
   const Palette& P = palette_;
-  Painter& pt = pass.pt;
-  const float s = pass.s;
   const auto px = [&pass](double x, double y) { return pass.cam.to_pixel({x, y}); };
-  const FrameView& f = pass.f;
-  DrawList& out = pass.out;
   for (const auto& u : f.uavs) {
     if (!u.alive) continue;
     PixelPoint c = px(u.x, u.y);
@@ -589,12 +562,9 @@ void SceneBuilder::draw_uavs(BuildPass& pass) const {
 //  CSV exports use), below right of the glyph on a dark plate; a fallen
 //  unit's label is dimmed beside its cross.
 void SceneBuilder::draw_labels(BuildPass& pass) const {
+  auto& [f, cam, out, pt, s, k] = pass;  // this frame's drawing state
   const Palette& P = palette_;
-  Painter& pt = pass.pt;
-  const float s = pass.s;
   const auto px = [&pass](double x, double y) { return pass.cam.to_pixel({x, y}); };
-  const FrameView& f = pass.f;
-  DrawList& out = pass.out;
   if (labels_) {
     const float ls = P.hud_font * s * kLabelFont, pad = 1.5f * s;
     char lb[16];
@@ -621,12 +591,8 @@ void SceneBuilder::draw_labels(BuildPass& pass) const {
 // (units inside per side, holder, progress gauge). The result banner on
 // the last frame sits below it, over the map.
 void SceneBuilder::draw_hud(BuildPass& pass) const {
+  auto& [f, cam, out, pt, s, k] = pass;  // this frame's drawing state
   const Palette& P = palette_;
-  Painter& pt = pass.pt;
-  const float s = pass.s;
-  const Camera& cam = pass.cam;
-  const FrameView& f = pass.f;
-  DrawList& out = pass.out;
   {
     const HudText ht = hud_text(f);
     const float W = float(cam.width()), hh = hud_height(cam.height());

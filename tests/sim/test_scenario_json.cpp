@@ -99,6 +99,14 @@ const std::vector<BadCase> kBad = {
     {"huge_missiles.json", "combat.missiles", "must be in 0..1000, got 65536"},
     {"huge_missile_delay.json", "combat.missile_delay_steps", "must be in 0..10000, got 2147483647"},
     {"misspelt_shape_with_vertices.json", "islands[0].shape", "unknown value \"polygn\""},
+    // Files the editor must open and survive (tests/cli/editor_extremes_test.sh).
+    {"everything_extreme.json", "map.height", "must be in [50, 20000], got 1e-300"},
+    {"island_far_away.json", "islands[0].rotation_deg", "must be in [-360, 360] degrees, got 1e+300"},
+    {"map_negative.json", "map.height", "must be in [50, 20000], got -1.7e+308"},
+    {"map_width_1e12.json", "map.width", "must be in [50, 20000], got 1e+12"},
+    {"map_width_tiny.json", "map.width", "must be in [50, 20000], got 1e-300"},
+    {"polygon_huge_vertices.json", "islands[0].vertices[2]", "each coordinate must be in [0, 20000], got [1.7e+308, 1.7e+308]"},
+    {"spawn_radius_huge.json", "teams.red.spawn_radius", "must be in [0, 1000], got 1e+30"},
 };
 
 TEST(ScenarioJson, EveryBadFileFailsWithItsPath) {
