@@ -149,7 +149,16 @@ rl::TrainConfig resolve_config(const TrainArgs& a, const sim::Scenario& scenario
     rl::apply_setting(cfg, kv);
     given.push_back(kv.substr(0, kv.find('=')));
   }
-  rl::validate_config(cfg);
+  try {
+    rl::validate_config(cfg);
+  } catch (const rl::ConfigError& e) {
+    // The default recipe's keys (residual actors, no warm start) were not the
+    // user's: say where they came from and how to start from the paper's instead.
+    if (a.recipe.empty() && a.config_file.empty() && !a.resume)
+      throw rl::ConfigError(std::string(e.what()) + " (the default recipe " + default_recipe_name(scenario) +
+                            " sets residual actors; --recipe paper-table2 starts from the paper's Table 2 instead)");
+    throw;
+  }
   return cfg;
 }
 
