@@ -22,16 +22,13 @@
 #include "sim/world/episode.h"
 #include "sim/policy/policy.h"
 #include "sim/scenario/scenario.h"
+#include "tests/rl/rl_test_files.h"
 
 namespace skyisle::rl {
 namespace {
 namespace fs = std::filesystem;
-
-sim::Scenario load(const std::string& name) {
-  auto l = sim::load_scenario_file(std::string(SKYISLE_SOURCE_DIR) + "/scenarios/" + name);
-  EXPECT_TRUE(l.scenario.has_value()) << name;
-  return *l.scenario;
-}
+sim::Scenario load(const std::string& name) { return test::shipped_scenario(name); }
+using test::metrics_without_wall;
 
 MaddpgConfig entity_config(int max_batch) {
   MaddpgConfig c;
@@ -256,13 +253,6 @@ TEST(EntityMaddpg, TrainedPolicyFliesOtherTeamSizes) {
 // agents and envs; updates draw update_agents per type): the same metrics at 1
 // and 2 threads, and a run stopped after its episode-2 checkpoint and resumed
 // ends with the uninterrupted run's metrics and actors.
-std::string metrics_without_wall(const fs::path& dir) {
-  std::ifstream in(dir / "metrics.csv");
-  std::string line, out;
-  while (std::getline(in, line)) out += line.substr(0, line.rfind(',')) + "\n";
-  return out;
-}
-
 TEST(EntityMaddpg, TrainingIsDeterministicAcrossThreadsAndResumesBitExact) {
   const sim::Scenario s = load("5v5_rectangle.json");
   TrainConfig c;

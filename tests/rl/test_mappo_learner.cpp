@@ -21,16 +21,14 @@
 #include "rl/trainer.h"
 #include "sim/scenario/scenario.h"
 #include "sim/world/vec_env.h"
+#include "tests/rl/rl_test_files.h"
 
 namespace skyisle::rl {
 namespace {
 namespace fs = std::filesystem;
-
-sim::Scenario load(const std::string& name) {
-  auto l = sim::load_scenario_file(std::string(SKYISLE_SOURCE_DIR) + "/scenarios/" + name);
-  EXPECT_TRUE(l.scenario.has_value()) << name;
-  return *l.scenario;
-}
+sim::Scenario load(const std::string& name) { return test::shipped_scenario(name); }
+fs::path fresh_dir(const std::string& name) { return test::fresh_dir("skyisle_mappo_test", name); }
+using test::metrics_without_wall;
 
 TrainConfig tiny_mappo() {
   TrainConfig c;
@@ -46,19 +44,6 @@ TrainConfig tiny_mappo() {
   c.ppo_minibatches = 2;
   c.checkpoint_every = 2;
   return c;
-}
-
-fs::path fresh_dir(const std::string& name) {
-  fs::path p = fs::temp_directory_path() / ("skyisle_mappo_test_" + name);
-  fs::remove_all(p);
-  return p;
-}
-
-std::string metrics_without_wall(const fs::path& dir) {
-  std::ifstream in(dir / "metrics.csv");
-  std::string line, out;
-  while (std::getline(in, line)) out += line.substr(0, line.rfind(',')) + "\n";
-  return out;
 }
 
 bool same_actors(const fs::path& a, const fs::path& b) {

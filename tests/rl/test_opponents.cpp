@@ -6,15 +6,11 @@
 #include "rl/opponents.h"
 #include "sim/world/arena.h"
 #include "sim/scenario/scenario.h"
+#include "tests/rl/rl_test_files.h"
 
 namespace skyisle::rl {
 namespace {
-
-sim::Scenario five_v_five() {
-  auto l = sim::load_scenario_file(std::string(SKYISLE_SOURCE_DIR) + "/scenarios/5v5_rectangle.json");
-  EXPECT_TRUE(l.scenario.has_value());
-  return *l.scenario;
-}
+sim::Scenario five_v_five() { return test::shipped_scenario("5v5_rectangle.json"); }
 
 TEST(TrainerOpponents, SnapshotPoolEvictsItsOldestSnapshot) {
   for (int capacity : {2, 3}) {

@@ -7,23 +7,13 @@
 #include <sstream>
 
 #include "rl/run_folder.h"
+#include "tests/rl/rl_test_files.h"
 
 namespace skyisle::rl {
 namespace {
 namespace fs = std::filesystem;
-
-fs::path fresh_dir(const std::string& name) {
-  fs::path p = fs::temp_directory_path() / ("skyisle_run_folder_test_" + name);
-  fs::remove_all(p);
-  return p;
-}
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+fs::path fresh_dir(const std::string& name) { return test::fresh_dir("skyisle_run_folder_test", name); }
+using test::read_bytes;
 
 TEST(TrainerRunFolderFiles, RowsLeaveLossesEmptyWithoutAnUpdate) {
   EpisodeRow r;
@@ -52,7 +42,7 @@ TEST(TrainerRunFolderFiles, CutMetricsKeepsTheCheckpointsRows) {
   }
   RecentEpisodes recent;
   f.cut_metrics(3, recent);
-  std::istringstream in(read(f.dir() / "metrics.csv"));
+  std::istringstream in(read_bytes(f.dir() / "metrics.csv"));
   std::string line;
   int lines = 0;
   while (std::getline(in, line)) ++lines;
@@ -84,7 +74,7 @@ TEST(TrainerRunFolderFiles, CheckpointRotationKeepsTheNewest) {
   EXPECT_FALSE(fs::exists(f.checkpoints() / "ckpt_000002.safetensors"));
   EXPECT_TRUE(fs::exists(f.checkpoints() / "ckpt_000004.safetensors"));
   EXPECT_TRUE(fs::exists(f.checkpoints() / "ckpt_000006.safetensors"));
-  EXPECT_EQ(read(f.checkpoints() / "latest"), "ckpt_000006.safetensors\n");
+  EXPECT_EQ(read_bytes(f.checkpoints() / "latest"), "ckpt_000006.safetensors\n");
 }
 
 }  // namespace

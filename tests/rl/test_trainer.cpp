@@ -21,16 +21,15 @@
 #include "sim/world/episode.h"
 #include "sim/policy/policy.h"
 #include "sim/scenario/scenario.h"
+#include "tests/rl/rl_test_files.h"
 
 namespace skyisle::rl {
 namespace {
 namespace fs = std::filesystem;
-
-sim::Scenario load(const std::string& name) {
-  auto l = sim::load_scenario_file(std::string(SKYISLE_SOURCE_DIR) + "/scenarios/" + name);
-  EXPECT_TRUE(l.scenario.has_value()) << name;
-  return *l.scenario;
-}
+sim::Scenario load(const std::string& name) { return test::shipped_scenario(name); }
+fs::path fresh_dir(const std::string& name) { return test::fresh_dir("skyisle_trainer_test", name); }
+using test::read_bytes;
+using test::metrics_without_wall;
 
 TrainConfig tiny(const std::string& variant = "rainbow") {
   TrainConfig c;
@@ -47,27 +46,6 @@ TrainConfig tiny(const std::string& variant = "rainbow") {
   c.bc_epochs = 2;
   c.checkpoint_every = 2;
   return c;
-}
-
-fs::path fresh_dir(const std::string& name) {
-  fs::path p = fs::temp_directory_path() / ("skyisle_trainer_test_" + name);
-  fs::remove_all(p);
-  return p;
-}
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-// metrics.csv without its last column (wall_s, the only timing-dependent one).
-std::string metrics_without_wall(const fs::path& dir) {
-  std::istringstream in(read(dir / "metrics.csv"));
-  std::string line, out;
-  while (std::getline(in, line)) out += line.substr(0, line.rfind(',')) + "\n";
-  return out;
 }
 
 int rows(const std::string& csv) { return int(std::count(csv.begin(), csv.end(), '\n')) - 1; }
@@ -99,7 +77,7 @@ TEST(Trainer, SameSeedGivesIdenticalMetrics) {
   EXPECT_NE(ma, metrics_without_wall(c));
   EXPECT_TRUE(fs::exists(a / "config.json"));
   EXPECT_TRUE(fs::exists(a / "summary.json"));
-  EXPECT_EQ(read(a / "checkpoints" / "latest"), "ckpt_000006.safetensors\n");
+  EXPECT_EQ(read_bytes(a / "checkpoints" / "latest"), "ckpt_000006.safetensors\n");
   EXPECT_FALSE(has_tmp_files(a));
 }
 
@@ -230,7 +208,7 @@ TEST(Trainer, CheckpointRoundTripAndBadCheckpoints) {
 
   // Missing, truncated and corrupted files.
   EXPECT_THROW(load_policy((d / "nope.safetensors").string()), CheckpointError);
-  const std::string bytes = read(ckpt);
+  const std::string bytes = read_bytes(ckpt);
   fs::path trunc = d / "truncated.safetensors";
   std::ofstream(trunc, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
   try {
@@ -251,7 +229,7 @@ TEST(Trainer, CheckpointRoundTripAndBadCheckpoints) {
   more.episodes = 4;
   EXPECT_THROW(Trainer(s, more, d).run(true), CheckpointError);
   EXPECT_FALSE(has_tmp_files(d));
-  EXPECT_EQ(rows(read(d / "metrics.csv")), 2);
+  EXPECT_EQ(rows(read_bytes(d / "metrics.csv")), 2);
 }
 
 TEST(Trainer, BlueMaddpgLearnsAlongside) {
@@ -284,12 +262,12 @@ TEST(TrainerRunFolder, NoUpdateLeavesLossesEmptyAndWarns) {
   std::vector<std::string> msgs;
   TrainSummary sum = Trainer(s, c, d).run(false, {}, [&](const std::string& m) { msgs.push_back(m); });
   EXPECT_EQ(sum.updates, 0);
-  std::istringstream in(read(d / "metrics.csv"));
+  std::istringstream in(read_bytes(d / "metrics.csv"));
   std::string line;
   std::getline(in, line);
   ASSERT_TRUE(std::getline(in, line));
   EXPECT_NE(line.find(",,,"), std::string::npos) << line;  // actor_loss, critic_loss, mean_q empty
-  EXPECT_NE(read(d / "summary.json").find("\"warning\""), std::string::npos);
+  EXPECT_NE(read_bytes(d / "summary.json").find("\"warning\""), std::string::npos);
   bool warned = false;
   for (const auto& m : msgs) warned |= m.find("0 updates") != std::string::npos;
   EXPECT_TRUE(warned);
@@ -328,9 +306,9 @@ TEST(TrainerRunFolder, StopFlagCheckpointsTheRoundAndWritesTheSummary) {
   });
   EXPECT_TRUE(sum.interrupted);
   EXPECT_EQ(sum.episodes, 2);
-  EXPECT_EQ(read(d / "checkpoints" / "latest"), "ckpt_000002.safetensors\n");
-  EXPECT_EQ(rows(read(d / "metrics.csv")), 2);
-  EXPECT_NE(read(d / "summary.json").find("\"interrupted\": true"), std::string::npos);
+  EXPECT_EQ(read_bytes(d / "checkpoints" / "latest"), "ckpt_000002.safetensors\n");
+  EXPECT_EQ(rows(read_bytes(d / "metrics.csv")), 2);
+  EXPECT_NE(read_bytes(d / "summary.json").find("\"interrupted\": true"), std::string::npos);
 }
 
 // Settings that cannot fit in memory are refused before allocating, with the figure.
@@ -518,7 +496,7 @@ TEST(TrainerRunFolder, SelfImitationKeepsWonEpisodes) {
     int episodes = -1;
     std::sscanf(said.c_str(), "self-imitation: %d won", &episodes);
     *wins = *captures = 0;
-    std::istringstream in(read(dir / "metrics.csv"));
+    std::istringstream in(read_bytes(dir / "metrics.csv"));
     std::string line;
     std::getline(in, line);
     while (std::getline(in, line)) {
