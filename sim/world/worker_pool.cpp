@@ -5,12 +5,8 @@
 #include <stdexcept>
 #include <string>
 
-#if defined(__x86_64__) || defined(__i386__)
-#include <immintrin.h>
-#define SKYISLE_PAUSE() _mm_pause()
-#else
-#define SKYISLE_PAUSE() ((void)0)
-#endif
+#include "sim/world/cpu_pause.h"
+
 
 namespace skyisle::sim {
 
@@ -81,7 +77,7 @@ void WorkerPool::run_share(int w) {
 uint32_t WorkerPool::wait_for_job(uint32_t seen) const {
   uint32_t g = generation_.load(std::memory_order_acquire);
   for (int i = 0; i < kSpins && g == seen; ++i) {
-    SKYISLE_PAUSE();
+    cpu_pause();
     g = generation_.load(std::memory_order_acquire);
   }
   if (g == seen && spin_us_ > 0) {
@@ -89,7 +85,7 @@ uint32_t WorkerPool::wait_for_job(uint32_t seen) const {
     const auto until = Clock::now() + std::chrono::microseconds(spin_us_);
     while (g == seen) {
       for (int i = 0; i < kPausesPerYield && g == seen; ++i) {
-        SKYISLE_PAUSE();
+        cpu_pause();
         g = generation_.load(std::memory_order_acquire);
       }
       if (g != seen || Clock::now() >= until) break;
@@ -120,8 +116,27 @@ void WorkerPool::worker_loop(int w) {
   }
 }
 
+void WorkerPool::refuse_during_background() const {
+  if (background_)
+    throw std::logic_error("WorkerPool: a job was started while a background job runs (join_background first)");
+}
+
+// Waits for the workers of the current non-stealable job: a short spin, then the futex.
+void WorkerPool::wait_pending() {
+  int left = pending_.load(std::memory_order_acquire);
+  for (int i = 0; i < kSpins && left != 0; ++i) {
+    cpu_pause();
+    left = pending_.load(std::memory_order_acquire);
+  }
+  while (left != 0) {
+    pending_.wait(left, std::memory_order_acquire);
+    left = pending_.load(std::memory_order_acquire);
+  }
+}
+
 void WorkerPool::run(int n, bool per_worker, Trampoline fn, void* ctx) {
   if (n <= 0) return;
+  refuse_during_background();
   fn_ = fn;
   ctx_ = ctx;
   n_ = n;
@@ -136,15 +151,30 @@ void WorkerPool::run(int n, bool per_worker, Trampoline fn, void* ctx) {
   generation_.store(next_generation(false), std::memory_order_release);  // publishes the job
   generation_.notify_all();
   run_share(0);
-  int left = pending_.load(std::memory_order_acquire);
-  for (int i = 0; i < kSpins && left != 0; ++i) {
-    SKYISLE_PAUSE();
-    left = pending_.load(std::memory_order_acquire);
-  }
-  while (left != 0) {
-    pending_.wait(left, std::memory_order_acquire);
-    left = pending_.load(std::memory_order_acquire);
-  }
+  wait_pending();
+  rethrow_worker_error();
+}
+
+// A per-worker job without the caller's share and without the wait: workers
+// 1.. run fn and acknowledge through pending_ as for any job.
+void WorkerPool::start_background_impl(Trampoline fn, void* ctx) {
+  refuse_during_background();
+  if (threads_ == 1) return;  // nobody to run it: the caller does all the work itself
+  fn_ = fn;
+  ctx_ = ctx;
+  n_ = threads_;
+  per_worker_ = true;
+  error_ = nullptr;
+  background_ = true;
+  pending_.store(threads_ - 1, std::memory_order_relaxed);
+  generation_.store(next_generation(false), std::memory_order_release);
+  generation_.notify_all();
+}
+
+void WorkerPool::join_background() {
+  if (!background_) return;
+  background_ = false;
+  wait_pending();
   rethrow_worker_error();
 }
 
@@ -184,6 +214,7 @@ void WorkerPool::steal_tasks(int w, uint32_t gen) {
 
 void WorkerPool::run_stealing(int n, int parts, Trampoline fn, void* ctx) {
   if (n <= 0) return;
+  refuse_during_background();
   if (threads_ == 1) {
     for (int t = 0; t < n; ++t) fn(ctx, t);
     return;
@@ -207,7 +238,7 @@ void WorkerPool::run_stealing(int n, int parts, Trampoline fn, void* ctx) {
   // then sleep until the last one is done.
   int done = tasks_done_.load(std::memory_order_acquire);
   for (int i = 0; i < kSpins && done != n; ++i) {
-    SKYISLE_PAUSE();
+    cpu_pause();
     if (i % kPausesPerYield == kPausesPerYield - 1) std::this_thread::yield();
     done = tasks_done_.load(std::memory_order_acquire);
   }

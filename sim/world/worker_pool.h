@@ -80,11 +80,27 @@ class WorkerPool {
     run_stealing(n, parts, [](void* ctx, int t) { (*static_cast<Fn*>(ctx))(t); },
                  const_cast<void*>(static_cast<const void*>(&f)));
   }
+  // Starts f(w) on every worker w in [1, size()) and returns at once: the
+  // caller's thread is free while they run (VecEnv's asynchronous stepping,
+  // whose workers serve a queue until told to stop). f must outlive the job;
+  // join_background() waits for every f(w) to return and rethrows the first
+  // exception. No other job may be run until then (run() refuses it).
+  template <typename F>
+  void start_background(F& f) {
+    start_background_impl([](void* ctx, int w) { (*static_cast<F*>(ctx))(w); }, static_cast<void*>(&f));
+  }
+  void join_background();
+  bool background_running() const { return background_; }
+  // WorkerPoolOptions::spin_us, for loops that wait in the pool's manner.
+  int spin_us() const { return spin_us_; }
 
  private:
   using Trampoline = void (*)(void*, int);
   void run(int n, bool per_worker, Trampoline fn, void* ctx);
   void run_stealing(int n, int parts, Trampoline fn, void* ctx);
+  void start_background_impl(Trampoline fn, void* ctx);
+  void refuse_during_background() const;
+  void wait_pending();
   void worker_loop(int w);
   void run_share(int w);
   void steal_tasks(int w, uint32_t gen);
@@ -116,6 +132,7 @@ class WorkerPool {
   void* ctx_ = nullptr;
   int n_ = 0;
   bool per_worker_ = false;
+  bool background_ = false;  // caller only: a start_background job not joined yet
   std::mutex error_mu_;
   std::exception_ptr error_;
 };
