@@ -130,6 +130,27 @@ class VecEnv {
                    const_cast<void*>(static_cast<const void*>(&after)));
   }
 
+  // --- Asynchronous stepping (EnvPool's send / recv) --------------------------
+  // For a policy outside (Python) that should not make every env wait for the
+  // slowest one and for itself: it acts on the envs that are ready while the
+  // others step. send(): each env of env_ids (idle: after reset(), or returned
+  // by recv() since its last send) gets its num_uavs actions (copied, from
+  // actions[i * num_uavs ...] for env_ids[i]) and is queued; a worker of the
+  // pool, or the caller inside recv(), steps it exactly as step() would (same
+  // bytes, auto-reset included). recv(): waits until at least min_envs sent
+  // envs have finished their step (fewer if fewer are in flight), writes the
+  // ids of up to out.size() finished ones in the order they finished and
+  // returns how many; their rows of the bound buffers are the caller's to read
+  // until they are sent again. Each env's trajectory depends only on its own
+  // actions; which envs a recv() returns depends on timing. Workers serve the
+  // queue from the first send() until a synchronous call (step(), run_steps(),
+  // reset(), start()) or the destructor, which first wait for the envs in
+  // flight (step() and run_steps() refuse while any is: recv them first).
+  // Idle workers spin for the pool's spin_us, then sleep.
+  void send(std::span<const int> env_ids, std::span<const UavAction> actions);
+  int recv(int min_envs, std::span<int> out);
+  int in_flight() const;  // sent and not yet returned by recv()
+
   Arena& arena(int k);
   const Arena& arena(int k) const;
   // Metrics of the last finished episode of env k (valid after a done flag).

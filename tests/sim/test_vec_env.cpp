@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 #include "sim/world/vec_env.h"
@@ -346,6 +348,165 @@ TEST(VecEnv, StealingStepGivesTheSameBytesAndTheFinalObservation) {
   const float* final2 = fa.data() + 2 * size_t(a.obs_stride());
   EXPECT_TRUE(std::equal(lone_obs.begin(), lone_obs.end(), final2));
   EXPECT_FALSE(std::equal(lone_obs.begin(), lone_obs.end(), oa.data() + 2 * size_t(a.obs_stride())));
+}
+
+// Env k's actions at its step i: a function of (k, i) only, so a run stepped
+// env by env in any order flies the same trajectories as one stepped together.
+void actions_of(int k, int i, std::span<UavAction> out) {
+  Rng r(mix_seed(uint64_t(k) * 1000003u + uint64_t(i), 17));
+  for (auto& a : out) {
+    a.roll_rate = r.uniform(-1.0f, 1.0f);
+    a.thrust = r.uniform(-1.0f, 1.0f);
+    a.radar = int16_t(r.below(3));
+    a.attack = int16_t(r.below(3));
+  }
+}
+
+// Per env, every step's obs, rewards, flags and final obs, in the env's own order.
+struct EnvTrace {
+  std::vector<float> obs, rewards, final_obs;
+  std::vector<uint8_t> done;
+};
+
+// send()/recv() from the caller with the envs coming back in whatever order
+// the threads finish them: each env's sequence of rows equals the one step()
+// gives with the same actions, for 1, 2 and 3 workers, across auto-resets.
+TEST(VecEnv, SendRecvGivesEachEnvTheBytesOfStep) {
+  Scenario s = testing::duel_scenario(3, 1);
+  s.max_steps = 25;  // several auto-resets in 80 steps
+  const int envs = 5, steps = 80;
+  auto trace_of = [&](int threads, bool async) {
+    WorkerPool pool(threads, {200, envs});
+    VecEnv v(s, envs, 11, pool);
+    const int U = v.num_uavs(), S = v.obs_stride();
+    std::vector<float> obs(size_t(envs * S)), rew(size_t(envs * U)), fin(size_t(envs * S), 0.0f);
+    std::vector<uint8_t> term(envs), trunc(envs);
+    v.bind({obs.data(), rew.data(), term.data(), trunc.data(), fin.data()});
+    v.reset();
+    std::vector<EnvTrace> t(envs);
+    auto record = [&](int k) {
+      EnvTrace& e = t[size_t(k)];
+      e.obs.insert(e.obs.end(), obs.begin() + k * S, obs.begin() + (k + 1) * S);
+      e.rewards.insert(e.rewards.end(), rew.begin() + k * U, rew.begin() + (k + 1) * U);
+      const bool d = term[size_t(k)] || trunc[size_t(k)];
+      e.done.push_back(uint8_t(term[size_t(k)] * 2 + trunc[size_t(k)]));
+      if (d) e.final_obs.insert(e.final_obs.end(), fin.begin() + k * S, fin.begin() + (k + 1) * S);
+    };
+    std::vector<UavAction> acts(size_t(envs * U));
+    if (!async) {
+      for (int i = 0; i < steps; ++i) {
+        for (int k = 0; k < envs; ++k) actions_of(k, i, std::span(acts).subspan(size_t(k * U), size_t(U)));
+        v.step(acts);
+        for (int k = 0; k < envs; ++k) record(k);
+      }
+      return t;
+    }
+    std::vector<int> count(envs, 0), ids(envs);
+    for (int k = 0; k < envs; ++k) {
+      actions_of(k, 0, std::span(acts).subspan(0, size_t(U)));
+      const int id[1] = {k};
+      v.send(id, std::span(acts).subspan(0, size_t(U)));
+    }
+    int left = envs * steps;
+    while (left > 0) {
+      const int n = v.recv(1 + left % 2, ids);  // one or two at a time, as they come
+      EXPECT_GE(n, 1);
+      for (int j = 0; j < n; ++j) {
+        const int k = ids[size_t(j)];
+        record(k);
+        --left;
+        if (++count[size_t(k)] < steps) {
+          actions_of(k, count[size_t(k)], std::span(acts).subspan(size_t(j * U), size_t(U)));
+        }
+      }
+      // Send back every returned env that has steps left, in one call.
+      std::vector<int> again;
+      std::vector<UavAction> again_acts;
+      for (int j = 0; j < n; ++j)
+        if (count[size_t(ids[size_t(j)])] < steps) {
+          again.push_back(ids[size_t(j)]);
+          again_acts.insert(again_acts.end(), acts.begin() + j * U, acts.begin() + (j + 1) * U);
+        }
+      if (!again.empty()) v.send(again, again_acts);
+    }
+    EXPECT_EQ(v.in_flight(), 0);
+    return t;
+  };
+  const std::vector<EnvTrace> ref = trace_of(1, false);
+  int episodes = 0;
+  for (const EnvTrace& e : ref) episodes += int(std::count_if(e.done.begin(), e.done.end(), [](uint8_t d) { return d; }));
+  EXPECT_GE(episodes, 10);
+  for (int threads : {1, 2, 3}) {
+    const std::vector<EnvTrace> got = trace_of(threads, true);
+    for (int k = 0; k < envs; ++k) {
+      EXPECT_EQ(got[size_t(k)].obs, ref[size_t(k)].obs) << "env " << k << ", " << threads << " threads";
+      EXPECT_EQ(got[size_t(k)].rewards, ref[size_t(k)].rewards) << "env " << k;
+      EXPECT_EQ(got[size_t(k)].done, ref[size_t(k)].done) << "env " << k;
+      EXPECT_EQ(got[size_t(k)].final_obs, ref[size_t(k)].final_obs) << "env " << k;
+    }
+  }
+}
+
+// What send()/recv() refuse, and that a refused send queues nothing; step()
+// waits for nobody (it refuses while envs are in flight), reset() drains them.
+TEST(VecEnv, SendRefusesBadIdsAndStepRefusesWhileEnvsAreInFlight) {
+  Scenario s = testing::duel_scenario(3, 1);
+  WorkerPool pool(2, {200, 4});
+  VecEnv v(s, 4, 5, pool);
+  v.reset();
+  const size_t U = size_t(v.num_uavs());
+  std::vector<UavAction> acts(4 * U);
+  std::vector<int> ids(4);
+  const int one[1] = {1}, two[2] = {2, 2}, bad[2] = {0, 4};
+  v.send(one, acts);
+  EXPECT_EQ(v.in_flight(), 1);
+  EXPECT_THROW(v.send(one, acts), std::logic_error);           // still in flight
+  EXPECT_THROW(v.send(two, acts), std::invalid_argument);      // twice in one call
+  EXPECT_THROW(v.send(bad, acts), std::out_of_range);          // env 4 of 4
+  EXPECT_THROW(v.send(std::span(bad, 1), std::span(acts).subspan(0, U - 1)), std::invalid_argument);
+  EXPECT_EQ(v.in_flight(), 1);                                 // env 0 of `bad` was not queued
+  EXPECT_THROW(v.step(acts), std::logic_error);
+  EXPECT_THROW(v.recv(1, std::span<int>()), std::invalid_argument);
+  EXPECT_EQ(v.recv(3, ids), 1);  // asks for 3, only 1 in flight
+  EXPECT_EQ(ids[0], 1);
+  EXPECT_EQ(v.recv(1, ids), 0);  // nothing in flight
+  v.step(acts);                  // synchronous again
+  v.send(one, acts);
+  const int rest[3] = {0, 2, 3};
+  v.send(rest, acts);
+  v.reset();                     // waits for the four, drops them
+  EXPECT_EQ(v.in_flight(), 0);
+  EXPECT_EQ(v.recv(1, ids), 0);
+  v.send(one, acts);             // usable after the reset
+  EXPECT_EQ(v.recv(1, ids), 1);
+}
+
+// A background job runs on workers 1.. while the caller is free, and the pool
+// refuses other jobs until it is joined.
+TEST(WorkerPool, BackgroundJobRunsOnTheWorkersWhileTheCallerIsFree) {
+  WorkerPool pool(3);
+  std::atomic<int> started{0};
+  std::atomic<bool> release{false};
+  auto job = [&](int w) {
+    started.fetch_add(w);
+    while (!release.load()) std::this_thread::yield();
+  };
+  pool.start_background(job);
+  while (started.load() != 1 + 2) std::this_thread::yield();  // workers 1 and 2, not 0
+  EXPECT_TRUE(pool.background_running());
+  EXPECT_THROW(pool.for_each_worker([](int) {}), std::logic_error);
+  EXPECT_THROW(pool.for_each_task_stealing(1, 1, [](int) {}), std::logic_error);
+  release.store(true);
+  pool.join_background();
+  EXPECT_FALSE(pool.background_running());
+  std::vector<int> per(3, 0);
+  pool.for_each_worker([&](int w) { per[size_t(w)]++; });
+  EXPECT_EQ(per, (std::vector<int>{1, 1, 1}));
+  auto fails = [](int w) {
+    if (w == 2) throw std::runtime_error("worker 2");
+  };
+  pool.start_background(fails);
+  EXPECT_THROW(pool.join_background(), std::runtime_error);
 }
 
 }  // namespace
