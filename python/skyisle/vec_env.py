@@ -31,6 +31,12 @@ per UAV, length and wall time in ``infos["episode"]`` = {"r", "l", "t"} (mask
 ``"_episode"``), its outcome in ``infos["final_info"]`` (winner, end_reason,
 per-team metrics; mask ``"_final_info"``). ``infos`` is ``{}`` when no env ended.
 Env k's episodes are seeded from mix_seed(seed, k) (``reset(seed=S)`` re-seeds).
+
+Asynchronous stepping (EnvPool's ``send`` / ``recv``): ``send(actions, env_ids)``
+starts a step of some envs and returns at once; ``recv()`` returns the envs that
+finished, so the policy for some envs runs while the others step, and nobody waits
+for the slowest env (``recv_ids`` is the copy-free form). Each env flies what
+``step`` would fly with the same actions. One Python thread drives a VecEnv.
 """
 from __future__ import annotations
 
@@ -143,6 +149,11 @@ class VecEnv(VectorEnvBase):
         self._core = _core.VecEnvCore(self.scenario.json, self.scenario.source, int(num_envs), int(seed),
                                       int(threads), **extra)
         self._core_step = self._core.fast_step()  # core.step without the dispatcher: step() is the hot path
+        # send() is the C++ builtin itself (same signature and checks as the method
+        # below, which documents it): no Python frame on the asynchronous hot path.
+        self.send = self._core.fast_send()
+        self._core_recv = self._core.fast_recv()
+        self.ready_ids = self._core.ready_ids
         self.base_seed = int(seed)
         self.num_envs = self._core.num_envs
         self.num_uavs = self._core.num_uavs
@@ -243,6 +254,45 @@ class VecEnv(VectorEnvBase):
             return self._write_head_dict(a) if isinstance(a, dict) else a
         return self._core.step_many(int(n), call)
 
+    # -- asynchronous stepping (EnvPool's send / recv) ------------------------------
+    def send(self, actions=None, env_ids=None):
+        """Starts one step of the envs ``env_ids`` (an int, a sequence or an integer
+        array; default all) and returns at once: the pool's workers step them while
+        Python works on other envs. ``actions``: None (those envs' rows of
+        ``self.actions``) or a C-contiguous (len(env_ids), num_uavs) ACTION_DTYPE
+        array ((num_uavs,) for one int id), copied before ``send`` returns. An env
+        may be sent again only after ``recv`` returned it; ``step`` refuses while
+        any env is in flight and ``reset`` waits for them and drops them."""
+        self._core.send(env_ids, actions)
+
+    def recv(self, min_envs=1, max_envs=None):
+        """Waits until at least ``min_envs`` sent envs have finished their step
+        (fewer if fewer are in flight) and returns ``(obs, rewards, terminations,
+        truncations, infos)`` for up to ``max_envs`` of them (default any number),
+        rows in the order ``infos["env_id"]`` gives (the order they finished).
+        Each env flies the same trajectory as with ``step`` and the same actions;
+        which envs come back together depends on timing. Auto-reset as in
+        ``step`` (same-step); ``infos`` holds ``env_id`` always and, for the
+        returned envs that ended an episode, the keys ``step`` gives, per row."""
+        ids = self.recv_ids(min_envs, max_envs).copy()
+        infos = {"env_id": ids}
+        if self._core.recv_ended:
+            infos.update(self._end_infos(ids))
+        return (self.observations[ids], self.rewards[ids], self.terminated[ids], self.truncated[ids], infos)
+
+    def recv_ids(self, min_envs=1, max_envs=None):
+        """``recv`` without copies: returns the ids of the envs it returned, as a
+        view of ``ready_ids`` (valid until the next ``recv``); their rows of
+        ``observations``, ``rewards``, ``terminated``, ``truncated`` are current
+        until they are sent again, other rows may be being written."""
+        n = self._core_recv(min_envs, 0 if max_envs is None else max_envs)
+        return self.ready_ids[:n]
+
+    @property
+    def in_flight(self):
+        """How many envs were sent and not yet returned by ``recv``."""
+        return self._core.in_flight
+
     def step_grouped(self, actions=None):
         """``step`` with actions per unit group ({group: {head: array}}; default the
         arrays of ``groups.action_arrays()``), see skyisle/unit_groups.py."""
@@ -279,28 +329,32 @@ class VecEnv(VectorEnvBase):
             out[h] = actions.get(h, 0)
         return None
 
-    def _end_infos(self):
-        """Gymnasium's same-step infos for the envs whose episode just ended."""
-        mask = self.terminated | self.truncated
-        ended = np.flatnonzero(mask)
+    def _end_infos(self, ids=None):
+        """Gymnasium's same-step infos for the envs whose episode just ended: one
+        row per env, or (``ids``, from ``recv``) one row per id."""
+        rows = np.arange(self.num_envs) if ids is None else ids
+        n = len(rows)
+        mask = self.terminated[rows] | self.truncated[rows]
+        ended = np.flatnonzero(mask)  # positions in rows
+        envs = rows[ended]
         now = time.perf_counter()
-        final_obs = np.zeros_like(self.observations)
-        final_obs[ended] = self._core.final_observations[ended]
-        r = np.zeros_like(self.rewards)
-        r[ended] = self._core.episode_returns[ended]
-        length = np.zeros(self.num_envs, dtype=np.int32)
-        length[ended] = self._core.episode_lengths[ended]
-        t = np.zeros(self.num_envs, dtype=np.float64)
-        t[ended] = np.round(now - self._episode_start[ended], 6)
-        self._episode_start[ended] = now
-        winner = np.full(self.num_envs, None, dtype=object)
-        end_reason = np.full(self.num_envs, None, dtype=object)
-        red = np.full(self.num_envs, None, dtype=object)
-        blue = np.full(self.num_envs, None, dtype=object)
-        for k in ended:
-            red[k], blue[k] = self.last_metrics(k, 0), self.last_metrics(k, 1)
-            end_reason[k] = red[k]["end_reason"]
-            winner[k] = ("red" if red[k]["outcome"] == "win" else "blue" if blue[k]["outcome"] == "win" else "draw")
+        final_obs = np.zeros((n, self.obs_stride), dtype=np.float32)
+        final_obs[ended] = self._core.final_observations[envs]
+        r = np.zeros((n, self.num_uavs), dtype=np.float32)
+        r[ended] = self._core.episode_returns[envs]
+        length = np.zeros(n, dtype=np.int32)
+        length[ended] = self._core.episode_lengths[envs]
+        t = np.zeros(n, dtype=np.float64)
+        t[ended] = np.round(now - self._episode_start[envs], 6)
+        self._episode_start[envs] = now
+        winner = np.full(n, None, dtype=object)
+        end_reason = np.full(n, None, dtype=object)
+        red = np.full(n, None, dtype=object)
+        blue = np.full(n, None, dtype=object)
+        for i, k in zip(ended, envs):
+            red[i], blue[i] = self.last_metrics(k, 0), self.last_metrics(k, 1)
+            end_reason[i] = red[i]["end_reason"]
+            winner[i] = ("red" if red[i]["outcome"] == "win" else "blue" if blue[i]["outcome"] == "win" else "draw")
         return {"final_obs": final_obs, "_final_obs": mask.copy(),
                 "final_info": {"winner": winner, "_winner": mask.copy(), "end_reason": end_reason,
                                "_end_reason": mask.copy(), "red": red, "_red": mask.copy(),

@@ -54,6 +54,10 @@ class PyVecEnv {
     terminated_ = pyb::array_t<bool>(E);
     truncated_ = pyb::array_t<bool>(E);
     actions_ = pyb::array(action_dtype(), {E, U});
+    ready_ids_ = pyb::array_t<int32_t>(E);
+    std::fill_n(ready_ids_.mutable_data(), E, 0);
+    send_ids_.assign(size_t(E), 0);
+    send_actions_.assign(size_t(E * U), sim::UavAction{});
     for (pyb::array_t<float>* a : {&obs_, &final_obs_, &rewards_, &returns_, &episode_returns_})
       std::fill_n(a->mutable_data(), a->size(), 0.0f);
     std::fill_n(lengths_.mutable_data(), E, 0);
@@ -107,6 +111,44 @@ class PyVecEnv {
   // (as step() takes them; None: the env's `actions` array, which the policy may
   // fill in place). Returns how many episodes ended in the n steps; the infos
   // arrays (final obs, returns, lengths) then hold each env's latest ended one.
+  // send(env_ids, actions): EnvPool's asynchronous step (sim::VecEnv::send).
+  // env_ids: None (every env), an int, or a sequence / integer array of ids; actions: None (the
+  // env's `actions` rows of those envs) or a C-contiguous (len(env_ids), U)
+  // ACTION_DTYPE array (an (U,) row for one int id). Copied before return.
+  void send(const pyb::object& env_ids, const pyb::object& actions) {
+    const size_t n = env_ids.is_none() ? all_ids() : parse_ids(env_ids);
+    const size_t U = size_t(env_->num_uavs());
+    const sim::UavAction* a = nullptr;
+    if (actions.is_none()) {
+      const auto* all = static_cast<const sim::UavAction*>(actions_.data());
+      for (size_t i = 0; i < n; ++i) {
+        const int k = send_ids_[i];
+        std::copy_n(all + size_t(k) * U, U, send_actions_.begin() + std::ptrdiff_t(i * U));
+      }
+      a = send_actions_.data();
+    } else {
+      a = action_rows(actions, n * U);
+    }
+    env_->send(std::span<const int>(send_ids_.data(), n), std::span<const sim::UavAction>(a, n * U));
+  }
+  // recv(min_envs, max_envs): waits for at least min_envs sent envs (fewer if
+  // fewer are in flight), writes up to max_envs (0: any number) finished ids
+  // to `ready_ids` and returns how many; their rows of the arrays are current.
+  int recv(int min_envs, int max_envs) {
+    if (max_envs < 0) throw pyb::value_error("recv: max_envs must be >= 0, got " + std::to_string(max_envs));
+    const int cap = max_envs == 0 ? num_envs_ : std::min(max_envs, num_envs_);
+    int n = 0;
+    {
+      pyb::gil_scoped_release nogil;
+      n = env_->recv(min_envs, std::span<int>(ready_ids_.mutable_data(), size_t(cap)));
+    }
+    last_ended_ = 0;
+    const int32_t* ids = ready_ids_.data();
+    for (int i = 0; i < n; ++i) last_ended_ += tally_env(ids[i]);
+    return n;
+  }
+  int in_flight() const { return env_->in_flight(); }
+
   int step_many(int n, const pyb::function& policy) {
     if (n < 0) throw pyb::value_error("step_many: n must be >= 0, got " + std::to_string(n));
     int ended = 0;
@@ -187,33 +229,77 @@ class PyVecEnv {
   // Episode returns and lengths after a step; an ended env's go to the
   // episode_* arrays and restart at 0. Returns the number of ended envs.
   int tally() {
-    const int E = env_->num_envs(), U = env_->num_uavs();
-    const float* r = rewards_.data();
-    float* ret = returns_.mutable_data();
-    float* ep_ret = episode_returns_.mutable_data();
-    int32_t* len = lengths_.mutable_data();
-    int32_t* ep_len = episode_lengths_.mutable_data();
-    const bool* term = terminated_.data();
-    const bool* trunc = truncated_.data();
     int ended = 0;
-    for (int k = 0; k < E; ++k) {
-      float* rk = ret + size_t(k) * size_t(U);
-      for (int u = 0; u < U; ++u) rk[u] += r[size_t(k) * size_t(U) + size_t(u)];
-      ++len[k];
-      if (term[k] || trunc[k]) {
-        std::copy(rk, rk + U, ep_ret + size_t(k) * size_t(U));
-        std::fill(rk, rk + U, 0.0f);
-        ep_len[k] = len[k];
-        len[k] = 0;
-        ++ended;
+    for (int k = 0; k < env_->num_envs(); ++k) ended += tally_env(k);
+    return ended;
+  }
+  // tally() of env k alone (send/recv: only the envs a recv returned); 1 if it ended.
+  int tally_env(int k) {
+    const size_t U = size_t(env_->num_uavs());
+    const float* r = rewards_.data() + size_t(k) * U;
+    float* ret = returns_.mutable_data() + size_t(k) * U;
+    int32_t* len = lengths_.mutable_data();
+    for (size_t u = 0; u < U; ++u) ret[u] += r[u];
+    ++len[k];
+    if (!terminated_.data()[k] && !truncated_.data()[k]) return 0;
+    std::copy(ret, ret + U, episode_returns_.mutable_data() + size_t(k) * U);
+    std::fill(ret, ret + U, 0.0f);
+    episode_lengths_.mutable_data()[k] = len[k];
+    len[k] = 0;
+    return 1;
+  }
+  size_t all_ids() {
+    for (int k = 0; k < num_envs_; ++k) send_ids_[size_t(k)] = k;
+    return size_t(num_envs_);
+  }
+  // env_ids of send(): into send_ids_, returning how many; an id outside the envs is an IndexError.
+  size_t parse_ids(const pyb::object& env_ids) {
+    PyObject* o = env_ids.ptr();
+    auto id = [&](int64_t k) {
+      if (k < 0 || k >= num_envs_)
+        throw pyb::index_error("send: env id " + std::to_string(k) + " outside 0.." + std::to_string(num_envs_ - 1));
+      return int(k);
+    };
+    if (PyLong_Check(o)) {
+      const long long k = PyLong_AsLongLong(o);
+      if (k == -1 && PyErr_Occurred()) throw pyb::error_already_set();
+      send_ids_[0] = id(k);
+      return 1;
+    }
+    const auto ids = pyb::array_t<int64_t, pyb::array::c_style | pyb::array::forcecast>::ensure(env_ids);
+    if (!ids || ids.ndim() > 1)
+      throw pyb::value_error("send: env_ids must be an int or a 1-d sequence of env ids");
+    if (size_t(ids.size()) > send_ids_.size())
+      throw pyb::value_error("send: " + std::to_string(ids.size()) + " env ids for " + std::to_string(num_envs_) +
+                             " envs");
+    const int64_t* d = ids.data();
+    for (pyb::ssize_t i = 0; i < ids.size(); ++i) send_ids_[size_t(i)] = id(d[i]);
+    return size_t(ids.size());
+  }
+  // The fast check of action_source() for `count` actions of send().
+  const sim::UavAction* action_rows(const pyb::object& actions, size_t count) {
+    const auto& api = pyb::detail::npy_api::get();
+    PyObject* o = actions.ptr();
+    if (api.PyArray_Check_(o)) {
+      const auto* a = pyb::detail::array_proxy(o);
+      if (a->descr == action_descr_.ptr() && (a->flags & pyb::detail::npy_api::NPY_ARRAY_C_CONTIGUOUS_)) {
+        size_t n = 1;
+        for (int d = 0; d < a->nd; ++d) n *= size_t(a->dimensions[d]);
+        if (n == count) return reinterpret_cast<const sim::UavAction*>(a->data);
       }
     }
-    return ended;
+    return action_pointer(actions.cast<pyb::array>(), count, "send: actions");
   }
 
   sim::Scenario scenario_;
   pyb::dtype action_descr_ = action_dtype();
   std::vector<uint64_t> seeds_;  // reset(seed=[...]) scratch
+  std::vector<int> send_ids_;                // send() scratch, one per env
+  std::vector<sim::UavAction> send_actions_;  // send(actions=None) scratch
+ public:
+  pyb::array_t<int32_t> ready_ids_;           // recv(): the ids it returned, first n
+  int last_ended_ = 0;                        // recv(): how many of them ended an episode
+ private:
   int threads_ = 1;
   int num_envs_ = 0;
   std::unique_ptr<sim::WorkerPool> pool_;  // outlives env_ (declared first)
@@ -245,44 +331,82 @@ pyb::array bench_sim_actions(const std::string& json, const std::string& source,
   return out;
 }
 
-// VecEnvCore.fast_step(): step() as a METH_FASTCALL builtin whose self is a
-// capsule holding the env, so a call skips pybind11's dispatcher (argument
-// loading and overload resolution: about 1,400 instructions a call, 1.5 % of a
-// 10 v 10 env step, measured with callgrind). The capsule owns a reference to
-// the VecEnvCore object, which keeps the env alive as long as the builtin is.
-constexpr const char* kFastStepCapsule = "skyisle.VecEnvCore.fast_step";
+// VecEnvCore.fast_step() / fast_send() / fast_recv(): step(), send() and recv()
+// as METH_FASTCALL builtins whose self is a capsule holding the env, so a call
+// skips pybind11's dispatcher (argument loading and overload resolution: about
+// 1,400 instructions a call, 1.5 % of a 10 v 10 env step, measured with
+// callgrind). The capsule owns a reference to the VecEnvCore object, which
+// keeps the env alive as long as the builtin is.
+constexpr const char* kFastCapsule = "skyisle.VecEnvCore.fast";
 
-PyObject* fast_step(PyObject* self, PyObject* const* args, Py_ssize_t nargs) {
-  if (nargs > 1) {
-    PyErr_SetString(PyExc_TypeError, "step: takes at most one argument (actions)");
-    return nullptr;
-  }
-  auto* env = static_cast<PyVecEnv*>(PyCapsule_GetPointer(self, kFastStepCapsule));
+pyb::object arg(PyObject* const* args, Py_ssize_t nargs, Py_ssize_t i) {
+  return pyb::reinterpret_borrow<pyb::object>(i < nargs ? args[i] : Py_None);
+}
+int int_arg(PyObject* const* args, Py_ssize_t nargs, Py_ssize_t i, int dflt) {
+  if (i >= nargs || args[i] == Py_None) return dflt;
+  const long v = PyLong_AsLong(args[i]);
+  if (v == -1 && PyErr_Occurred()) throw pyb::error_already_set();
+  return int(std::clamp<long>(v, -(1L << 30), 1L << 30));
+}
+
+PyObject* call_step(PyVecEnv& env, PyObject* const* args, Py_ssize_t nargs) {
+  if (nargs > 1) throw pyb::type_error("step: takes at most one argument (actions)");
+  return PyLong_FromLong(env.step(arg(args, nargs, 0)));
+}
+// VecEnv.send(actions=None, env_ids=None) itself (python/skyisle/vec_env.py
+// binds it per instance): the public argument order, None ids meaning all envs.
+PyObject* call_send(PyVecEnv& env, PyObject* const* args, Py_ssize_t nargs) {
+  if (nargs > 2) throw pyb::type_error("send: takes at most actions and env_ids");
+  env.send(arg(args, nargs, 1), arg(args, nargs, 0));
+  Py_RETURN_NONE;
+}
+PyObject* call_recv(PyVecEnv& env, PyObject* const* args, Py_ssize_t nargs) {
+  if (nargs > 2) throw pyb::type_error("recv: takes at most min_envs and max_envs");
+  return PyLong_FromLong(env.recv(int_arg(args, nargs, 0, 1), int_arg(args, nargs, 1, 0)));
+}
+
+template <PyObject* (*Call)(PyVecEnv&, PyObject* const*, Py_ssize_t)>
+PyObject* fast_call(PyObject* self, PyObject* const* args, Py_ssize_t nargs) {
+  auto* env = static_cast<PyVecEnv*>(PyCapsule_GetPointer(self, kFastCapsule));
   if (!env) return nullptr;
   try {
-    const int ended = env->step(pyb::reinterpret_borrow<pyb::object>(nargs ? args[0] : Py_None));
-    return PyLong_FromLong(ended);
+    return Call(*env, args, nargs);
   } catch (pyb::error_already_set& e) {
     e.restore();
   } catch (const pyb::builtin_exception& e) {
     e.set_error();
+  } catch (const std::out_of_range& e) {
+    PyErr_SetString(PyExc_IndexError, e.what());
+  } catch (const std::invalid_argument& e) {
+    PyErr_SetString(PyExc_ValueError, e.what());
   } catch (const std::exception& e) {
     PyErr_SetString(PyExc_RuntimeError, e.what());
   }
   return nullptr;
 }
 
-PyMethodDef kFastStepDef = {"step", reinterpret_cast<PyCFunction>(reinterpret_cast<void (*)()>(&fast_step)),
-                            METH_FASTCALL, "step(actions=None) -> episodes ended (VecEnvCore.step without pybind11's dispatcher)"};
+template <PyObject* (*Call)(PyVecEnv&, PyObject* const*, Py_ssize_t)>
+PyCFunction fast_fn() {
+  return reinterpret_cast<PyCFunction>(reinterpret_cast<void (*)()>(&fast_call<Call>));
+}
 
-pyb::object make_fast_step(pyb::object core) {
+PyMethodDef kFastStepDef = {"step", fast_fn<call_step>(), METH_FASTCALL,
+                            "step(actions=None) -> episodes ended (VecEnvCore.step without pybind11's dispatcher)"};
+PyMethodDef kFastSendDef = {"send", fast_fn<call_send>(), METH_FASTCALL,
+                            "send(actions=None, env_ids=None) (VecEnvCore.send without pybind11's dispatcher, "
+                            "in VecEnv.send's argument order)"};
+PyMethodDef kFastRecvDef = {"recv", fast_fn<call_recv>(), METH_FASTCALL,
+                            "recv(min_envs=1, max_envs=0) -> envs returned, ids in ready_ids "
+                            "(VecEnvCore.recv without pybind11's dispatcher)"};
+
+pyb::object make_fast(pyb::object core, PyMethodDef* def) {
   PyVecEnv* env = core.cast<PyVecEnv*>();
-  PyObject* capsule = PyCapsule_New(env, kFastStepCapsule, [](PyObject* c) {
+  PyObject* capsule = PyCapsule_New(env, kFastCapsule, [](PyObject* c) {
     Py_XDECREF(static_cast<PyObject*>(PyCapsule_GetContext(c)));
   });
   if (!capsule) throw pyb::error_already_set();
   PyCapsule_SetContext(capsule, core.release().ptr());
-  PyObject* f = PyCFunction_New(&kFastStepDef, capsule);
+  PyObject* f = PyCFunction_New(def, capsule);
   Py_DECREF(capsule);
   if (!f) throw pyb::error_already_set();
   return pyb::reinterpret_steal<pyb::object>(f);
@@ -300,7 +424,20 @@ void bind_vec_env(pybind11::module_& m) {
       .def("reset", &PyVecEnv::reset, pyb::arg("seed") = pyb::none())
       .def("step", &PyVecEnv::step, pyb::arg("actions") = pyb::none())
       .def("step_many", &PyVecEnv::step_many, pyb::arg("n"), pyb::arg("policy"))
-      .def("fast_step", &make_fast_step, "step as a builtin without the dispatcher (bind once, call per step)")
+      .def("send", &PyVecEnv::send, pyb::arg("env_ids") = pyb::none(), pyb::arg("actions") = pyb::none())
+      .def("recv", &PyVecEnv::recv, pyb::arg("min_envs") = 1, pyb::arg("max_envs") = 0)
+      .def_property_readonly("in_flight", &PyVecEnv::in_flight)
+      .def_readonly("ready_ids", &PyVecEnv::ready_ids_)
+      .def_readonly("recv_ended", &PyVecEnv::last_ended_)
+      .def(
+          "fast_step", [](pyb::object core) { return make_fast(std::move(core), &kFastStepDef); },
+          "step as a builtin without the dispatcher (bind once, call per step)")
+      .def(
+          "fast_send", [](pyb::object core) { return make_fast(std::move(core), &kFastSendDef); },
+          "send as a builtin without the dispatcher")
+      .def(
+          "fast_recv", [](pyb::object core) { return make_fast(std::move(core), &kFastRecvDef); },
+          "recv as a builtin without the dispatcher")
       .def("slot_info", &PyVecEnv::slot_info, pyb::arg("slot"))
       .def("last_metrics", &PyVecEnv::last_metrics, pyb::arg("env"), pyb::arg("team"))
       .def("team_size", &PyVecEnv::team_size, pyb::arg("team"))
