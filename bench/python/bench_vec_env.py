@@ -9,8 +9,9 @@ steps: both fly the same trajectories (the episodes ended are printed to show
 it), so the ratio is the cost of the Python path alone. C++ is `skyisle bench sim`
 with its defaults otherwise (batch 64: one hand-off per 64 steps); Python calls
 ``VecEnv.step(actions)`` once per step (the Gymnasium API: 5-tuple, infos built
-when an episode ends) and, beside it, ``step_many(64, policy)`` (one call per 64
-steps, the policy a Python callback). Repeats alternate C++ and Python; medians
+when an episode ends), ``step_many(64, policy)`` (one call per 64 steps, the
+policy a Python callback) and ``send`` / ``recv_ids`` (asynchronous: each env sent
+again as soon as it comes back, so nobody waits for the slowest env). Repeats alternate C++ and Python; medians
 are reported with their ratios, and the load average before and after.
 
   PYTHONPATH=build/python /usr/bin/python3 bench/python/bench_vec_env.py \\
@@ -92,6 +93,39 @@ def python_step_many_rate(env, frames, steps):
     return steps * env.num_envs / dt
 
 
+def python_async_rate(env, frames, steps):
+    """(env steps/s, episodes ended incl. warm-up) with send / recv: each env is sent
+    again the moment recv returns it (one env per recv, with its own next frame), so
+    Python picks one env's actions while the others step; the same trajectories as
+    step() (each env's frame i at its step i)."""
+    env.reset()
+    E, n = env.num_envs, len(frames)
+    rows = [[frames[f][k] for f in range(n)] for k in range(E)]  # env k's frame f: a (U,) row
+    count = [0] * E
+    send, recv_ids, core = env.send, env.recv_ids, env._core
+    episodes = 0
+
+    def run(until):
+        nonlocal episodes
+        for k in range(E):
+            send(rows[k][count[k] % n], k)
+        left = E
+        while left:
+            k = int(recv_ids(1, 1)[0])
+            episodes += core.recv_ended
+            c = count[k] = count[k] + 1
+            if c < until:
+                send(rows[k][c % n], k)
+            else:
+                left -= 1
+
+    run(WARMUP)
+    t0 = time.perf_counter()
+    run(WARMUP + steps)
+    dt = time.perf_counter() - t0
+    return steps * E / dt, episodes
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--skyisle", default=os.path.join(SOURCE_DIR, "build", "skyisle"))
@@ -114,7 +148,7 @@ def main():
     for envs, threads in pairs:
         env = skyisle.VecEnv(args.scenario, num_envs=envs, seed=args.seed, threads=threads, spin_us=args.spin_us)
         frames = list(skyisle._core.bench_sim_actions(env.scenario.json, env.scenario.source, envs, args.seed))
-        cpp, py, many, cpp_eps, py_eps = [], [], [], 0, 0
+        cpp, py, many, asy, cpp_eps, py_eps, asy_eps = [], [], [], [], 0, 0, 0
         for _ in range(args.repeat):
             r, e = cpp_rate(args, envs, threads, args.scenario)
             cpp.append(r)
@@ -123,8 +157,11 @@ def main():
             py.append(r)
             py_eps += e
             many.append(python_step_many_rate(env, frames, args.steps))
+            r, e = python_async_rate(env, frames, args.steps)
+            asy.append(r)
+            asy_eps += e
         rows.append((envs, env.threads, statistics.median(cpp), statistics.median(py), statistics.median(many),
-                     cpp_eps, py_eps))
+                     statistics.median(asy), cpp_eps, py_eps, asy_eps))
         env.close()
     load1 = load()
 
@@ -132,10 +169,10 @@ def main():
     print(f"scenario  {args.scenario} ({s.team_size(0)} v {s.team_size(1)}), {args.steps} steps per env x "
           f"{args.repeat} repeats (alternating C++ / Python), medians; load average {load0:.2f} -> {load1:.2f}")
     print(f"{'envs':>4} {'threads':>7} {'C++ bench sim':>14} {'Python step':>12} {'ratio':>6} "
-          f"{'step_many':>10} {'ratio':>6} {'episodes C++/Py':>16}")
-    for envs, threads, c, q, m, ce, pe in rows:
+          f"{'step_many':>10} {'ratio':>6} {'send/recv':>10} {'ratio':>6} {'episodes C++/step/async':>24}")
+    for envs, threads, c, q, m, a, ce, pe, ae in rows:
         print(f"{envs:>4} {threads:>7} {c:>14.0f} {q:>12.0f} {q / c:>6.2f} {m:>10.0f} {m / c:>6.2f} "
-              f"{f'{ce}/{pe}':>16}")
+              f"{a:>10.0f} {a / c:>6.2f} {f'{ce}/{pe}/{ae}':>24}")
     print("env steps/s; ratio = Python / C++ (target >= 0.90)")
 
 
