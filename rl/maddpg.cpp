@@ -98,6 +98,12 @@ Maddpg::Maddpg(std::vector<AgentSpec> agents, const MaddpgConfig& cfg, WorkerPoo
   build_groups();
   total_obs_ += cfg_.critic_obs;
   for (int i = 0; i < num_agents(); ++i) build_agent(i);
+  for (int i = 0; i < num_agents(); ++i) all_agents_.push_back(i);
+  if (cfg_.actors_only) {
+    if (entity())
+      for (const auto& g : groups_) share_from(g.front());
+    return;
+  }
   if (entity()) {
     // One set of tensors per type: the type's first agent's initialisation.
     for (const auto& g : groups_) {
@@ -107,7 +113,6 @@ Maddpg::Maddpg(std::vector<AgentSpec> agents, const MaddpgConfig& cfg, WorkerPoo
                               0.0f);
     }
   }
-  for (int i = 0; i < num_agents(); ++i) all_agents_.push_back(i);
   const size_t B = size_t(cfg_.max_batch), D = size_t(critic_input());
   crit_in_.assign(B * D, 0.0f);
   crit_next_in_.assign(B * D, 0.0f);
@@ -171,6 +176,25 @@ void Maddpg::build_agent(int i) {
   const int D = critic_input();
   const size_t B = size_t(cfg_.max_batch);
   auto n = std::make_unique<AgentNets>();
+  if (cfg_.actors_only) {
+    // Initialised as the full networks' actor is (the same stream), so an
+    // actors-only copy of a fresh Maddpg acts as that Maddpg does.
+    if (entity())
+      n->actor = std::make_unique<EntityActor>(
+          EntityActorShape{check_entity_unit(team_.units[size_t(i)], a, i), team_.units[size_t(i)].heads, cfg_.hidden,
+                           cfg_.entity_width},
+          cfg_.max_batch);
+    else
+      n->actor = std::make_unique<Mlp>(MlpShape{a.obs_dim, {cfg_.hidden, cfg_.hidden}, a.action_dim()}, cfg_.max_batch);
+    sim::Rng init_rng(sim::mix_seed(cfg_.seed, uint64_t(3 * i)));
+    n->actor->init(init_rng);
+    if (residual()) zero_last_layer(*n->actor);
+    n->rng = sim::Rng(sim::mix_seed(cfg_.seed, uint64_t(3 * i + 1)));
+    nets_.push_back(std::move(n));
+    work_.emplace_back();
+    if (residual()) forward_out_.emplace_back(size_t(cfg_.max_batch) * size_t(a.action_dim()), 0.0f);
+    return;
+  }
   if (entity()) {
     const EntityActorShape as{check_entity_unit(team_.units[size_t(i)], a, i), team_.units[size_t(i)].heads,
                               cfg_.hidden, cfg_.entity_width};
@@ -232,6 +256,7 @@ void Maddpg::share_from(int from) {
     if (i == from) continue;
     AgentNets& n = *nets_[size_t(i)];
     n.actor->copy_params_from(*src.actor);
+    if (cfg_.actors_only) continue;
     n.critic->copy_params_from(*src.critic);
     n.target_actor->copy_params_from(*src.target_actor);
     n.target_critic->copy_params_from(*src.target_critic);
@@ -254,7 +279,13 @@ const float* Maddpg::actor_forward(int i, const float* obs, int B) {
   return out;
 }
 
+void Maddpg::refuse_actors_only(const char* what) const {
+  if (cfg_.actors_only)
+    throw std::logic_error(std::string("Maddpg::") + what + ": these networks are actors only (no critics to train)");
+}
+
 void Maddpg::sync_targets() {
+  refuse_actors_only("sync_targets");
   for (auto& n : nets_) {
     n->target_actor->copy_params_from(*n->actor);
     n->target_critic->copy_params_from(*n->critic);
@@ -429,6 +460,7 @@ void Maddpg::update_agent(int i, const MaddpgBatch& b) {
 }
 
 void Maddpg::check_batch(const MaddpgBatch& b) const {
+  refuse_actors_only("update");
   if (b.size < 1 || b.size > cfg_.max_batch)
     throw std::invalid_argument("Maddpg::update: batch size " + std::to_string(b.size) +
                                 " outside [1, " + std::to_string(cfg_.max_batch) + "]");

@@ -107,6 +107,11 @@ struct MaddpgConfig {
   // > 0: residual actors on the expert action vector at the end of each
   // agent's observation (see the header comment); 0: plain actors.
   float residual_logit = 0.0f;
+  // The actors alone, for a side that only acts (league and self-play opponents,
+  // rl/opponents.h): no critics, targets, optimiser state or update workspaces,
+  // so one per env costs an actor's parameters and its inference workspace.
+  // update(), compute_gradients() and sync_targets() refuse such networks.
+  bool actors_only = false;
   uint64_t seed = 1;
 };
 
@@ -216,6 +221,7 @@ class Maddpg {
   void critic_gradients(int i, const MaddpgBatch& b);
   void actor_gradients(int i, const MaddpgBatch& b);
   void check_batch(const MaddpgBatch& b) const;
+  void refuse_actors_only(const char* what) const;
   UpdateStats update_shared(const MaddpgBatch& b, float* priority_out);
   void step_shared(int g, bool actor);
 

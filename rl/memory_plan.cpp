@@ -3,11 +3,13 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <memory>
 
 #include "rl/aligned_allocator.h"
 #include "rl/entity_net.h"
 #include "rl/mappo_learner.h"
 #include "rl/maddpg.h"
+#include "rl/mlp.h"
 
 namespace skyisle::rl {
 int64_t auto_buffer_slots(const std::vector<AgentSpec>& agents, bool per, double critic_obs) {
@@ -31,6 +33,33 @@ EntityNetSizes entity_net_sizes(const TeamSpec& spec, const TrainConfig& c, int 
   return {double(actor.num_params() + critic.num_params()),
           double(actor.workspace_floats() + target_actor.workspace_floats() + critic.workspace_floats() +
                  target_critic.workspace_floats())};
+}
+
+// Floats of an actors-only copy of a side's networks (MaddpgConfig::actors_only:
+// the opponents that fly snapshots of red): `params` of all its actors, as a
+// snapshot stores them, and `resident` = those plus the actors' workspaces at
+// max_batch rows.
+struct ActorCopySizes {
+  double params = 0, resident = 0;
+};
+ActorCopySizes actor_copy_sizes(const TeamSpec& spec, const TrainConfig& c, int max_batch) {
+  ActorCopySizes z;
+  const bool entity = c.arch == Architecture::Entity;
+  const EntityTeam team = entity ? make_entity_team(spec) : EntityTeam{};
+  for (int i = 0; i < int(spec.agents.size()); ++i) {
+    const AgentSpec& a = spec.agents[size_t(i)];
+    std::unique_ptr<Network> actor;
+    if (entity) {
+      const EntityUnit& u = team.units[size_t(i)];
+      actor = std::make_unique<EntityActor>(EntityActorShape{u.slots, u.heads, c.hidden, c.entity_width}, 1);
+    } else {
+      actor = std::make_unique<Mlp>(MlpShape{a.obs_dim, {c.hidden, c.hidden}, a.action_dim()}, 1);
+    }
+    const double p = double(actor->num_params());
+    z.params += p;
+    z.resident += 2.0 * p + double(actor->workspace_floats()) * double(max_batch);  // params and grads
+  }
+  return z;
 }
 
 // What an AlignedFloats of `floats` floats holds resident (rl/aligned_allocator.h:
@@ -120,6 +149,18 @@ MemoryEstimate estimate_run(const TrainConfig& cfg, const sim::Arena& arena, con
     est.nets += b.nets;
     est.batch += b.batch;
     est.state += b.state;
+  }
+  // Opponents flying snapshots of red (rl/league_opponent.h, rl/opponents.h):
+  // actors-only copies of red's networks (one per env in a league, one for
+  // blue = self) and the snapshots kept, which a checkpoint stores as well.
+  if (cfg.league || cfg.blue == "self") {
+    const TeamSpec blue = make_team_spec(arena, 1, red_expert);
+    const int copies = cfg.league ? cfg.envs : 1;
+    const int batch = cfg.league ? std::max(1, arena.team_size(1)) : std::max(cfg.batch_size, cfg.envs);
+    const int pool = cfg.league ? cfg.league_pool_size : cfg.self_play_pool;
+    const ActorCopySizes z = actor_copy_sizes(blue, cfg, batch);
+    est.nets += 4.0 * (double(copies) * z.resident + double(pool) * z.params);
+    est.state += 4.0 * double(pool) * z.params;
   }
   // The replay rows a checkpoint may hold (docs/training.md "Run-folder
   // behaviour"): under auto at most checkpoint_buffer_max_mb of them (the buffers

@@ -93,6 +93,7 @@ std::unique_ptr<Maddpg> snapshot_networks(const TrainConfig& cfg, const TeamSpec
                                           WorkerPool* pool) {
   MaddpgConfig mc = maddpg_config(cfg, max_batch, 0, !spec.expert.empty());
   mc.seed = seed;
+  mc.actors_only = true;  // they only act: one per env must not cost a learner's memory
   return std::make_unique<Maddpg>(spec.agents, mc, pool,
                                   cfg.arch == Architecture::Entity ? make_entity_team(spec) : EntityTeam{});
 }

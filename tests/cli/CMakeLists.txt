@@ -16,9 +16,9 @@ if(TARGET skyisle)
   # `validate` and `edit`.
   cli_cases(scenario_cli_test.sh scenario_ validate_ranges validate_reference edit_usage edit_video)
   # `train`: recipes, the default recipe, warnings for keys without effect, checkpoint buffers, the config
-  # reference, the refusal under ulimit -v / -d.
+  # reference, the refusal under ulimit -v / -d, a league run within its memory estimate.
   cli_cases(train_cli_test.sh train_ recipe recipe_errors warning default_recipe checkpoint_buffer config_reference
-            memory_limit)
+            memory_limit league_memory)
   # The figures assets/policies/README.md quotes reproduce (one seed, under a minute).
   add_test(NAME cli_readme_figures COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_figures_test.sh
                                            $<TARGET_FILE:skyisle> ${CMAKE_SOURCE_DIR})

@@ -2,7 +2,7 @@
 # tests/cli/train_cli_test.sh — `skyisle train` config handling end to end:
 # recipes (--recipe NAME or PATH), warnings for keys without effect, and the
 # generated docs/train-config-reference.md (docs/training.md "Recipes"), and the
-# refusal of a run over the process's memory limit.
+# refusal of a run over the process's memory limit, a league run within its estimate.
 # usage: train_cli_test.sh SKYISLE_BIN SOURCE_DIR WORKDIR CASE
 # shellcheck source=tests/cli/cli_lib.sh
 source "$(dirname "$0")/cli_lib.sh"
@@ -109,6 +109,25 @@ case $case in
     run 0 under -v 4194304 "$bin" train "$S5" --out fits $tiny
     grep -q "^train: memory: about .* the limit is RLIMIT_AS (ulimit -v) at 4.29 GB" err.txt ||
       fail "no memory line naming the limit: $(cat err.txt)"
+    ;;
+  league_memory)
+    # A league run's peak RSS stays within the estimate it prints: its opponents
+    # fly actors-only copies of red (one per env), counted in the estimate.
+    # (Full networks per env once took 2.9 GB at 20 v 20 against 1.37 GB estimated.)
+    python3 - "$bin" "$src/scenarios/20v20_rectangle.json" <<'PY' || fail "league run over its memory estimate"
+import re, resource, subprocess, sys
+p = subprocess.run([sys.argv[1], "train", sys.argv[2], "--out", "league", "--episodes", "8", "--max-steps", "40",
+                    "--set", "league=1", "--set", "envs=8", "--set", "bc_episodes=0", "--set", "residual=none",
+                    "--set", "buffer_size=20000"], capture_output=True, text=True)
+if p.returncode != 0:
+    sys.exit(f"train exited {p.returncode}: {p.stderr}")
+m = re.search(r"memory: about ([0-9.]+) GB", p.stderr)
+if not m:
+    sys.exit(f"no memory line: {p.stderr}")
+peak = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss * 1024 / 1e9
+print(f"estimate {m.group(1)} GB, peak RSS {peak:.2f} GB")
+sys.exit(0 if peak <= float(m.group(1)) else 1)
+PY
     ;;
   config_reference)
     run 0 "$bin" train --config-reference

@@ -2,10 +2,12 @@
 // improvement on a one-step toy, soft update math, determinism across threads.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <functional>
 #include <memory>
+#include <stdexcept>
 #include <vector>
 
 #include "rl/env_adapter.h"
@@ -285,6 +287,52 @@ TEST(Maddpg, UpdateIsDeterministicAcrossThreadCounts) {
   Maddpg m3(agents, other, nullptr);
   EXPECT_NE(0, std::memcmp(m3.nets(0).actor->params(), Maddpg(agents, cfg, nullptr).nets(0).actor->params(),
                            m3.nets(0).actor->num_params() * 4));
+}
+
+// Actors-only networks (the opponents that fly snapshots of red): the actors of
+// a full Maddpg of the same seed, bit for bit; a snapshot of trained actors
+// loads into them; no critics exist, and what would train them refuses.
+TEST(Maddpg, ActorsOnlyNetworksActAsTheFullOnesAndRefuseTraining) {
+  MaddpgConfig cfg;
+  cfg.max_batch = 16;
+  cfg.seed = 5;
+  std::vector<AgentSpec> agents = {spec(7, {11, 12, 6}), spec(6, {11})};
+  Maddpg full(agents, cfg, nullptr);
+  MaddpgConfig lean_cfg = cfg;
+  lean_cfg.actors_only = true;
+  Maddpg lean(agents, lean_cfg, nullptr);
+  sim::Rng rng(3);
+  for (int i = 0; i < 2; ++i) {
+    ASSERT_EQ(lean.nets(i).critic, nullptr);
+    ASSERT_EQ(lean.nets(i).target_critic, nullptr);
+    const int O = agents[size_t(i)].obs_dim, A = agents[size_t(i)].action_dim();
+    std::vector<float> obs(size_t(16 * O));
+    for (auto& x : obs) x = rng.uniform(-1, 1);
+    const std::vector<float> a(full.actor_forward(i, obs.data(), 16), full.actor_forward(i, obs.data(), 16) + 16 * A);
+    const float* b = lean.actor_forward(i, obs.data(), 16);
+    EXPECT_EQ(0, std::memcmp(a.data(), b, a.size() * sizeof(float))) << "agent " << i;
+  }
+  // Trained actors (another seed) reach the lean copy through a snapshot.
+  MaddpgConfig other = cfg;
+  other.seed = 6;
+  Maddpg trained(agents, other, nullptr);
+  std::vector<float> snap;
+  for (int i = 0; i < 2; ++i) {
+    const Network& n = *trained.nets(i).actor;
+    snap.insert(snap.end(), n.params(), n.params() + n.num_params());
+  }
+  size_t at = 0;
+  for (int i = 0; i < 2; ++i) {
+    Network& n = *lean.nets(i).actor;
+    std::copy_n(snap.data() + at, n.num_params(), n.params());
+    at += n.num_params();
+    EXPECT_EQ(0, std::memcmp(n.params(), trained.nets(i).actor->params(), n.num_params() * 4));
+  }
+  BatchData d(16, lean.total_obs(), lean.total_act(), 2);
+  std::vector<float> prio(16);
+  EXPECT_THROW(lean.update(d.view(), prio.data()), std::logic_error);
+  EXPECT_THROW(lean.compute_gradients(d.view()), std::logic_error);
+  EXPECT_THROW(lean.sync_targets(), std::logic_error);
 }
 
 // Residual actors: a row's expert action vector sits in the last act_i columns
