@@ -127,7 +127,7 @@ class PyVecEnv {
       }
       a = send_actions_.data();
     } else {
-      a = action_rows(actions, n * U);
+      a = action_rows(actions, n * U, "send: actions");
     }
     env_->send(std::span<const int>(send_ids_.data(), n), std::span<const sim::UavAction>(a, n * U));
   }
@@ -208,23 +208,10 @@ class PyVecEnv {
                 reinterpret_cast<uint8_t*>(truncated_.mutable_data()), final_obs_.mutable_data()});
   }
   size_t action_count() const { return size_t(env_->num_envs()) * size_t(env_->num_uavs()); }
-  // The step path's check, in a few loads: an ndarray whose descriptor is the
-  // action dtype's own object (what the env's arrays, np.zeros(..., ACTION_DTYPE)
-  // and their views carry), C-contiguous, with one action per uav of every env.
-  // Anything else takes action_pointer(), which converts or names the problem.
+  // step()'s actions: the env's own array, or action_rows() of one per uav of every env.
   const sim::UavAction* action_source(const pyb::object& actions) {
     if (actions.is_none()) return static_cast<const sim::UavAction*>(actions_.data());
-    const auto& api = pyb::detail::npy_api::get();
-    PyObject* o = actions.ptr();
-    if (api.PyArray_Check_(o)) {
-      const auto* a = pyb::detail::array_proxy(o);
-      if (a->descr == action_descr_.ptr() && (a->flags & pyb::detail::npy_api::NPY_ARRAY_C_CONTIGUOUS_)) {
-        size_t n = 1;
-        for (int d = 0; d < a->nd; ++d) n *= size_t(a->dimensions[d]);
-        if (n == action_count()) return reinterpret_cast<const sim::UavAction*>(a->data);
-      }
-    }
-    return action_pointer(actions.cast<pyb::array>(), action_count(), "actions");
+    return action_rows(actions, action_count(), "actions");
   }
   // Episode returns and lengths after a step; an ended env's go to the
   // episode_* arrays and restart at 0. Returns the number of ended envs.
@@ -276,8 +263,12 @@ class PyVecEnv {
     for (pyb::ssize_t i = 0; i < ids.size(); ++i) send_ids_[size_t(i)] = id(d[i]);
     return size_t(ids.size());
   }
-  // The fast check of action_source() for `count` actions of send().
-  const sim::UavAction* action_rows(const pyb::object& actions, size_t count) {
+  // The hot path's check of `count` actions (step(), send()), in a few loads: an
+  // ndarray whose descriptor is the action dtype's own object (what the env's
+  // arrays, np.zeros(..., ACTION_DTYPE) and their views carry), C-contiguous, of
+  // that size. Anything else takes action_pointer(), which converts or names the
+  // problem (as `what`).
+  const sim::UavAction* action_rows(const pyb::object& actions, size_t count, const char* what) {
     const auto& api = pyb::detail::npy_api::get();
     PyObject* o = actions.ptr();
     if (api.PyArray_Check_(o)) {
@@ -288,7 +279,7 @@ class PyVecEnv {
         if (n == count) return reinterpret_cast<const sim::UavAction*>(a->data);
       }
     }
-    return action_pointer(actions.cast<pyb::array>(), count, "send: actions");
+    return action_pointer(actions.cast<pyb::array>(), count, what);
   }
 
   sim::Scenario scenario_;
