@@ -82,8 +82,12 @@ std::string default_recipe_name(const sim::Scenario& scenario) {
 
 // gamma against the capture: 1/(1-gamma) is the look-ahead of the discounted
 // return; a capture pays capture_steps held steps after the island is reached.
+// Steps the discount looks ahead, 1 / (1 - gamma), with a tolerance: for 0.995
+// the double is 199.99999999999997, a horizon of 200 steps.
+double look_ahead_steps(const rl::TrainConfig& cfg) { return cfg.gamma < 1 ? 1.0 / (1.0 - cfg.gamma) + 1e-6 : 1e300; }
+
 std::string horizon_line(const rl::TrainConfig& cfg, const sim::Scenario& scenario) {
-  const double look_ahead = cfg.gamma < 1 ? 1.0 / (1.0 - cfg.gamma) : 1e300;
+  const double look_ahead = look_ahead_steps(cfg);
   const int capture = scenario.capture.capture_steps;
   char buf[256];
   std::snprintf(buf, sizeof buf, "gamma %g looks about %.0f steps ahead, %s the %d-step capture", cfg.gamma,
@@ -190,7 +194,7 @@ void run_train(const TrainArgs& a) {
   // cadence"): the recipe, and whether the discount reaches a capture.
   std::fprintf(stderr, "train: config %s; %s\n", recipe_used.empty() ? "from the defaults and flags" : recipe_used.c_str(),
                horizon_line(cfg, scenario).c_str());
-  if (1.0 / (1.0 - cfg.gamma) < scenario.capture.capture_steps)
+  if (look_ahead_steps(cfg) < scenario.capture.capture_steps)
     std::fprintf(stderr,
                  "warning: with this gamma a capture is out of sight; the agents learn to avoid losses, and they "
                  "rarely win against blue=rule (docs/training.md \"Horizon and update cadence\")\n");

@@ -12,7 +12,7 @@ namespace {
 // the league's); the others change the shapes or the meaning of its state.
 constexpr const char* kResumeKeys[] = {"algo", "league", "variant", "blue", "blue_curriculum", "seed", "envs",
                                        "hidden", "arch", "entity_width", "buffer_size", "batch_size", "nstep", "max_steps",
-                                       "reward_allocation", "train_every", "critic_opponent_obs", "residual",
+                                       "reward_allocation", "reward_overrides", "train_every", "critic_opponent_obs", "residual",
                                        "residual_logit", "updates_per_round", "warmup_steps"};
 }  // namespace
 

@@ -12,10 +12,12 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <system_error>
 #include <type_traits>
 #include <variant>
 
 #include "sim/io/close_names.h"
+#include "sim/scenario/scenario_fields.h"
 
 namespace skyisle::rl {
 namespace {
@@ -262,6 +264,9 @@ const std::vector<Field>& fields() {
        "Logit the expert's discrete choices get (4: about 85 % of Gumbel samples keep them).", &kResidual},
       {"reward_allocation", &TrainConfig::reward_allocation, G::Rewards, any(),
        "auto = dynamic for rainbow (paper 2.1.3), the scenario's otherwise; or scenario, individual, team, dynamic."},
+      {"reward_overrides", &TrainConfig::reward_overrides, G::Rewards, any(),
+       "Scenario reward weights replaced for training, as kill=5,failed_attack=0 (fields of the scenario's "
+       "rewards, docs/scenario-reference.md); empty: the file's."},
       {"checkpoint_every", &TrainConfig::checkpoint_every, G::Checkpoints, at_least(1),
        "Episodes between checkpoints (and always at the end)."},
       {"keep_checkpoints", &TrainConfig::keep_checkpoints, G::Checkpoints, at_least(1),
@@ -622,6 +627,58 @@ std::string config_reference_markdown() {
   return md;
 }
 
+namespace {
+// A weight reward_overrides may set: the numeric fields but shaping_gamma, which
+// is always the run's gamma (the trainer sets it).
+const sim::Field<sim::RewardParams>* numeric_reward_field(const std::string& name) {
+  for (const auto& f : sim::reward_fields())
+    if (name == f.key && name != "shaping_gamma" && std::holds_alternative<double sim::RewardParams::*>(f.member))
+      return &f;
+  return nullptr;
+}
+}  // namespace
+
+std::vector<std::pair<std::string, double>> parse_reward_overrides(const std::string& text) {
+  std::vector<std::pair<std::string, double>> out;
+  if (text.empty()) return out;
+  auto fail = [&](const std::string& item, const std::string& what) {
+    throw ConfigError("config key 'reward_overrides': '" + item + "': " + what);
+  };
+  size_t at = 0;
+  while (at <= text.size()) {
+    const size_t comma = std::min(text.find(',', at), text.size());
+    const std::string item = text.substr(at, comma - at);
+    const size_t eq = item.find('=');
+    if (eq == std::string::npos) fail(item, "expects FIELD=VALUE pairs separated by commas, e.g. kill=5,failed_attack=0");
+    const std::string name = item.substr(0, eq);
+    const sim::Field<sim::RewardParams>* f = numeric_reward_field(name);
+    if (!f) {
+      std::string names;
+      for (const auto& g : sim::reward_fields())
+        if (numeric_reward_field(g.key)) names += (names.empty() ? "" : ", ") + std::string(g.key);
+      fail(item, name == "shaping_gamma" ? "shaping_gamma is the run's gamma (config key gamma)"
+                                         : "no numeric reward field '" + name + "' (fields: " + names + ")");
+    }
+    double v = 0;
+    const std::string num = item.substr(eq + 1);
+    const char* end = num.c_str() + num.size();
+    const auto [ptr, ec] = std::from_chars(num.c_str(), end, v);
+    if (num.empty() || ec != std::errc() || ptr != end || !std::isfinite(v)) fail(item, "the value must be a number");
+    if (v < f->range.lo || v > f->range.hi)
+      fail(item, "must be in [" + format_bound(f->range.lo) + ", " + format_bound(f->range.hi) + "]");
+    for (const auto& [k, old] : out)
+      if (k == name) fail(item, "field '" + name + "' given twice");
+    out.emplace_back(name, v);
+    at = comma + 1;
+  }
+  return out;
+}
+
+void apply_reward_overrides(const std::string& text, sim::RewardParams& rewards) {
+  for (const auto& [name, v] : parse_reward_overrides(text))
+    rewards.*std::get<double sim::RewardParams::*>(numeric_reward_field(name)->member) = v;
+}
+
 std::vector<CurriculumStage> parse_curriculum(const std::string& text) {
   std::vector<CurriculumStage> out;
   if (text.empty()) return out;
@@ -664,6 +721,7 @@ void validate_config(const TrainConfig& c) {
   check_ranges(c);
   // What the table's ranges cannot say: names, and keys that refuse each other.
   parse_curriculum(c.blue_curriculum);
+  parse_reward_overrides(c.reward_overrides);
   require(c.blue_curriculum.empty() || c.blue == "idle" || c.blue == "random" || c.blue == "rule",
           "blue_curriculum", "needs a scripted blue (idle, random or rule) after its stages, not '" + c.blue + "'");
   require(!c.blue.empty(), "blue", "must name a policy (idle, random, rule, maddpg, self) or a checkpoint");

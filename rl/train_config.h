@@ -15,10 +15,12 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "rl/network.h"
 #include "rl/prioritized_replay.h"
+#include "sim/scenario/scenario.h"
 
 namespace skyisle::rl {
 
@@ -197,6 +199,11 @@ struct TrainConfig {
   double residual_logit = 4.0;
   // --- reward allocation: auto = dynamic for rainbow (paper 2.1.3), the scenario's otherwise ---
   AllocationChoice reward_allocation = AllocationChoice::Auto;  // auto | scenario | individual | team | dynamic
+  // Weights of the scenario's reward table replaced for training, as
+  // "kill=5,failed_attack=0" (any numeric field of the scenario's `rewards`;
+  // docs/training.md "From scratch"); "" keeps the file's. The checkpoint embeds
+  // the scenario as trained.
+  std::string reward_overrides;
   // --- checkpoints ---
   int checkpoint_every = 10;        // episodes between checkpoints (and always at the end)
   int keep_checkpoints = 3;         // older ckpt_*.safetensors are removed (latest kept)
@@ -277,6 +284,12 @@ void set_value(TrainConfig& c, const std::string& key, const std::string& value)
 
 // Range and enumeration checks of the whole config; throws ConfigError naming the key.
 void validate_config(const TrainConfig& c);
+
+// reward_overrides as (field, value) pairs, each a numeric field of the
+// scenario's rewards within its range; throws ConfigError naming the key.
+std::vector<std::pair<std::string, double>> parse_reward_overrides(const std::string& text);
+// The scenario's reward table with reward_overrides applied.
+void apply_reward_overrides(const std::string& text, sim::RewardParams& rewards);
 
 // blue_curriculum as stages; throws ConfigError naming the key.
 struct CurriculumStage {

@@ -95,6 +95,7 @@ struct Trainer::Impl {
     validate_config(cfg);
     scenario.max_steps = cfg.max_steps;
     scenario.rewards.allocation = allocation_for(cfg, s.rewards.allocation);
+    apply_reward_overrides(cfg.reward_overrides, scenario.rewards);
     // Potential-based shaping is policy-invariant only with the learner's own
     // discount (Ng, Harada & Russell 1999): the run's gamma replaces the file's.
     scenario.rewards.shaping_gamma = cfg.gamma;

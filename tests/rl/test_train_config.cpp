@@ -321,7 +321,8 @@ TEST(TrainRecipe, ShippedRecipesAreValidAndDescribed) {
     // A recipe sets only keys that have an effect under it.
     EXPECT_TRUE(ineffective_settings(c, given).empty()) << r.name << ": " << ineffective_settings(c, given)[0];
   }
-  for (const char* n : {"entity-50v50", "paper-table2", "residual-capture", "residual-capture-5v5", "residual-capture-7v7"})
+  for (const char* n : {"entity-50v50", "paper-table2", "residual-capture", "residual-capture-5v5", "residual-capture-7v7",
+                        "scratch-mappo"})
     EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
   try {
     find_recipe("paper-table");

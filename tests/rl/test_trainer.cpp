@@ -557,6 +557,46 @@ TEST(TrainerRunFolder, BlueCurriculumFliesItsStagesInOrder) {
   EXPECT_EQ(curriculum_blue(parse_curriculum("idle:2,random:3"), "rule", 5), "rule");
 }
 
+// reward_overrides trains on the scenario's reward table with those weights
+// replaced: the same run as on a scenario file that sets them, another than on
+// the file's own; what is not a numeric reward field in range is refused.
+TEST(TrainerRunFolder, RewardOverridesTrainAsAScenarioWithThoseWeights) {
+  const sim::Scenario s = load("5v5_rectangle.json");
+  sim::Scenario edited = s;
+  edited.rewards.kill = 5;
+  edited.rewards.failed_attack = 0;
+  edited.rewards.detect = 3;
+  auto rows_of = [&](const sim::Scenario& scen, const std::string& overrides, const std::string& name) {
+    TrainConfig c = tiny("maddpg");
+    c.episodes = 3;
+    c.reward_overrides = overrides;
+    fs::path d = fresh_dir(name);
+    Trainer(scen, c, d).run(false);
+    return metrics_without_wall(d);
+  };
+  const std::string plain = rows_of(s, "", "rw_plain");
+  const std::string over = rows_of(s, "kill=5,failed_attack=0,detect=3", "rw_over");
+  const std::string file = rows_of(edited, "", "rw_file");
+  EXPECT_EQ(over, file);
+  EXPECT_NE(over, plain);
+  sim::RewardParams r = s.rewards;
+  apply_reward_overrides("failed_attack=-0.5,win=40", r);
+  EXPECT_EQ(r.failed_attack, -0.5);
+  EXPECT_EQ(r.win, 40);
+  EXPECT_EQ(r.kill, s.rewards.kill);
+  for (const char* bad : {"kill", "kill=", "kill=x", "kil=5", "kill=5,kill=6", "kill=2e6", "profile=1",
+                          "shaping_gamma=0.9", "kill=5,", "kill=nan"}) {
+    TrainConfig c = tiny("maddpg");
+    c.reward_overrides = bad;
+    try {
+      validate_config(c);
+      ADD_FAILURE() << bad << " accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("config key 'reward_overrides'"), std::string::npos) << e.what();
+    }
+  }
+}
+
 // blue = self flies snapshots of red's own actors: with the post-warm-start
 // snapshot as the only one, the run equals one against that clone loaded as a
 // frozen checkpoint; resuming such a run is refused (the pool is not saved).
