@@ -30,10 +30,10 @@ constexpr ConfigFlag kKeyFlags[] = {
     {"--blue", "blue", "P",
      "Blue side: idle | random | rule | maddpg (learning alongside) | self (snapshots of red, docs/training.md) | "
      "CHECKPOINT (default rule)"},
-    {"--episodes", "episodes", "N", "Episodes (default recipe: 1500; paper Table 2: 100)"},
+    {"--episodes", "episodes", "N", "Episodes (default recipe: 20000 at 5v5, 1500 elsewhere; paper Table 2: 100)"},
     {"--max-steps", "max_steps", "T", "Steps per episode (default recipe: 1000; paper Table 2: 13000)"},
-    {"--seed", "seed", "S", "Seed of the run (default recipe: 12; otherwise 1)"},
-    {"--threads", "threads", "N", "Worker threads (default recipe: 1; otherwise 2)"},
+    {"--seed", "seed", "S", "Seed of the run (default recipe: 41 at 5v5, 12 elsewhere; otherwise 1)"},
+    {"--threads", "threads", "N", "Worker threads (default recipe: 2 at 5v5, 1 elsewhere; otherwise 2)"},
     {"--max-memory", "max_memory_gb", "GB",
      "Refuse to start when the run's estimated memory (printed at start) exceeds this many GB "
      "(config key max_memory_gb; default: 80 % of the memory available; ulimit -v, ulimit -d and the cgroup's "
@@ -69,10 +69,17 @@ std::string format_eta(double s) {
   return buf;
 }
 
+// Red team sizes at which the from-scratch recipe's run beats the rule expert
+// (docs/training.md "From scratch"; assets/policies/README.md).
+constexpr int kScratchDefaultSizes[] = {5};
+
 // The recipe `train` runs when given neither --recipe nor --config
-// (docs/training.md "The default recipe"): residual-capture-NvN when one is
-// shipped for the scenario's red team size N, residual-capture otherwise.
+// (docs/training.md "The default recipe"): scratch-mappo at the sizes above,
+// else residual-capture-NvN when one is shipped for the scenario's red team
+// size N, residual-capture otherwise.
 std::string default_recipe_name(const sim::Scenario& scenario) {
+  for (int size : kScratchDefaultSizes)
+    if (scenario.red.size == size && scenario.blue.size == size) return "scratch-mappo";
   const std::string n = std::to_string(scenario.red.size);
   const std::string sized = "residual-capture-" + n + "v" + n;
   for (const rl::Recipe& r : rl::shipped_recipes())
@@ -157,11 +164,15 @@ rl::TrainConfig resolve_config(const TrainArgs& a, const sim::Scenario& scenario
   try {
     rl::validate_config(cfg);
   } catch (const rl::ConfigError& e) {
-    // The default recipe's keys (residual actors, no warm start) were not the
-    // user's: say where they came from and how to start from the paper's instead.
-    if (a.recipe.empty() && a.config_file.empty() && !a.resume)
-      throw rl::ConfigError(std::string(e.what()) + " (the default recipe " + default_recipe_name(scenario) +
-                            " sets residual actors; --recipe paper-table2 starts from the paper's Table 2 instead)");
+    // The default recipe's keys (residual actors, or MAPPO on entity networks,
+    // no warm start) were not the user's: say where they came from and how to
+    // start from the paper's instead.
+    if (a.recipe.empty() && a.config_file.empty() && !a.resume) {
+      const std::string name = default_recipe_name(scenario);
+      throw rl::ConfigError(std::string(e.what()) + " (the default recipe " + name +
+                            (name == "scratch-mappo" ? " sets algo=mappo on entity networks" : " sets residual actors") +
+                            "; --recipe paper-table2 starts from the paper's Table 2 instead)");
+    }
     throw;
   }
   return cfg;
@@ -248,10 +259,12 @@ std::string train_footer() {
     std::snprintf(line, sizeof line, "  %-22s %s\n", r.name.c_str(), r.description.c_str());
     f += line;
   }
-  f += "Without --recipe or --config, train runs the default recipe, which beats the rule expert: residual-capture-5v5\n"
-       "at 5v5, residual-capture-7v7 at 7v7, residual-capture at other team sizes (docs/training.md \"The default\n"
-       "recipe\"): variant rainbow, blue rule, 1500 episodes x <= 1000 steps, gamma 0.999 (0.99 at 7v7), seed 12,\n"
-       "1 thread, a checkpoint every 125 episodes (the replay buffer in the latest only). Under the recipes, the keys'\n"
+  f += "Without --recipe or --config, train runs the default recipe, which beats the rule expert: at 5v5\n"
+       "scratch-mappo, learned from scratch (MAPPO in a league, 20000 episodes, the best checkpoint by validation in\n"
+       "RUN_DIR/checkpoints/best.safetensors; docs/training.md \"From scratch\"); residual-capture-7v7 at 7v7 and\n"
+       "residual-capture at other team sizes (docs/training.md \"The default recipe\"): variant rainbow, blue rule,\n"
+       "1500 episodes x <= 1000 steps, gamma 0.999 (0.99 at 7v7), seed 12, 1 thread, a checkpoint every 125\n"
+       "episodes (the replay buffer in the latest only). Under the recipes, the keys'\n"
        "defaults are the paper's Table 2 (--recipe paper-table2: rainbow, blue rule, 100 episodes x <= 13000 steps,\n"
        "gamma 0.95, seed 1, 2 threads), whose agents hide and lose to the expert. The start of a run prints the config,\n"
        "horizon and checkpoint sizes it uses.\n"
@@ -260,8 +273,8 @@ std::string train_footer() {
        "--variant is one config key (the ablation switch), not a recipe; recipes set many keys. Every key, its\n"
        "range and when it has an effect: docs/train-config-reference.md (--config-reference); a key set where it\n"
        "has no effect draws a warning.\n"
-       "Example: skyisle train scenarios/5v5_rectangle.json --out runs/cap5   (the default recipe; then\n"
-       "         skyisle eval runs/cap5 --blue rule --episodes 100 --seed 999)\n"
+       "Example: skyisle train scenarios/5v5_rectangle.json --out runs/scratch5   (the default recipe; then\n"
+       "         skyisle eval runs/scratch5/checkpoints/best.safetensors --blue rule --episodes 100 --seed 999)\n"
        "Example: skyisle train scenarios/5v5_rectangle.json --recipe paper-table2 --episodes 2 --out runs/paper";
   return f;
 }
@@ -270,7 +283,7 @@ std::string train_footer() {
 
 void add_train_command(CLI::App& app, CommandResult&) {
   auto a = std::make_shared<TrainArgs>();
-  CLI::App* c = app.add_subcommand("train", "Train red with Rainbow-MADDPG (or an ablation variant), headless");
+  CLI::App* c = app.add_subcommand("train", "Train red with Rainbow-MADDPG (or an ablation variant) or MAPPO, headless");
   c->footer(train_footer());
   c->add_option("scenario", a->scenario, "Scenario JSON file (required unless --config-reference)");
   c->add_option("--recipe", a->recipe, "Start from a named config (listed below) or a recipe file");

@@ -86,9 +86,10 @@ SUBSTITUTIONS = [
 PLACEHOLDERS = [
     (r"--seed S\b", "--seed 999", "S: an evaluation seed, the first of the tables'"),
 ]
-# A checkpoint the quoted (long) run writes at episode N: the shortened run has no
-# episode N, so its run folder stands in (eval, simulate, policy take its latest).
-EPISODE_CHECKPOINT = re.compile(r"^(.+)/checkpoints/ckpt_\d+\.safetensors$")
+# A checkpoint the quoted (long) run writes at episode N, or its validation pick
+# (best.safetensors): the shortened run has no episode N and validates nothing, so
+# its run folder stands in (eval, simulate, policy take its latest).
+EPISODE_CHECKPOINT = re.compile(r"^(.+)/checkpoints/(ckpt_\d+|best)\.safetensors$")
 # Python snippets: (regex, replacement, why).
 PYTHON_SUBSTITUTIONS = [
     (r"\brange\((\d{3,})\)", "range(50)", "50 steps of a batched loop show it runs"),

@@ -64,12 +64,17 @@ case $case in
   default_recipe)
     # Neither --recipe nor --config: the default recipe of the team size, named at the start (docs/training.md
     # "The default recipe"), with the horizon and the checkpoint sizes.
-    run 0 "$bin" train "$S5" --out d5 $tiny
-    grep -q "^train: config residual-capture-5v5 (the default); gamma 0.999 looks about 1000 steps ahead" err.txt ||
-      fail "5v5 default not named: $(cat err.txt)"
-    grep -q "^train: checkpoints: every 125 episodes.*MB on disk" err.txt || fail "no checkpoint line: $(cat err.txt)"
+    # At 5 v 5 it is the from-scratch recipe (docs/training.md "From scratch").
+    run 0 "$bin" train "$S5" --out d5 --episodes 2 --max-steps 20
+    grep -q "^train: config scratch-mappo (the default); gamma 0.995 looks about 200 steps ahead, past the 200-step capture" \
+      err.txt || fail "5v5 default not named: $(cat err.txt)"
+    grep -q "^train: checkpoints: every 200 episodes.*MB on disk" err.txt || fail "no checkpoint line: $(cat err.txt)"
     ! grep -q "^warning:" err.txt || fail "the default drew a warning: $(cat err.txt)"
-    grep -q '"residual": "rule-capture",' d5/config.json || fail "default recipe not applied"
+    grep -q '"algo": "mappo",' d5/config.json || fail "default recipe not applied"
+    grep -q '"reward_overrides": "kill=5,failed_attack=0",' d5/config.json || fail "default recipe not applied"
+    run 2 "$bin" train "$S5" --out bad5 --episodes 2 --max-steps 20 --set residual=rule
+    grep -q "(the default recipe scratch-mappo sets algo=mappo on entity networks; --recipe paper-table2" err.txt ||
+      fail "a refusal under the default does not name it: $(cat err.txt)"
     run 0 "$bin" train "$src/scenarios/7v7_rectangle.json" --out d7 $tiny
     grep -q "^train: config residual-capture-7v7 (the default); gamma 0.99 " err.txt || fail "7v7: $(cat err.txt)"
     run 0 "$bin" train "$src/scenarios/6v6_rectangle.json" --out d6 $tiny
