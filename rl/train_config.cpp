@@ -319,6 +319,9 @@ const std::vector<Field>& fields() {
       {"validate_seed", &TrainConfig::validate_seed, G::Validation, any(),
        "Base seed of the validation battles (episodes 0..validate_missions-1; eval's default is 12345).",
        &kValidation},
+      {"validate_best", &TrainConfig::validate_best, G::Validation, any(),
+       "Which validation makes checkpoints/best.safetensors: wins (win rate, then capture rate) or captures "
+       "(capture rate, then win rate); equal both, the earlier.", &kValidation},
   };
   return f;
 }
@@ -722,6 +725,8 @@ void validate_config(const TrainConfig& c) {
   // What the table's ranges cannot say: names, and keys that refuse each other.
   parse_curriculum(c.blue_curriculum);
   parse_reward_overrides(c.reward_overrides);
+  require(c.validate_best == "wins" || c.validate_best == "captures", "validate_best",
+          "must be wins or captures, not '" + c.validate_best + "'");
   require(c.blue_curriculum.empty() || c.blue == "idle" || c.blue == "random" || c.blue == "rule",
           "blue_curriculum", "needs a scripted blue (idle, random or rule) after its stages, not '" + c.blue + "'");
   require(!c.blue.empty(), "blue", "must name a policy (idle, random, rule, maddpg, self) or a checkpoint");

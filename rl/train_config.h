@@ -247,6 +247,10 @@ struct TrainConfig {
   int validate_every = 0;
   int validate_missions = 10;
   uint64_t validate_seed = 271828;
+  // Which validation makes best.safetensors: wins = the highest win rate, then
+  // capture rate; captures = the highest capture rate, then win rate (equal
+  // both: the earlier).
+  std::string validate_best = "wins";
 
   bool uses_per() const;
   bool uses_nstep() const;

@@ -113,6 +113,7 @@ struct Trainer::Impl {
     if (blue.learner) learners.push_back(blue.learner.get());
     rollout = std::make_unique<Rollout>(*envs, RolloutTasks{pool.get(), cfg.envs >= 8});
     if (cfg.validate_every > 0) validator = std::make_unique<Validator>(scenario, cfg, *red);
+    best.set_captures_first(cfg.validate_best == "captures");
   }
 
   // The checkpoint's parts besides the learners (rl/run_state.h), in this order.

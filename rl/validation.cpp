@@ -9,15 +9,17 @@
 
 namespace skyisle::rl {
 
-bool better_validation(const ValidationResult& later, const ValidationResult& best) {
+bool better_validation(const ValidationResult& later, const ValidationResult& best, bool captures_first) {
   // Rates compared as exact fractions (a / m vs b / n as a n vs b m): no rounding decides.
   const auto cmp = [](int a, int m, int b, int n) {
     const long long l = (long long)a * n, r = (long long)b * m;
     return l < r ? -1 : l > r ? 1 : 0;
   };
   const int w = cmp(later.wins, later.missions, best.wins, best.missions);
-  if (w != 0) return w > 0;
-  return cmp(later.captures, later.missions, best.captures, best.missions) > 0;
+  const int c = cmp(later.captures, later.missions, best.captures, best.missions);
+  const int first = captures_first ? c : w, second = captures_first ? w : c;
+  if (first != 0) return first > 0;
+  return second > 0;
 }
 
 const char* validation_csv_header() { return "episode,missions,win_rate,capture_rate,avg_reward\n"; }
@@ -65,7 +67,7 @@ ValidationResult Validator::run(int episode) {
 }
 
 bool BestValidation::offer(const ValidationResult& r) {
-  if (has_ && !better_validation(r, best_)) return false;
+  if (has_ && !better_validation(r, best_, captures_first_)) return false;
   best_ = r;
   has_ = true;
   return true;

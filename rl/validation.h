@@ -16,6 +16,8 @@
 //
 // The best checkpoint (better_validation): the validation with the highest win
 // rate; equal win rates, the higher capture rate; equal both, the earlier one.
+// With validate_best = captures the two rates swap places: a capture is the
+// mission, and a learner can win by elimination while it stops capturing.
 #pragma once
 #include <memory>
 #include <string>
@@ -39,7 +41,7 @@ struct ValidationResult {
 };
 
 // Whether `later` replaces `best` as the best checkpoint (the rule above).
-bool better_validation(const ValidationResult& later, const ValidationResult& best);
+bool better_validation(const ValidationResult& later, const ValidationResult& best, bool captures_first = false);
 
 // validation.csv of the run folder: its header and one row per validation.
 const char* validation_csv_header();
@@ -69,6 +71,8 @@ class Validator {
 // keeps choosing the best checkpoint by the same rule.
 class BestValidation final : public CheckpointPart {
  public:
+  // The rule: validate_best = captures compares capture rates first.
+  void set_captures_first(bool captures_first) { captures_first_ = captures_first; }
   // Takes r when it is better (or the first); returns whether it did.
   bool offer(const ValidationResult& r);
   bool has_best() const { return has_; }
@@ -79,6 +83,7 @@ class BestValidation final : public CheckpointPart {
 
  private:
   bool has_ = false;
+  bool captures_first_ = false;
   ValidationResult best_;
 };
 
