@@ -20,7 +20,7 @@ while IFS='|' read -r _ name seed wins caps expert _; do
   [[ $seed =~ ^[0-9]+$ ]] || continue
   wins=$(sed -E 's/ *([0-9]+) %.*/\1/' <<<"$wins"); caps=$(tr -d ' ' <<<"$caps")
   expert=$(sed -E 's/ *([0-9]+) %.*/\1/' <<<"$expert")
-  scen=scenarios/${file%.safetensors}.json
+  scen=scenarios/$(grep -oE '^[0-9]+v[0-9]+_rectangle' <<<"$file").json  # 5v5_rectangle_scratch: 5v5_rectangle
   out=$("$bin" eval "assets/policies/$file" --scenario "$scen" --blue rule --episodes 100 --seed "$seed") ||
     { fail "eval $file --seed $seed exited"; continue; }
   got_wins=$(sed -nE 's/.*win rate .*\(([0-9]+) of 100\)/\1/p' <<<"$out")
@@ -31,7 +31,7 @@ while IFS='|' read -r _ name seed wins caps expert _; do
   [ "$got_caps" = "$caps" ] || fail "$file seed $seed: README quotes $caps captures, eval gives $got_caps"
   [ "$got_expert" = "$expert" ] || fail "$file seed $seed: README quotes the expert at $expert, simulate gives $got_expert"
   checked=$((checked + 1))
-done < <(grep -E '^\| (`[0-9]+v[0-9]+_rectangle\.safetensors`)? *\| [0-9]+ \|' "$readme")
-[ "$checked" -ge 6 ] || fail "only $checked rows of $readme read (expected the 5v5 and 7v7 rows at 999, 4242, 7)"
+done < <(grep -E '^\| (`[0-9]+v[0-9]+_rectangle[a-z_]*\.safetensors`)? *\| [0-9]+ \|' "$readme")
+[ "$checked" -ge 9 ] || fail "only $checked rows of $readme read (expected the rows at 999, 4242, 7 of each file)"
 [ "$failures" -eq 0 ] || exit 1
 echo "ok: $checked quoted rows of $readme reproduce"
