@@ -52,7 +52,7 @@ def cpp_rate(args, envs, threads, scenario):
     return float(m.group(1)), int(e.group(1))
 
 
-def python_step_rate(env, frames, steps):
+def python_step_rate(env, frames, steps, policy):
     """(env steps/s, episodes ended incl. warm-up) calling step() once per step.
     ``frames`` is a list of (E, U) arrays: picking one is a list lookup, as cheap
     as the C++ bench's pointer into its frames, so the policy's cost is ~0."""
@@ -65,6 +65,7 @@ def python_step_rate(env, frames, steps):
             episodes += int(np.count_nonzero(infos["_episode"]))
     t0 = time.perf_counter()
     for i in range(WARMUP, WARMUP + steps):
+        policy(env.num_envs)
         _, _, _, _, infos = step(frames[i % n])
         if infos:
             episodes += int(np.count_nonzero(infos["_episode"]))
@@ -72,12 +73,13 @@ def python_step_rate(env, frames, steps):
     return steps * env.num_envs / dt, episodes
 
 
-def python_step_many_rate(env, frames, steps):
+def python_step_many_rate(env, frames, steps, cost):
     env.reset()
     i = [0]
     n_frames = len(frames)
 
     def policy(obs):
+        cost(env.num_envs)
         a = frames[i[0] % n_frames]
         i[0] += 1
         return a
@@ -93,11 +95,11 @@ def python_step_many_rate(env, frames, steps):
     return steps * env.num_envs / dt
 
 
-def python_async_rate(env, frames, steps):
-    """(env steps/s, episodes ended incl. warm-up) with send / recv: each env is sent
-    again the moment recv returns it (one env per recv, with its own next frame), so
-    Python picks one env's actions while the others step; the same trajectories as
-    step() (each env's frame i at its step i)."""
+def python_async_rate(env, frames, steps, policy):
+    """(env steps/s, episodes ended incl. warm-up) with send / recv: each env is acted
+    for (``policy`` of its one row) and sent again the moment recv returns it, so
+    Python works on one env while the others step; each env's frame i at its step i,
+    the same trajectories as step()."""
     env.reset()
     E, n = env.num_envs, len(frames)
     rows = [[frames[f][k] for f in range(n)] for k in range(E)]  # env k's frame f: a (U,) row
@@ -113,6 +115,7 @@ def python_async_rate(env, frames, steps):
         while left:
             k = int(recv_ids(1, 1)[0])
             episodes += core.recv_ended
+            policy(1)
             c = count[k] = count[k] + 1
             if c < until:
                 send(rows[k][c % n], k)
@@ -135,6 +138,9 @@ def main():
     p.add_argument("--repeat", type=int, default=5)
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--spin-us", type=int, default=None, help="VecEnv(spin_us=...): idle workers' spin (default 2000)")
+    p.add_argument("--policy-us", type=float, default=0.0,
+                   help="a policy that costs this many microseconds per num_envs rows it acts for (a busy wait, "
+                        "holding the GIL as a numpy or PyTorch forward pass does); 0: free, as bench sim's frames")
     args = p.parse_args()
     try:
         pairs = [tuple(int(x) for x in s.split("/")) for s in args.pairs.split(",")]
@@ -142,6 +148,12 @@ def main():
             raise ValueError
     except ValueError:
         sys.exit(f"bench_vec_env: --pairs: expected envs/threads pairs like 1/1,2/2,8/2, got {args.pairs!r}")
+
+    def policy(rows):
+        if args.policy_us > 0:
+            until = time.perf_counter() + args.policy_us * 1e-6 * rows / envs
+            while time.perf_counter() < until:
+                pass
 
     load0 = load()
     rows = []
@@ -153,11 +165,11 @@ def main():
             r, e = cpp_rate(args, envs, threads, args.scenario)
             cpp.append(r)
             cpp_eps += e
-            r, e = python_step_rate(env, frames, args.steps)
+            r, e = python_step_rate(env, frames, args.steps, policy)
             py.append(r)
             py_eps += e
-            many.append(python_step_many_rate(env, frames, args.steps))
-            r, e = python_async_rate(env, frames, args.steps)
+            many.append(python_step_many_rate(env, frames, args.steps, policy))
+            r, e = python_async_rate(env, frames, args.steps, policy)
             asy.append(r)
             asy_eps += e
         rows.append((envs, env.threads, statistics.median(cpp), statistics.median(py), statistics.median(many),
@@ -173,7 +185,9 @@ def main():
     for envs, threads, c, q, m, a, ce, pe, ae in rows:
         print(f"{envs:>4} {threads:>7} {c:>14.0f} {q:>12.0f} {q / c:>6.2f} {m:>10.0f} {m / c:>6.2f} "
               f"{a:>10.0f} {a / c:>6.2f} {f'{ce}/{pe}/{ae}':>24}")
-    print("env steps/s; ratio = Python / C++ (target >= 0.90)")
+    print("env steps/s; ratio = Python / C++ (target >= 0.90)" +
+          (f"; Python's policy costs {args.policy_us:g} us per {envs} envs' rows, C++'s nothing"
+           if args.policy_us > 0 else ""))
 
 
 if __name__ == "__main__":
