@@ -9,6 +9,9 @@
 // measured in the same run: an Eigen 1024^3 SGEMM (the same kernels the update
 // uses) on one thread and on every worker thread at once. --peer runs the
 // PyTorch peer (bench/peer/run-peer.sh) on the same shapes right after.
+// --algo mappo: env steps/s of MAPPO training rounds (rollouts with the policy
+// acting, then GAE and the PPO epochs: rl/training_rounds.h, the rounds `train`
+// plays) beside rounds of rollouts alone in the same run, and their ratio.
 #include <CLI/CLI.hpp>
 #include <Eigen/Core>
 
@@ -30,6 +33,7 @@
 #include "rl/maddpg.h"
 #include "rl/prioritized_replay.h"
 #include "rl/trainer.h"
+#include "rl/training_rounds.h"
 #include "rl/worker_pool.h"
 #include "sim/world/arena.h"
 #include "sim/policy/policy.h"
@@ -48,6 +52,13 @@ constexpr ConfigFlag kKeyFlags[] = {
     {"--entity-width", "entity_width", "W", "Entity networks: slot encoder width (default 32)"},
     {"--update-agents", "update_agents", "N", "Entity networks: agents per type per update, 0 = all (default)"},
     {"--train-every", "train_every", "T", "Env steps per update round for the projection (default 100)"},
+    {"--algo", "algo", "A",
+     "maddpg (default: Rainbow-MADDPG updates/s) or mappo (env steps/s of MAPPO training rounds beside "
+     "rollouts alone)"},
+    {"--envs", "envs", "E", "MAPPO: envs stepped side by side, one episode each per round (default 8)"},
+    {"--max-steps", "max_steps", "T", "MAPPO: steps per episode, the round's rollout length (default 500)"},
+    {"--ppo-epochs", "ppo_epochs", "N", "MAPPO: passes over the round's rollout (default 5)"},
+    {"--ppo-minibatches", "ppo_minibatches", "N", "MAPPO: minibatches per pass (default 2)"},
 };
 
 struct BenchTrainArgs {
@@ -111,9 +122,8 @@ double run_peer(const std::string& dims_o, const std::string& dims_a, int batch)
   return rc == 0 ? best : 0;
 }
 
-// The config keys the benchmark reads, from its flags, range-checked as `train` checks them.
-rl::TrainConfig bench_config(const BenchTrainArgs& a) {
-  rl::TrainConfig cfg;
+// The config keys the benchmark reads, from its flags over `cfg`, range-checked as `train` checks them.
+rl::TrainConfig bench_config(const BenchTrainArgs& a, rl::TrainConfig cfg = {}) {
   try {
     a.flags->apply(cfg);
     rl::validate_config(cfg);
@@ -123,12 +133,130 @@ rl::TrainConfig bench_config(const BenchTrainArgs& a) {
   return cfg;
 }
 
+// Red's learner as the rounds call it, with its end_round() (MAPPO: GAE and the
+// PPO epochs) timed, or left out for the rounds of rollouts alone.
+class TimedRoundEnd final : public rl::Learner {
+ public:
+  explicit TimedRoundEnd(rl::Learner& inner) : l_(inner) {}
+  bool train = true;
+  double end_round_s = 0;  // of the last round
+
+  int team() const override { return l_.team(); }
+  const rl::TeamSpec& spec() const override { return l_.spec(); }
+  void begin_round(double progress) override {
+    end_round_s = 0;
+    l_.begin_round(progress);
+  }
+  void begin_episode(int env, const sim::Arena& arena, uint64_t seed) override { l_.begin_episode(env, arena, seed); }
+  void observe(int env, const sim::Arena& arena, bool final) override { l_.observe(env, arena, final); }
+  void act(std::span<const int> active, const rl::RolloutTasks& tasks, std::span<sim::UavAction> actions) override {
+    l_.act(active, tasks, actions);
+  }
+  void before_step(int env, const sim::Arena& arena) override { l_.before_step(env, arena); }
+  void add_transition(int env, const sim::Arena& arena) override { l_.add_transition(env, arena); }
+  void end_episode(int env, const sim::Arena& arena) override { l_.end_episode(env, arena); }
+  int64_t update_every() const override { return l_.update_every(); }
+  void update() override { l_.update(); }
+  void end_round() override {
+    if (!train) return;
+    const auto t0 = std::chrono::steady_clock::now();
+    l_.end_round();
+    end_round_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  rl::LearnerLosses round_losses() const override { return l_.round_losses(); }
+  int64_t updates() const override { return l_.updates(); }
+  int64_t transitions_stored() const override { return l_.transitions_stored(); }
+  void save_spec(rl::SafetensorsWriter& w) const override { l_.save_spec(w); }
+  void check_spec(const rl::SafetensorsFile& f, const std::string& path) const override { l_.check_spec(f, path); }
+  size_t buffer_bytes() const override { return l_.buffer_bytes(); }
+  size_t full_buffer_bytes() const override { return l_.full_buffer_bytes(); }
+  void save(rl::SafetensorsWriter& w, bool with_buffer) const override { l_.save(w, with_buffer); }
+  void load(const rl::SafetensorsFile& f, bool with_buffer) override { l_.load(f, with_buffer); }
+
+ private:
+  rl::Learner& l_;
+};
+
+std::string load_average() {
+  std::ifstream in("/proc/loadavg");
+  std::string one, five, fifteen;
+  in >> one >> five >> fifteen;
+  return one + " " + five + " " + fifteen;
+}
+
+// MAPPO: training rounds as `train --set algo=mappo` runs them (rl/training_rounds.h:
+// the same envs, learner, blue side and rollout; end_round() = GAE and the PPO
+// epochs, rl/mappo_learner.h), each followed by a round of rollouts alone (the same
+// learner acting, its end_round() left out), so both medians see the same load.
+void run_bench_train_mappo(const BenchTrainArgs& a, const sim::Scenario& s) {
+  rl::TrainConfig defaults;
+  defaults.algo = rl::Algorithm::Mappo;
+  defaults.arch = rl::Architecture::Entity;
+  defaults.residual = rl::Residual::None;
+  defaults.bc_episodes = 0;
+  defaults.envs = 8;
+  defaults.max_steps = 500;
+  rl::TrainConfig cfg = bench_config(a, defaults);
+  cfg.episodes = std::max(cfg.episodes, (a.repeats * 2 + 1) * cfg.envs);
+  std::unique_ptr<rl::TrainingRounds> rounds;
+  try {
+    rounds = std::make_unique<rl::TrainingRounds>(s, cfg);
+  } catch (const rl::ConfigError& e) {
+    throw CliError(std::string("bench train: ") + e.what(), 2);
+  }
+  TimedRoundEnd red(*rounds->red);
+  rounds->learners.front() = &red;
+  const auto* nets = rounds->red->actor_networks();
+  std::printf("bench train --algo mappo: %s (%d v %d), %d learning agents, entity networks (%zu unit types), "
+              "%d threads, load average %s\n",
+              s.name.c_str(), s.red.size, s.blue.size, nets->num_agents(), nets->network_groups().size(), cfg.threads,
+              load_average().c_str());
+  std::printf("  round: %d envs x one episode of up to %d steps; PPO %d epochs x %d minibatches; blue %s\n", cfg.envs,
+              cfg.max_steps, cfg.ppo_epochs, cfg.ppo_minibatches, cfg.blue.c_str());
+  std::fflush(stdout);
+  rl::RunCounters counters;
+  // One round of env steps per wall-clock second; the first round warms pages and caches.
+  auto round = [&](bool train, double* update_s) {
+    red.train = train;
+    const int64_t steps0 = counters.env_steps;
+    const auto t0 = std::chrono::steady_clock::now();
+    rounds->play_round(cfg.envs, cfg.episodes, counters);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    counters.episodes_done += cfg.envs;
+    if (update_s) *update_s = red.end_round_s / wall;
+    return double(counters.env_steps - steps0) / wall;
+  };
+  round(true, nullptr);
+  std::vector<double> trained, alone, update_share;
+  for (int r = 0; r < a.repeats; ++r) {
+    double share = 0;
+    trained.push_back(round(true, &share));
+    update_share.push_back(share);
+    alone.push_back(round(false, nullptr));
+  }
+  const double t = median(trained), b = median(alone);
+  std::printf("  env steps/s while training (rollouts + PPO update): %.0f  (median of %d rounds; the update %.0f %% "
+              "of a round)\n",
+              t, a.repeats, 100.0 * median(update_share));
+  std::printf("  env steps/s of rollouts alone (same policy acting, no update): %.0f  (median of %d rounds)\n", b,
+              a.repeats);
+  std::printf("  training / rollouts alone: %.2f\n", b > 0 ? t / b : 0.0);
+  std::printf("  peak RSS %.1f MB\n", peak_rss_mb());
+}
+
 void run_bench_train(const BenchTrainArgs& a) {
   std::string path = a.scenario.empty() ? std::string(SKYISLE_SOURCE_DIR) + "/scenarios/" + std::to_string(a.agents) +
                                               "v" + std::to_string(a.agents) + "_rectangle.json"
                                         : a.scenario;
   sim::Scenario s = load_scenario_or_throw(path);
   if (a.repeats < 1 || a.updates < 1) throw CliError("bench train: --repeat and --updates must be >= 1", 2);
+  rl::TrainConfig given;  // which algorithm: each has its own defaults below the flags
+  try {
+    a.flags->apply(given);
+  } catch (const rl::ConfigError& e) {
+    throw CliError(std::string("bench train: ") + e.what(), 2);
+  }
+  if (given.algo == rl::Algorithm::Mappo) return run_bench_train_mappo(a, s);
   const rl::TrainConfig cfg = bench_config(a);
   const int batch_size = cfg.batch_size, threads = cfg.threads;
   sim::Arena arena(s);
@@ -254,8 +382,12 @@ void run_bench_train(const BenchTrainArgs& a) {
 
 void add_bench_train_command(CLI::App& bench, CommandResult&) {
   auto a = std::make_shared<BenchTrainArgs>();
-  CLI::App* c = bench.add_subcommand("train", "MADDPG update throughput and GFLOP/s beside an SGEMM peak, rollout speed, memory (README: Performance)");
-  c->footer("Example: skyisle bench train --agents 7 --batch 256 --peer");
+  CLI::App* c = bench.add_subcommand(
+      "train",
+      "MADDPG update throughput and GFLOP/s beside an SGEMM peak, rollout speed, memory; --algo mappo: env steps/s "
+      "of MAPPO training rounds beside rollouts alone (README: Performance)");
+  c->footer("Examples: skyisle bench train --agents 7 --batch 256 --peer\n"
+            "          skyisle bench train --algo mappo --envs 8 --max-steps 500 --ppo-epochs 5 --ppo-minibatches 2");
   c->add_option("--agents", a->agents, "Team size N of the N v N rectangle scenario (default 7)");
   c->add_option("--scenario", a->scenario, "Scenario file instead of --agents");
   c->add_option("--repeat", a->repeats, "Repeats for the medians (default 5)");

@@ -40,11 +40,15 @@ class ConfigFlags {
   }
 
   // Sets the key of every flag given on `cfg` (throws rl::ConfigError naming the
-  // key); appends those keys to `keys` when it is not null.
+  // flag and the key); appends those keys to `keys` when it is not null.
   void apply(rl::TrainConfig& cfg, std::vector<std::string>* keys = nullptr) const {
     for (size_t i = 0; i < rows_.size(); ++i)
       if (options_[i]->count()) {
-        rl::set_value(cfg, rows_[i].key, values_[i]);
+        try {
+          rl::set_value(cfg, rows_[i].key, values_[i]);
+        } catch (const rl::ConfigError& e) {
+          throw rl::ConfigError(std::string(rows_[i].flag) + ": " + e.what());
+        }
         if (keys) keys->emplace_back(rows_[i].key);
       }
   }

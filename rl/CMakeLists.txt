@@ -41,6 +41,7 @@ set(RL_TRAINER_SOURCES
   league_opponent.cpp
   validation.cpp
   rollout.cpp
+  training_rounds.cpp
   run_state.cpp
   run_folder.cpp
   trainer.cpp

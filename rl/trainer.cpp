@@ -2,10 +2,12 @@
 // guarantee), wiring the pieces that each hold one concept:
 //   rl/memory_plan.h     buffer_size = 0 resolved, and the memory refusal, before anything big
 //   rl/learner.h         what a learning side gives the loop; red's is
-//   rl/maddpg_learner.h  Rainbow-MADDPG (its warm start: rl/warm_start.h)
+//   rl/maddpg_learner.h  Rainbow-MADDPG (its warm start: rl/warm_start.h) or
+//   rl/mappo_learner.h   MAPPO
 //   rl/opponents.h       the blue side: scripted, curriculum, self-play, frozen, co-trained
 //   rl/league_opponent.h the blue side of a league run (rl/league.h: PFSP, Elo)
 //   rl/validation.h      validation battles and the best checkpoint
+//   rl/training_rounds.h the run's scenario, pool, envs, learners and blue side, and a round over them
 //   rl/rollout.h         one round of episodes over the VecEnv
 //   rl/run_state.h       what a checkpoint holds, saved and loaded
 //   rl/run_folder.h      config.json, metrics.csv, summary.json, checkpoints/ and latest
@@ -19,11 +21,10 @@
 
 #include "rl/checkpoint.h"
 #include "rl/league_opponent.h"
-#include "rl/maddpg_learner.h"
-#include "rl/mappo_learner.h"
 #include "rl/memory_plan.h"
 #include "rl/opponents.h"
 #include "rl/rollout.h"
+#include "rl/training_rounds.h"
 #include "rl/run_folder.h"
 #include "rl/run_state.h"
 #include "rl/validation.h"
@@ -33,26 +34,6 @@
 namespace skyisle::rl {
 
 namespace {
-
-sim::RewardAllocation allocation_for(const TrainConfig& c, sim::RewardAllocation scenario_alloc) {
-  switch (c.reward_allocation) {
-    case AllocationChoice::Individual: return sim::RewardAllocation::Individual;
-    case AllocationChoice::Team: return sim::RewardAllocation::Team;
-    case AllocationChoice::Dynamic: return sim::RewardAllocation::Dynamic;
-    case AllocationChoice::Auto:
-      if (c.uses_bc()) return sim::RewardAllocation::Dynamic;  // rainbow: paper 2.1.3
-      return scenario_alloc;
-    case AllocationChoice::Scenario: return scenario_alloc;
-  }
-  return scenario_alloc;
-}
-
-// The learner of the config's variant (rl/learner.h): every variant of the paper
-// is Rainbow-MADDPG with some parts on; a new algorithm is one more branch here.
-std::unique_ptr<Learner> make_red_learner(const TrainConfig& cfg, const sim::Arena& arena, WorkerPool* pool) {
-  if (cfg.algo == Algorithm::Mappo) return std::make_unique<MappoLearner>(cfg, 0, 101, arena, pool);
-  return std::make_unique<MaddpgLearner>(cfg, 0, cfg.variant, 101, arena, pool, residual_expert(cfg));
-}
 
 using Clock = std::chrono::steady_clock;
 
@@ -69,48 +50,26 @@ struct Session {
 }  // namespace
 
 struct Trainer::Impl {
-  sim::Scenario scenario;
   TrainConfig cfg;
   RunFolder folder;
-  std::unique_ptr<WorkerPool> pool;
-  // The rollout envs: a round starts episode episodes_done + k in env k with
-  // its own seed and runs until all of them ended.
-  std::unique_ptr<sim::VecEnv> envs;
-  std::unique_ptr<Learner> red;
-  BlueSide blue;
-  std::vector<Learner*> learners;  // red, then a learning blue: the checkpoint's order
-  std::unique_ptr<Rollout> rollout;
+  // The rounds' pieces (rl/training_rounds.h), under the names the loop uses.
+  TrainingRounds rounds;
+  sim::Scenario& scenario = rounds.scenario;
+  std::unique_ptr<Learner>& red = rounds.red;
+  BlueSide& blue = rounds.blue;
+  std::vector<Learner*>& learners = rounds.learners;
+  std::unique_ptr<Rollout>& rollout = rounds.rollout;
   std::unique_ptr<Validator> validator;  // validate_every > 0
   BestValidation best;
   RunCounters counters;
   bool bit_exact = true, resumed = false;
   std::string last_ckpt;
-  std::string memory_line;  // the estimate of check_memory(), printed when the run starts
   RecentEpisodes recent;
   int stop_after = -1;
   const std::atomic<bool>* stop_flag = nullptr;
 
   Impl(const sim::Scenario& s, const TrainConfig& c, std::filesystem::path dir)
-      : scenario(s), cfg(c), folder(std::move(dir)) {
-    validate_config(cfg);
-    scenario.max_steps = cfg.max_steps;
-    scenario.rewards.allocation = allocation_for(cfg, s.rewards.allocation);
-    // Potential-based shaping is policy-invariant only with the learner's own
-    // discount (Ng, Harada & Russell 1999): the run's gamma replaces the file's.
-    scenario.rewards.shaping_gamma = cfg.gamma;
-    pool = std::make_unique<WorkerPool>(cfg.threads);
-    // Below 8 envs a pool hand-off per step costs more than it saves: the envs
-    // step on the caller's thread and the pool serves the updates.
-    envs = std::make_unique<sim::VecEnv>(scenario, cfg.envs, cfg.seed, *pool,
-                                         sim::VecEnvOptions{sim::Episodes::ByCaller, cfg.envs >= 8 ? 0 : 1});
-    const sim::Arena& arena = envs->arena(0);
-    resolve_buffer_size(cfg, arena, residual_expert(cfg));
-    memory_line = check_memory(cfg, arena, residual_expert(cfg));
-    red = make_red_learner(cfg, arena, pool.get());
-    blue = make_blue_side(cfg, *red, arena, pool.get());
-    learners.push_back(red.get());
-    if (blue.learner) learners.push_back(blue.learner.get());
-    rollout = std::make_unique<Rollout>(*envs, RolloutTasks{pool.get(), cfg.envs >= 8});
+      : cfg(c), folder(std::move(dir)), rounds(s, cfg) {
     if (cfg.validate_every > 0) validator = std::make_unique<Validator>(scenario, cfg, *red);
   }
 
@@ -211,14 +170,6 @@ struct Trainer::Impl {
     ws.demo_blue = blue.opponent ? blue.opponent->demo_blue() : "rule";
     red->warm_start(ws, msg);
     if (cfg.bc_checkpoint == 1 && cfg.uses_bc()) save_checkpoint();  // episode 0: BC only
-  }
-
-  // Episodes [episodes_done, episodes_done + R) in envs 0..R-1.
-  void play_round(int R) {
-    const double progress = double(counters.episodes_done) / double(cfg.episodes);
-    if (blue.opponent) blue.opponent->begin_round(counters.episodes_done);
-    for (Learner* l : learners) l->begin_round(progress);
-    rollout->run_round(R, counters.episodes_done, cfg.seed, learners, blue.opponent.get(), counters);
   }
 
   // The round's metrics.csv rows and progress callbacks.
@@ -342,7 +293,7 @@ void Trainer::stop_when(const std::atomic<bool>* flag) { impl_->stop_flag = flag
 
 TrainSummary Trainer::run(bool resume, const EpisodeCallback& on_episode, const MessageCallback& on_message) {
   Impl& t = *impl_;
-  if (on_message && !t.memory_line.empty()) on_message(t.memory_line);
+  if (on_message && !t.rounds.memory_line.empty()) on_message(t.rounds.memory_line);
   if (on_message) on_message(t.checkpoint_line());
   t.folder.create();
   if (resume)
@@ -360,7 +311,7 @@ TrainSummary Trainer::run(bool resume, const EpisodeCallback& on_episode, const 
     MetricsAppender csv(t.folder);
     while (t.counters.episodes_done < t.cfg.episodes) {
       const int R = std::min(t.cfg.envs, t.cfg.episodes - t.counters.episodes_done);
-      t.play_round(R);
+      t.rounds.play_round(R, t.cfg.episodes, t.counters);
       t.report_round(R, s, csv, on_episode);
       t.counters.episodes_done += R;
       t.validate_when_due(s);
