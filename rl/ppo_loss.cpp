@@ -36,30 +36,48 @@ AdvantageStats advantage_stats(const float* adv, int64_t n) {
   return s;
 }
 
-double hybrid_log_prob(const HeadLayout& h, const float* raw, const float* log_std, const float* u,
-                       const int32_t* choice) {
+namespace {
+
+// log pi of one row (u [K], choice [D]) under raw [A] and log_std [K], keeping
+// each present head's softmax in p (head d at p + heads[d].offset - first offset,
+// i.e. packed in layout order): ppo_loss reads the same probabilities again.
+double log_prob_keeping_softmax(const HeadLayout& h, const float* raw, const float* log_std, const float* u,
+                                const int32_t* choice, double* p) {
   double lp = 0;
   for (int c = 0; c < h.continuous; ++c) {
     const double z = (double(u[c]) - raw[c]) / std::exp(double(log_std[c]));
     lp += -0.5 * z * z - log_std[c] - kHalfLog2Pi;
   }
-  double p[kMaxHead];
   for (int d = 0; d < h.num_discrete; ++d) {
     const HeadBlock& b = h.discrete[size_t(d)];
     const double lse = softmax(raw + b.offset, b.size, p);
     lp += double(raw[b.offset + choice[d]]) - lse;
+    p += b.size;
   }
   return lp;
 }
 
+// Room for every discrete head's probabilities of one row.
+constexpr int kMaxHeads = kPpoDiscreteSlots * kMaxHead;
+
+}  // namespace
+
+double hybrid_log_prob(const HeadLayout& h, const float* raw, const float* log_std, const float* u,
+                       const int32_t* choice) {
+  double p[kMaxHeads];
+  return log_prob_keeping_softmax(h, raw, log_std, u, choice, p);
+}
+
+// The sum runs as hybrid_log_prob's (continuous terms, then the heads in order),
+// with each head's log-sum-exp from the softmax the sample was drawn from.
 double sample_hybrid(const HeadLayout& h, const float* raw, const float* log_std, sim::Rng& rng, float* u,
                      int32_t* choice) {
   for (int c = 0; c < h.continuous; ++c) u[c] = raw[c] + std::exp(log_std[c]) * rng.normal();
-  double p[kMaxHead];
+  double p[kMaxHead], lse[kPpoDiscreteSlots];
   for (int d = 0; d < kPpoDiscreteSlots; ++d) choice[d] = -1;
   for (int d = 0; d < h.num_discrete; ++d) {
     const HeadBlock& b = h.discrete[size_t(d)];
-    softmax(raw + b.offset, b.size, p);
+    lse[d] = softmax(raw + b.offset, b.size, p);
     const double x = rng.uniform_double();
     double acc = 0;
     int j = 0;
@@ -67,7 +85,13 @@ double sample_hybrid(const HeadLayout& h, const float* raw, const float* log_std
       if (x < (acc += p[j])) break;
     choice[d] = j;
   }
-  return hybrid_log_prob(h, raw, log_std, u, choice);
+  double lp = 0;
+  for (int c = 0; c < h.continuous; ++c) {
+    const double z = (double(u[c]) - raw[c]) / std::exp(double(log_std[c]));
+    lp += -0.5 * z * z - log_std[c] - kHalfLog2Pi;
+  }
+  for (int d = 0; d < h.num_discrete; ++d) lp += double(raw[h.discrete[size_t(d)].offset + choice[d]]) - lse[d];
+  return lp;
 }
 
 void hybrid_action_vector(const HeadLayout& h, const float* u, const int32_t* choice, float* av) {
@@ -81,13 +105,13 @@ double ppo_loss(const HeadLayout& h, const PpoLossConfig& cfg, const PpoRows& r,
   const int A = h.size, K = h.continuous;
   const double eps = cfg.clip, inv_std = 1.0 / (adv.std + 1e-8);
   double total = 0;
-  double p[kMaxHead];
+  double probs[kMaxHeads], logs[kMaxHead];
   double gls[8] = {0, 0, 0, 0, 0, 0, 0, 0};  // d/d log_std, K <= 8
   for (int b = 0; b < r.B; ++b) {
     const float* x = r.raw + size_t(b) * A;
     float* dx = d_raw + size_t(b) * A;
     const int32_t* ch = r.choice + size_t(b) * kPpoDiscreteSlots;
-    const double lp = hybrid_log_prob(h, x, r.log_std, r.u + size_t(b) * K, ch);
+    const double lp = log_prob_keeping_softmax(h, x, r.log_std, r.u + size_t(b) * K, ch, probs);
     const double ratio = std::exp(lp - r.old_logp[b]);
     const double a = (r.adv[b] - adv.mean) * inv_std;
     const double unclipped = ratio * a, clipped = std::clamp(ratio, 1.0 - eps, 1.0 + eps) * a;
@@ -103,15 +127,16 @@ double ppo_loss(const HeadLayout& h, const PpoLossConfig& cfg, const PpoRows& r,
       dx[c] = float(scale * g_lp * z / s);
       gls[c] += scale * (g_lp * (z * z - 1.0) - cfg.entropy_coef);
     }
-    for (int d = 0; d < h.num_discrete; ++d) {
+    const double* p = probs;
+    for (int d = 0; d < h.num_discrete; p += h.discrete[size_t(d)].size, ++d) {
       const HeadBlock& hb = h.discrete[size_t(d)];
-      softmax(x + hb.offset, hb.size, p);
+      for (int j = 0; j < hb.size; ++j) logs[j] = p[j] > 0 ? std::log(p[j]) : 0.0;
       double hd = 0;
       for (int j = 0; j < hb.size; ++j)
-        if (p[j] > 0) hd -= p[j] * std::log(p[j]);
+        if (p[j] > 0) hd -= p[j] * logs[j];
       ent += hd;
       for (int j = 0; j < hb.size; ++j) {
-        const double lpj = p[j] > 0 ? std::log(p[j]) : 0.0;
+        const double lpj = logs[j];
         const double dH = -p[j] * (lpj + hd);  // dH/dl_j
         const double dlp = (j == ch[d] ? 1.0 : 0.0) - p[j];
         dx[hb.offset + j] = float(scale * (g_lp * dlp - cfg.entropy_coef * dH));
