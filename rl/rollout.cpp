@@ -47,15 +47,14 @@ void Rollout::run_round(int R, int first_episode, uint64_t seed, std::span<Learn
     });
     for (Learner* l : learners) l->act(active_list_, tasks_, actions_);
     if (blue) blue->act(active_list_, tasks_, actions_);
+    // Per env, one task from the scripted commands to the final observations:
+    // every part reads and writes env k only, so one hand-off serves them all.
     tasks_.run(n, [&](int j) {
       const int k = active_list_[size_t(j)];
       std::span<sim::UavAction> all(actions_.data() + size_t(k) * U, size_t(U));
       if (blue) blue->act_env(k, envs_.arena(k), all.subspan(size_t(NR)));
       for (Learner* l : learners) l->before_step(k, envs_.arena(k));
-    });
-    envs_.step(actions_);
-    tasks_.run(n, [&](int j) {
-      const int k = active_list_[size_t(j)];
+      envs_.step_env(k, all);
       if (envs_.arena(k).state().done()) {
         for (Learner* l : learners) l->observe(k, envs_.arena(k), true);
         if (blue) blue->observe(k, envs_.arena(k), true);

@@ -439,6 +439,16 @@ void VecEnv::step(std::span<const UavAction> actions) {
   });
 }
 
+void VecEnv::step_env(int k, std::span<const UavAction> actions) {
+  Impl& m = *impl_;
+  if (k < 0 || k >= m.E())
+    throw std::out_of_range("VecEnv::step_env: env " + std::to_string(k) + " of " + std::to_string(m.E()));
+  if (actions.size() < size_t(m.n_uavs))
+    throw std::invalid_argument("VecEnv::step_env: " + std::to_string(actions.size()) + " actions, need " +
+                                std::to_string(m.n_uavs));
+  m.step_env(k, actions.first(size_t(m.n_uavs)));
+}
+
 void VecEnv::run_steps_impl(int steps, ActFn act, void* act_ctx, AfterFn after, void* after_ctx) {
   if (steps <= 0) return;
   Impl& m = *impl_;

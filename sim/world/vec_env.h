@@ -104,6 +104,10 @@ class VecEnv {
   // episode's observation, or (ByCaller) stays as it ended, idle, its arena
   // holding the final state. Idle envs' actions are ignored.
   void step(std::span<const UavAction> actions);
+  // The same for env k alone (actions: its num_uavs commands), on the caller's
+  // thread: for a caller that runs its own per-env work around the step in one
+  // parallel loop (rl/rollout.cpp). Distinct envs may step concurrently.
+  void step_env(int k, std::span<const UavAction> actions);
 
   // Steps every env `steps` times with one hand-off to the workers. Before
   // each step of env k, act(k, i, out) fills out (num_uavs actions, zeroed);
