@@ -386,8 +386,8 @@ void add_bench_train_command(CLI::App& bench, CommandResult&) {
       "train",
       "MADDPG update throughput and GFLOP/s beside an SGEMM peak, rollout speed, memory; --algo mappo: env steps/s "
       "of MAPPO training rounds beside rollouts alone (README: Performance)");
-  c->footer("Examples: skyisle bench train --agents 7 --batch 256 --peer\n"
-            "          skyisle bench train --algo mappo --envs 8 --max-steps 500 --ppo-epochs 5 --ppo-minibatches 2");
+  c->footer("Example: skyisle bench train --agents 7 --batch 256 --peer\n"
+            "         skyisle bench train --algo mappo --envs 8 --max-steps 500 --ppo-epochs 5 --ppo-minibatches 2");
   c->add_option("--agents", a->agents, "Team size N of the N v N rectangle scenario (default 7)");
   c->add_option("--scenario", a->scenario, "Scenario file instead of --agents");
   c->add_option("--repeat", a->repeats, "Repeats for the medians (default 5)");

@@ -28,6 +28,11 @@ if(TARGET skyisle)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_render_cli_test.sh $<TARGET_FILE:skyisle> ${CMAKE_SOURCE_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/bench_render)
   set_tests_properties(cli_bench_render PROPERTIES TIMEOUT 120)
+  # `bench train --algo mappo` prints its two figures, tiny; a bad --algo is refused (tests/cli/bench_train_cli_test.sh).
+  add_test(NAME cli_bench_train_mappo
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_train_cli_test.sh $<TARGET_FILE:skyisle> ${CMAKE_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/bench_train)
+  set_tests_properties(cli_bench_train_mappo PROPERTIES TIMEOUT 120)
   # The editor opens, draws, edits and closes every scenario the JSON reader
   # accepts, however out of range, at every window size (tests/cli/editor_extremes_test.sh).
   add_test(NAME cli_editor_extremes
