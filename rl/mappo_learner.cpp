@@ -295,10 +295,7 @@ void MappoLearner::end_round() {
       }
     }
   };
-  if (pool_ && N_ > 1)
-    pool_->parallel_for(N_, value_task);
-  else
-    for (int i = 0; i < N_; ++i) value_task(i);
+  run_tasks(pool_, N_, value_task);
   GaeInput in;
   in.T = T_;
   in.C = E_ * N_;
@@ -346,10 +343,7 @@ void MappoLearner::end_round() {
         const int live_rows = types_[size_t(group_of_[size_t(i)])].live_rows;
         train_agent(i, order_.data() + b0, b1 - b0, live_rows > 0 ? 1.0f / float(live_rows) : 0.0f);
       };
-      if (pool_ && N_ > 1)
-        pool_->parallel_for(N_, task);
-      else
-        for (int i = 0; i < N_; ++i) task(i);
+      run_tasks(pool_, N_, task);
       for (int g = 0; g < G; ++g) step_group(g);
       for (const TypeState& ts : types_) {
         ploss_ += ts.stats.policy / G;

@@ -35,7 +35,7 @@ struct RolloutTasks {
   template <typename F>
   void run(int n, F&& f) const {
     if (parallel) {
-      pool->parallel_for(n, f);
+      run_tasks(pool, n, f);
     } else {
       for (int t = 0; t < n; ++t) f(t);
     }

@@ -1,6 +1,8 @@
 // rl/training_rounds.cpp — see training_rounds.h.
 #include "rl/training_rounds.h"
 
+#include <algorithm>
+
 #include "rl/maddpg_learner.h"
 #include "rl/mappo_learner.h"
 #include "rl/memory_plan.h"
@@ -36,7 +38,11 @@ TrainingRounds::TrainingRounds(const sim::Scenario& s, TrainConfig& cfg) : scena
   // Potential-based shaping is policy-invariant only with the learner's own
   // discount (Ng, Harada & Russell 1999): the run's gamma replaces the file's.
   scenario.rewards.shaping_gamma = cfg.gamma;
-  pool = std::make_unique<WorkerPool>(cfg.threads);
+  // Claims for a stealable job of one task per env or per unit (rl/worker_pool.h
+  // run_tasks: the rollout's per-env tasks, MAPPO's per-agent tasks).
+  sim::WorkerPoolOptions po;
+  po.steal_capacity = std::max(cfg.envs, s.red.size + s.blue.size);
+  pool = std::make_unique<WorkerPool>(cfg.threads, po);
   // Below 8 envs a pool hand-off per step costs more than it saves: the envs
   // step on the caller's thread and the pool serves the updates.
   envs = std::make_unique<sim::VecEnv>(scenario, cfg.envs, cfg.seed, *pool,

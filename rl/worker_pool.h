@@ -8,4 +8,21 @@ namespace skyisle::rl {
 
 using WorkerPool = sim::WorkerPool;
 
+// Runs f(t) for t in [0, n): on the caller's thread without a pool, as a
+// stealable job when the pool has claims for n tasks (whichever thread is free
+// takes a task nobody started, so a worker descheduled on a loaded machine never
+// holds the job up, and tasks of unequal cost balance), else parallel_for. The
+// tasks must write disjoint memory and not depend on the thread that runs them:
+// the results are then the same for any thread count and schedule.
+template <typename F>
+void run_tasks(WorkerPool* pool, int n, F&& f) {
+  if (!pool || pool->size() == 1 || n <= 1) {
+    for (int t = 0; t < n; ++t) f(t);
+  } else if (n <= pool->steal_capacity()) {
+    pool->for_each_task_stealing(n, pool->size(), f);
+  } else {
+    pool->parallel_for(n, f);
+  }
+}
+
 }  // namespace skyisle::rl

@@ -51,6 +51,8 @@ class WorkerPool {
   WorkerPool& operator=(const WorkerPool&) = delete;
 
   int size() const { return threads_; }
+  // Most tasks for_each_task_stealing takes (WorkerPoolOptions::steal_capacity).
+  int steal_capacity() const { return steal_capacity_; }
 
   // Runs f(task) for task in [0, n); returns when all are done. The first
   // exception thrown by a task is rethrown here (after every worker finished).
