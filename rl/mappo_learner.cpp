@@ -67,25 +67,17 @@ MappoLearner::MappoLearner(const TrainConfig& cfg, int team, uint64_t salt, cons
     AdamConfig lc = ac;
     lc.clip = ClipMode::None;  // two floats: the networks' clip does not concern them
     ts.opt = Adam(size_t(K_), lc);
-    ts.obs.assign(size_t(max_b_) * size_t(a.obs_dim), 0.0f);
-    ts.action.assign(size_t(a.action_dim()), 0.0f);
-  }
-  work_.resize(size_t(N_));
-  for (int i = 0; i < N_; ++i) {
-    const AgentSpec& a = spec.agents[size_t(i)];
-    AgentWork& w = work_[size_t(i)];
     const size_t B = size_t(max_b_);
-    w.obs.assign(B * size_t(a.obs_dim), 0.0f);
-    w.rows.assign(B * size_t(D_), 0.0f);  // the action columns stay 0: V(s) reads no action
-    w.d_raw.assign(B * size_t(a.action_dim()), 0.0f);
-    w.d_value.assign(B, 0.0f);
-    w.u.assign(B * size_t(K_), 0.0f);
-    w.choice.assign(B * kPpoDiscreteSlots, 0);
-    w.logp.assign(B, 0.0f);
-    w.adv.assign(B, 0.0f);
-    w.vold.assign(B, 0.0f);
-    w.target.assign(B, 0.0f);
-    w.d_log_std.assign(size_t(K_), 0.0f);
+    ts.obs.assign(B * size_t(a.obs_dim), 0.0f);
+    ts.rows.assign(B * size_t(D_), 0.0f);  // the action columns stay 0: V(s) reads no action
+    ts.d_raw.assign(B * size_t(a.action_dim()), 0.0f);
+    ts.d_value.assign(B, 0.0f);
+    ts.u.assign(B * size_t(K_), 0.0f);
+    ts.choice.assign(B * kPpoDiscreteSlots, 0);
+    ts.logp.assign(B, 0.0f);
+    ts.adv.assign(B, 0.0f);
+    ts.vold.assign(B, 0.0f);
+    ts.target.assign(B, 0.0f);
   }
   const size_t S = size_t(T_) * size_t(E_), SN = S * size_t(N_);
   rows_.assign(S * size_t(RO_), 0.0f);
@@ -140,7 +132,7 @@ void MappoLearner::act(std::span<const int> active, const RolloutTasks& tasks, s
     const int rep = grp.front();
     const int O = spec.agents[size_t(rep)].obs_dim, A = spec.agents[size_t(rep)].action_dim();
     const int rows = int(grp.size()) * n;  // row r: agent grp[r / n] in active env r % n
-    float* av = ts.action.data();
+    float* av = ts.d_raw.data();           // one action vector (d_raw is free while acting)
     for (int r0 = 0; r0 < rows; r0 += max_b_) {
       const int b = std::min(max_b_, rows - r0);
       for (int r = 0; r < b; ++r) {
@@ -183,75 +175,62 @@ void MappoLearner::add_transition(int env, const sim::Arena& arena) {
 
 // ---------- training ----------
 
-void MappoLearner::train_agent(int i, const int32_t* steps, int count, float scale) {
-  AgentWork& w = work_[size_t(i)];
-  const TypeState& ts = types_[size_t(group_of_[size_t(i)])];
-  const TeamSpec& spec = side_.spec();
-  const int O = spec.agents[size_t(i)].obs_dim;
-  const HeadLayout& h = spec.heads[size_t(i)];
-  const int off = side_.obs_offsets()[size_t(i)];
-  Network& actor = *nets_->nets(i).actor;
-  Network& critic = *nets_->nets(i).critic;
-  actor.zero_grad();
-  critic.zero_grad();
-  std::fill(w.d_log_std.begin(), w.d_log_std.end(), 0.0f);
-  w.stats = PpoLossStats{};
-  if (ts.live_rows == 0) return;
-  for (int c0 = 0; c0 < count;) {
-    int b = 0;  // the next max_batch live rows of agent i
-    for (; c0 < count && b < max_b_; ++c0) {
-      if (!live(steps[c0], i)) continue;
-      const int r = b++;
-      const size_t s = size_t(steps[c0]), c = s * size_t(N_) + size_t(i);
-      const float* row = rows_.data() + s * size_t(RO_);
-      std::copy_n(row + off, O, w.obs.data() + size_t(r) * O);
-      std::copy_n(row, RO_, w.rows.data() + size_t(r) * D_);
-      std::copy_n(u_.data() + c * size_t(K_), K_, w.u.data() + size_t(r) * K_);
-      std::copy_n(choice_.data() + c * kPpoDiscreteSlots, kPpoDiscreteSlots,
-                  w.choice.data() + size_t(r) * kPpoDiscreteSlots);
-      w.logp[size_t(r)] = logp_[c];
-      w.adv[size_t(r)] = adv_[c];
-      w.vold[size_t(r)] = vpred_[c];
-      w.target[size_t(r)] = target_[c];
-    }
-    if (b == 0) break;
-    // MAPPO has no residual actors (validate_config), so the actor's output is
-    // what Maddpg::actor_forward would return.
-    const float* raw = actor.forward(w.obs.data(), b);
-    const float* v = critic.forward(w.rows.data(), b);
-    PpoRows pr{b, raw, ts.log_std.data(), w.u.data(), w.choice.data(), w.logp.data(), w.adv.data(),
-               v, w.vold.data(), w.target.data()};
-    ppo_loss(h, loss_, pr, adv_stats_, scale, w.d_raw.data(), w.d_log_std.data(), w.d_value.data(), &w.stats);
-    actor.backward(w.d_raw.data(), b, true, false);
-    critic.backward(w.d_value.data(), b, true, false);
-  }
-}
-
-void MappoLearner::step_group(int g) {
-  TypeState& ts = types_[size_t(g)];
-  ts.stats = PpoLossStats{};
-  if (ts.live_rows == 0) return;
+void MappoLearner::train_group(int g, const int32_t* steps, int count, PpoLossStats& st) {
   const std::vector<int>& grp = nets_->network_groups()[size_t(g)];
+  TypeState& ts = types_[size_t(g)];
   const int rep = grp.front();
+  const TeamSpec& spec = side_.spec();
+  const int O = spec.agents[size_t(rep)].obs_dim;
   AgentNets& rn = nets_->nets(rep);
-  // The type's gradient: every agent's network objects hold its part.
-  const size_t PA = rn.actor->num_params(), PC = rn.critic->num_params();
-  float* ag = rn.actor->grads();
-  float* cg = rn.critic->grads();
+  rn.actor->zero_grad();
+  for (int i : grp) nets_->nets(i).critic->zero_grad();
   std::fill(ts.d_log_std.begin(), ts.d_log_std.end(), 0.0f);
+  // The mean over every live (agent of the type, step of the minibatch) row.
+  int live_rows = 0;
+  for (int i : grp)
+    for (int r = 0; r < count; ++r) live_rows += live(steps[r], i) ? 1 : 0;
+  if (live_rows == 0) return;
+  const float scale = 1.0f / float(live_rows);
   for (int i : grp) {
-    const AgentWork& w = work_[size_t(i)];
-    for (int k = 0; k < K_; ++k) ts.d_log_std[size_t(k)] += w.d_log_std[size_t(k)];
-    ts.stats.policy += w.stats.policy;
-    ts.stats.value += w.stats.value;
-    ts.stats.entropy += w.stats.entropy;
-    if (i == rep) continue;
-    const float* oa = nets_->nets(i).actor->grads();
-    for (size_t p = 0; p < PA; ++p) ag[p] += oa[p];
-    const float* oc = nets_->nets(i).critic->grads();
-    for (size_t p = 0; p < PC; ++p) cg[p] += oc[p];
+    const HeadLayout& h = spec.heads[size_t(i)];
+    const int off = side_.obs_offsets()[size_t(i)];
+    Network& critic = *nets_->nets(i).critic;
+    for (int c0 = 0; c0 < count;) {
+      int b = 0;  // the next max_batch live rows of agent i
+      for (; c0 < count && b < max_b_; ++c0) {
+        if (!live(steps[c0], i)) continue;
+        const int r = b++;
+        const size_t s = size_t(steps[c0]), c = s * size_t(N_) + size_t(i);
+        const float* row = rows_.data() + s * size_t(RO_);
+        std::copy_n(row + off, O, ts.obs.data() + size_t(r) * O);
+        std::copy_n(row, RO_, ts.rows.data() + size_t(r) * D_);
+        std::copy_n(u_.data() + c * size_t(K_), K_, ts.u.data() + size_t(r) * K_);
+        std::copy_n(choice_.data() + c * kPpoDiscreteSlots, kPpoDiscreteSlots,
+                    ts.choice.data() + size_t(r) * kPpoDiscreteSlots);
+        ts.logp[size_t(r)] = logp_[c];
+        ts.adv[size_t(r)] = adv_[c];
+        ts.vold[size_t(r)] = vpred_[c];
+        ts.target[size_t(r)] = target_[c];
+      }
+      if (b == 0) break;
+      const float* raw = nets_->actor_forward(rep, ts.obs.data(), b);
+      const float* v = critic.forward(ts.rows.data(), b);
+      PpoRows pr{b, raw, ts.log_std.data(), ts.u.data(), ts.choice.data(), ts.logp.data(), ts.adv.data(),
+                 v, ts.vold.data(), ts.target.data()};
+      ppo_loss(h, loss_, pr, adv_stats_, scale, ts.d_raw.data(), ts.d_log_std.data(), ts.d_value.data(), &st);
+      rn.actor->backward(ts.d_raw.data(), b, true, false);
+      critic.backward(ts.d_value.data(), b, true, false);
+    }
   }
-  rn.actor_opt.step(rn.actor->params(), ag);
+  // The type's value gradient: every agent's critic object holds its part.
+  const size_t P = rn.critic->num_params();
+  float* cg = rn.critic->grads();
+  for (int i : grp)
+    if (i != rep) {
+      const float* o = nets_->nets(i).critic->grads();
+      for (size_t p = 0; p < P; ++p) cg[p] += o[p];
+    }
+  rn.actor_opt.step(rn.actor->params(), rn.actor->grads());
   rn.critic_opt.step(rn.critic->params(), cg);
   ts.opt.step(ts.log_std.data(), ts.d_log_std.data());
   if (grp.size() > 1) nets_->share_from(rep);
@@ -281,21 +260,25 @@ void MappoLearner::end_round() {
   // V_i(s_t) of every stored step, batched over the round (the value networks do
   // not change during a rollout, so this is the value act() would have seen).
   const int G = int(types_.size());
-  auto value_task = [&](int i) {
-    AgentWork& w = work_[size_t(i)];
-    for (int s0 = 0; s0 < S; s0 += max_b_) {
-      const int b = std::min(max_b_, S - s0);
-      for (int r = 0; r < b; ++r)
-        std::copy_n(rows_.data() + size_t(order_[size_t(s0 + r)]) * size_t(RO_), RO_, w.rows.data() + size_t(r) * D_);
-      const float* v = values(i, w.rows.data(), b);
-      for (int r = 0; r < b; ++r) {
-        const size_t c = size_t(order_[size_t(s0 + r)]) * size_t(N_) + size_t(i);
-        vpred_[c] = v[r];
-        vden_[c] = float(vnorm_.denormalise(v[r]));
+  auto value_task = [&](int g) {
+    TypeState& ts = types_[size_t(g)];
+    for (int i : nets_->network_groups()[size_t(g)])
+      for (int s0 = 0; s0 < S; s0 += max_b_) {
+        const int b = std::min(max_b_, S - s0);
+        for (int r = 0; r < b; ++r)
+          std::copy_n(rows_.data() + size_t(order_[size_t(s0 + r)]) * size_t(RO_), RO_, ts.rows.data() + size_t(r) * D_);
+        const float* v = values(i, ts.rows.data(), b);
+        for (int r = 0; r < b; ++r) {
+          const size_t c = size_t(order_[size_t(s0 + r)]) * size_t(N_) + size_t(i);
+          vpred_[c] = v[r];
+          vden_[c] = float(vnorm_.denormalise(v[r]));
+        }
       }
-    }
   };
-  run_tasks(pool_, N_, value_task);
+  if (pool_ && G > 1)
+    pool_->parallel_for(G, value_task);
+  else
+    for (int g = 0; g < G; ++g) value_task(g);
   GaeInput in;
   in.T = T_;
   in.C = E_ * N_;
@@ -332,19 +315,12 @@ void MappoLearner::end_round() {
     for (int s = S - 1; s > 0; --s) std::swap(order_[size_t(s)], order_[size_t(sample_rng_.below(uint32_t(s + 1)))]);
     for (int m = 0; m < M; ++m) {
       const int b0 = int(int64_t(S) * m / M), b1 = int(int64_t(S) * (m + 1) / M);
-      // The mean over every live (agent of the type, step of the minibatch) row.
-      for (int g = 0; g < G; ++g) {
-        TypeState& ts = types_[size_t(g)];
-        ts.live_rows = 0;
-        for (int i : nets_->network_groups()[size_t(g)])
-          for (int r = b0; r < b1; ++r) ts.live_rows += live(order_[size_t(r)], i) ? 1 : 0;
-      }
-      auto task = [&](int i) {
-        const int live_rows = types_[size_t(group_of_[size_t(i)])].live_rows;
-        train_agent(i, order_.data() + b0, b1 - b0, live_rows > 0 ? 1.0f / float(live_rows) : 0.0f);
-      };
-      run_tasks(pool_, N_, task);
-      for (int g = 0; g < G; ++g) step_group(g);
+      for (TypeState& ts : types_) ts.stats = PpoLossStats{};
+      auto task = [&](int g) { train_group(g, order_.data() + b0, b1 - b0, types_[size_t(g)].stats); };
+      if (pool_ && G > 1)
+        pool_->parallel_for(G, task);
+      else
+        for (int g = 0; g < G; ++g) task(g);
       for (const TypeState& ts : types_) {
         ploss_ += ts.stats.policy / G;
         vloss_ += ts.stats.value / G;

@@ -27,8 +27,7 @@
 // normalised over the round, then ppo_epochs passes of ppo_minibatches shuffled
 // minibatches of steps; per type, one Adam step of the actor, the value network
 // and the log-std on the mean gradient over every agent of the type at those
-// steps (one task per agent on its own copies of the type's networks, the
-// gradients summed in agent order: deterministic for any thread count).
+// steps (tasks per type; deterministic for any thread count).
 // Own RNGs: per agent the action sampler (mix_seed(seed, salt * 1000 + i)), and
 // the minibatch shuffle (mix_seed(seed, salt + 7)). Checkpoints are taken between
 // rounds, when the storage is empty, so no buffer is saved (buffer_bytes() = 0)
@@ -104,11 +103,7 @@ class MappoLearner final : public Learner {
   }
   // The values V_i (normalised) of the B critic rows at `rows` [B][D] for agent i.
   const float* values(int i, const float* rows, int B);
-  // Agent i's part of one minibatch: its loss gradients into its own actor and
-  // value network objects and its work's d_log_std and stats (one task per agent).
-  void train_agent(int i, const int32_t* steps, int count, float scale);
-  // The type's Adam steps on the sum of its agents' gradients, in agent order.
-  void step_group(int g);
+  void train_group(int g, const int32_t* steps, int count, PpoLossStats& st);
 
   TrainConfig cfg_;
   WorkerPool* pool_ = nullptr;
@@ -120,27 +115,16 @@ class MappoLearner final : public Learner {
   struct TypeState {
     std::vector<float> log_std, d_log_std;
     Adam opt;
-    // The acting task's buffers (sized once).
+    // Work buffers of this type's tasks (sized once).
     std::vector<float> obs;        // [max_b][O]
-    std::vector<float> action;     // [A] one action vector
-    int live_rows = 0;             // of the current minibatch, over the type's agents
-    PpoLossStats stats;
-  };
-  std::vector<TypeState> types_;
-  // Work buffers of one agent's training and value tasks (sized once): each
-  // agent trains on its own actor and value network objects (the type's tensors,
-  // copied by share_from), so the agents of a type run on separate workers.
-  struct AgentWork {
-    std::vector<float> obs;        // [max_b][O]
-    std::vector<float> rows;       // [max_b][D], action columns 0: V(s) reads no action
+    std::vector<float> rows;       // [max_b][D]
     std::vector<float> d_raw;      // [max_b][A]
     std::vector<float> d_value;    // [max_b]
     std::vector<float> u, logp, adv, vold, target;  // [max_b][K], [max_b] ...
     std::vector<int32_t> choice;   // [max_b][3]
-    std::vector<float> d_log_std;  // [K]
     PpoLossStats stats;
   };
-  std::vector<AgentWork> work_;
+  std::vector<TypeState> types_;
   std::vector<int> group_of_;
   // Round storage [T][E] steps (x N agents where per agent), sized once.
   std::vector<float> rows_;        // [T][E][RO] the team's observations (a critic row without its zero actions)
