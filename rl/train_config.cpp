@@ -631,6 +631,19 @@ std::string config_reference_markdown() {
 }
 
 namespace {
+// The comma-separated items of a list key (reward_overrides, blue_curriculum),
+// empty ones kept so that a stray comma is an error of its item.
+std::vector<std::string> comma_items(const std::string& text) {
+  std::vector<std::string> items;
+  size_t at = 0;
+  while (at <= text.size()) {
+    const size_t comma = std::min(text.find(',', at), text.size());
+    items.push_back(text.substr(at, comma - at));
+    at = comma + 1;
+  }
+  return items;
+}
+
 // A weight reward_overrides may set: the numeric fields but shaping_gamma, which
 // is always the run's gamma (the trainer sets it).
 const sim::Field<sim::RewardParams>* numeric_reward_field(const std::string& name) {
@@ -647,10 +660,7 @@ std::vector<std::pair<std::string, double>> parse_reward_overrides(const std::st
   auto fail = [&](const std::string& item, const std::string& what) {
     throw ConfigError("config key 'reward_overrides': '" + item + "': " + what);
   };
-  size_t at = 0;
-  while (at <= text.size()) {
-    const size_t comma = std::min(text.find(',', at), text.size());
-    const std::string item = text.substr(at, comma - at);
+  for (const std::string& item : comma_items(text)) {
     const size_t eq = item.find('=');
     if (eq == std::string::npos) fail(item, "expects FIELD=VALUE pairs separated by commas, e.g. kill=5,failed_attack=0");
     const std::string name = item.substr(0, eq);
@@ -663,16 +673,16 @@ std::vector<std::pair<std::string, double>> parse_reward_overrides(const std::st
                                          : "no numeric reward field '" + name + "' (fields: " + names + ")");
     }
     double v = 0;
-    const std::string num = item.substr(eq + 1);
-    const char* end = num.c_str() + num.size();
-    const auto [ptr, ec] = std::from_chars(num.c_str(), end, v);
-    if (num.empty() || ec != std::errc() || ptr != end || !std::isfinite(v)) fail(item, "the value must be a number");
+    try {
+      v = parse_double("reward_overrides", item.substr(eq + 1));
+    } catch (const ConfigError&) {
+      fail(item, "the value must be a number");
+    }
     if (v < f->range.lo || v > f->range.hi)
       fail(item, "must be in [" + format_bound(f->range.lo) + ", " + format_bound(f->range.hi) + "]");
     for (const auto& [k, old] : out)
       if (k == name) fail(item, "field '" + name + "' given twice");
     out.emplace_back(name, v);
-    at = comma + 1;
   }
   return out;
 }
@@ -686,10 +696,7 @@ std::vector<CurriculumStage> parse_curriculum(const std::string& text) {
   std::vector<CurriculumStage> out;
   if (text.empty()) return out;
   const std::string bad = "expects stages NAME:EPISODES separated by commas (NAME idle, random or rule), got '";
-  size_t at = 0;
-  while (at <= text.size()) {
-    const size_t comma = std::min(text.find(',', at), text.size());
-    const std::string item = text.substr(at, comma - at);
+  for (const std::string& item : comma_items(text)) {
     const size_t colon = item.find(':');
     if (colon == std::string::npos) throw ConfigError("config key 'blue_curriculum' " + bad + text + "'");
     CurriculumStage st;
@@ -705,7 +712,6 @@ std::vector<CurriculumStage> parse_curriculum(const std::string& text) {
     }
     if (st.episodes < 1) throw ConfigError("config key 'blue_curriculum': stage '" + item + "': episodes must be >= 1");
     out.push_back(st);
-    at = comma + 1;
   }
   return out;
 }

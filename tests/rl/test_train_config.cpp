@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <initializer_list>
 #include <sstream>
 
 #include "rl/train_config.h"
@@ -148,29 +149,22 @@ TEST(TrainConfig, JsonRoundTripAndErrors) {
   EXPECT_THROW(config_from_json(R"({"gamma": 2})", "cfg.json"), ConfigError);
   // Integers beyond the key's type are out of range, not wrapped: 2^64 - 1 read as
   // int64 would be -1 and draw "must be >= 1" (episodes) or "must be 0 or >= 16".
+  // A config refused with a message holding every one of `parts`.
+  auto expect_refused = [](const char* bad, std::initializer_list<const char*> parts) {
+    try {
+      config_from_json(bad, "cfg.json");
+      ADD_FAILURE() << bad;
+    } catch (const ConfigError& e) {
+      const std::string m = e.what();
+      for (const char* p : parts) EXPECT_NE(m.find(p), std::string::npos) << m;
+    }
+  };
   for (const char* bad : {R"({"episodes": 18446744073709551615})", R"({"episodes": 9223372036854775808})",
-                          R"({"buffer_size": 18446744073709551615})", R"({"episodes": 4294967297})"}) {
-    try {
-      config_from_json(bad, "cfg.json");
-      FAIL() << bad;
-    } catch (const ConfigError& e) {
-      const std::string m = e.what();
-      EXPECT_NE(m.find("cfg.json: "), std::string::npos) << m;
-      EXPECT_NE(m.find("is out of range"), std::string::npos) << m;
-    }
-  }
+                          R"({"buffer_size": 18446744073709551615})", R"({"episodes": 4294967297})"})
+    expect_refused(bad, {"cfg.json: ", "is out of range"});
   // Enumerations are names: a wrong name or a number names the file, the key and the choices.
-  for (const char* bad : {R"({"priority_mode": "median"})", R"({"priority_mode": 1})"}) {
-    try {
-      config_from_json(bad, "cfg.json");
-      FAIL() << bad;
-    } catch (const ConfigError& e) {
-      const std::string m = e.what();
-      EXPECT_NE(m.find("cfg.json: "), std::string::npos) << m;
-      EXPECT_NE(m.find("priority_mode"), std::string::npos) << m;
-      EXPECT_NE(m.find("mean or max"), std::string::npos) << m;
-    }
-  }
+  for (const char* bad : {R"({"priority_mode": "median"})", R"({"priority_mode": 1})"})
+    expect_refused(bad, {"cfg.json: ", "priority_mode", "mean or max"});
 }
 
 TEST(TrainConfig, RangesComeFromTheTable) {
