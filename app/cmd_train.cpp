@@ -196,8 +196,11 @@ void run_train(const TrainArgs& a) {
   }
   for (const std::string& w : rl::ineffective_settings(cfg, given)) std::fprintf(stderr, "warning: %s\n", w.c_str());
   const bool tty = ::isatty(fileno(stderr));
-  std::fprintf(stderr, "train: %s, variant %s, blue %s, %d episodes x <= %d steps, seed %llu -> %s\n",
-               scenario.name.c_str(), rl::variant_name(cfg.variant),
+  // MAPPO has no MADDPG variant: name the algorithm instead.
+  const std::string learner = cfg.algo == rl::Algorithm::Mappo ? std::string("algo mappo")
+                                                               : std::string("variant ") + rl::variant_name(cfg.variant);
+  std::fprintf(stderr, "train: %s, %s, blue %s, %d episodes x <= %d steps, seed %llu -> %s\n",
+               scenario.name.c_str(), learner.c_str(),
                cfg.league ? "a league (the rule expert and snapshots of red, PFSP)" : cfg.blue.c_str(), cfg.episodes,
                cfg.max_steps,
                (unsigned long long)cfg.seed, out.c_str());

@@ -354,6 +354,77 @@ void MappoLearner::check_spec(const SafetensorsFile& f, const std::string& path)
                         "this scenario (" + side + ")");
 }
 
+// ---------- init_from ----------
+
+// The per-type tensors of entity networks fly any number of units
+// (fit_policy_to), so a run at 7v7 can start where a 5v5 run ended. The Adam
+// moments start afresh: they belong to the other run's optimisation, not to the
+// networks.
+void MappoLearner::warm_start(const WarmStartSetup&, const MessageCallback& msg) {
+  if (cfg_.init_from.empty()) return;
+  const std::string side = sim::team_name(team());
+  auto fail = [&](const std::string& why) { throw ConfigError("config key 'init_from': " + why); };
+  LoadedPolicy lp;
+  try {
+    lp = load_policy(cfg_.init_from, "red", 1);
+  } catch (const CheckpointError& e) {
+    fail(e.what());
+  }
+  if (lp.config.arch != Architecture::Entity)
+    fail(lp.path + ": holds per-agent (arch=paper) networks; init_from needs entity networks");
+  if (lp.config.hidden != cfg_.hidden || lp.config.entity_width != cfg_.entity_width)
+    fail(lp.path + ": its networks have hidden " + std::to_string(lp.config.hidden) + ", entity_width " +
+         std::to_string(lp.config.entity_width) + "; this run's " + std::to_string(cfg_.hidden) + ", " +
+         std::to_string(cfg_.entity_width));
+  const TeamSpec source = lp.spec;
+  try {
+    fit_policy_to(lp, spec(), "this scenario (" + side + ")");
+  } catch (const CheckpointError& e) {
+    fail(e.what());
+  }
+  SafetensorsFile f;
+  try {
+    f = SafetensorsFile::read(lp.path);
+  } catch (const SafetensorsError& e) {
+    fail(e.what());
+  }
+  // The source's group of each unit type: groups are numbered in the order their
+  // types first appear in the team (rl/maddpg.h network_groups()).
+  std::vector<sim::UavType> source_types;
+  for (sim::UavType t : source.types)
+    if (std::find(source_types.begin(), source_types.end(), t) == source_types.end()) source_types.push_back(t);
+  bool log_std = false;
+  for (size_t g = 0; g < types_.size(); ++g) {
+    const int i = nets_->network_groups()[g].front();
+    AgentNets& dst = nets_->nets(i);
+    const AgentNets& src = lp.nets->nets(i);
+    dst.actor->copy_params_from(*src.actor);
+    dst.target_actor->copy_params_from(*src.actor);
+    if (!lp.actors_only) {
+      dst.critic->copy_params_from(*src.critic);
+      dst.target_critic->copy_params_from(*src.critic);
+    }
+    nets_->share_from(i);
+    const auto at = std::find(source_types.begin(), source_types.end(), spec().types[size_t(i)]);
+    const std::string name = "red.mappo.type" + std::to_string(at - source_types.begin()) + ".log_std";
+    if (f.contains(name)) {
+      f.read_f32(name, {K_}, types_[g].log_std.data());
+      log_std = true;
+    }
+  }
+  if (!lp.actors_only && f.contains("red.mappo.value_norm")) {
+    double vn[3];
+    f.read_f64("red.mappo.value_norm", {3}, vn);
+    vnorm_.set(vn);
+  }
+  if (msg)
+    msg("init_from: red's networks start from " + lp.path + " (episode " + std::to_string(lp.episode) + ", " +
+        std::to_string(source.agents.size()) + " units; " +
+        (lp.actors_only ? std::string("actors only: value networks and log-std start afresh")
+                        : std::string("actors, value networks") + (log_std ? ", log-std" : "") + " and value normaliser") +
+        ")");
+}
+
 // Beside the MADDPG-named tensors (actors, value networks as critics, their Adam
 // state): per type g "{side}.mappo.type{g}.log_std" and its Adam state, the value
 // normaliser "{side}.mappo.value_norm" F64 [3] (count, mean, M2) and the RNGs.

@@ -32,6 +32,8 @@
 // the minibatch shuffle (mix_seed(seed, salt + 7)). Checkpoints are taken between
 // rounds, when the storage is empty, so no buffer is saved (buffer_bytes() = 0)
 // and a resume is bit-exact.
+// init_from: the start from another run's entity networks (any team size; see
+// warm_start), the curriculum over team sizes of docs/training.md "From scratch".
 // Death masking: a unit's stream ends at the first step it starts dead (see
 // end_round). Not modelled yet: episodes are not split into shorter rollouts.
 #pragma once
@@ -67,6 +69,9 @@ class MappoLearner final : public Learner {
   void observe(int env, const sim::Arena& arena, bool final) override;
   void act(std::span<const int> active, const RolloutTasks& tasks, std::span<sim::UavAction> actions) override;
   void add_transition(int env, const sim::Arena& arena) override;
+  // init_from (when set): the networks, and what else the file holds of a MAPPO
+  // run (log-std, value normaliser), from another run's entity networks.
+  void warm_start(const WarmStartSetup& setup, const MessageCallback& msg) override;
 
   int64_t update_every() const override { return 0; }
   void update() override {}

@@ -295,6 +295,9 @@ const std::vector<Field>& fields() {
        "Global gradient norm clip per network (MAPPO code: 10).", &kPpo},
       {"ppo_log_std_init", &TrainConfig::ppo_log_std_init, G::Ppo, within(-5, 2),
        "Initial log-std of the Gaussian continuous heads.", &kPpo},
+      {"init_from", &TrainConfig::init_from, G::Ppo, any(),
+       "A checkpoint, run folder or policy file of entity networks (any team size) red starts from; a run's "
+       "checkpoint also gives the value networks, log-std and value normaliser. Empty: random.", &kPpo},
       {"league", &TrainConfig::league, G::League, within(0, 1),
        "1: blue flies a league member drawn per episode (the rule expert or a snapshot of red); needs blue=rule."},
       {"league_pool_size", &TrainConfig::league_pool_size, G::League, within(1, 1000),

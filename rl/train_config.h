@@ -222,6 +222,11 @@ struct TrainConfig {
   double ppo_lr = 5e-4;             // Adam rate of actors, value networks and log-std
   double ppo_grad_clip = 10.0;      // global gradient norm per network (MAPPO code: 10)
   double ppo_log_std_init = -0.5;   // initial log-std of the Gaussian heads (ours)
+  // A checkpoint (or run folder, or policy file) of entity networks red's MAPPO
+  // networks start from instead of a random initialisation: a curriculum over
+  // team sizes (docs/training.md "From scratch"), e.g. a 7v7 run from a 5v5 run
+  // that learned from scratch. "" = random. Read once, at the start of a run.
+  std::string init_from;
   // --- league of opponents (rl/league.h; docs/training.md "League"; ours after
   //     AlphaStar's prioritized fictitious self-play, Vinyals et al. 2019) ---
   // league = 1: blue flies, per episode, a member drawn from the league: the rule

@@ -163,13 +163,16 @@ struct Trainer::Impl {
     if (folder.has_run())
       throw TrainError(folder.dir().string() +
                        ": already holds a run (checkpoints/latest); use --resume or another --out");
-    folder.write_config(cfg);
-    folder.start_metrics(blue.league != nullptr);
-    if (validator) folder.start_validation();
+    // The warm start first: it may refuse its input (init_from), and a refused
+    // run leaves no files behind.
     WarmStartSetup ws;
     ws.scenario = &scenario;
     ws.demo_blue = blue.opponent ? blue.opponent->demo_blue() : "rule";
     red->warm_start(ws, msg);
+    folder.create();
+    folder.write_config(cfg);
+    folder.start_metrics(blue.league != nullptr);
+    if (validator) folder.start_validation();
     if (cfg.bc_checkpoint == 1 && cfg.uses_bc()) save_checkpoint();  // episode 0: BC only
   }
 
@@ -296,7 +299,6 @@ TrainSummary Trainer::run(bool resume, const EpisodeCallback& on_episode, const 
   Impl& t = *impl_;
   if (on_message && !t.rounds.memory_line.empty()) on_message(t.rounds.memory_line);
   if (on_message) on_message(t.checkpoint_line());
-  t.folder.create();
   if (resume)
     t.resume_session(on_message);
   else

@@ -2,7 +2,8 @@
 // (rl/mappo_learner.h) in tiny training runs on the 5v5 scenario: it trains
 // (updates, moving actors and log-std), the same seed gives the same run for 1
 // and 2 threads, a resume is bit-exact, the checkpoint flies through
-// load_policy, and the config refuses what MAPPO cannot do.
+// load_policy, the config refuses what MAPPO cannot do, and init_from starts a
+// 7v7 run from a 5v5 run's networks.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -190,6 +191,76 @@ TEST(Mappo, ConfigRefusesWhatMappoCannotDo) {
   c.blue = "maddpg";
   EXPECT_THROW(validate_config(c), ConfigError);
   EXPECT_NO_THROW(validate_config(tiny_mappo()));
+}
+
+// init_from: a 7v7 run starts from a 5v5 run's per-type networks (actors, value
+// networks, log-std, value normaliser). At ppo_lr = 1e-20 nothing moves during
+// the new run (by more than 1e-20), so its checkpoint holds the source's tensors; a run
+// that ignored init_from would hold its own random ones.
+TEST(Mappo, InitFromStartsFromAnotherTeamSizesRun) {
+  fs::path src = fresh_dir("init_src"), dst = fresh_dir("init_dst");
+  Trainer(load("5v5_rectangle.json"), tiny_mappo(), src).run(false);
+  TrainConfig c = tiny_mappo();
+  c.episodes = 2;
+  c.ppo_lr = 1e-20;
+  c.init_from = src.string();
+  Trainer(load("7v7_rectangle.json"), c, dst).run(false);
+  LoadedPolicy a = load_policy(src.string()), b = load_policy(dst.string());
+  ASSERT_EQ(b.nets->num_agents(), 7);
+  for (int i = 0; i < 7; ++i) {
+    int j = 0;
+    while (a.spec.types[size_t(j)] != b.spec.types[size_t(i)]) ++j;
+    for (auto part : {&AgentNets::actor, &AgentNets::critic}) {
+      const Network& x = *(a.nets->nets(j).*part);
+      const Network& y = *(b.nets->nets(i).*part);
+      ASSERT_EQ(x.num_params(), y.num_params());
+      float most = 0;  // lr 1e-20 still moves parameters near 0 by about 1e-20
+      for (size_t q = 0; q < x.num_params(); ++q) most = std::max(most, std::fabs(x.params()[q] - y.params()[q]));
+      EXPECT_LT(most, 1e-12f) << "agent " << i << (part == &AgentNets::actor ? " actor" : " critic");
+    }
+  }
+  SafetensorsFile fa = SafetensorsFile::read(resolve_checkpoint_path(src.string()));
+  SafetensorsFile fb = SafetensorsFile::read(resolve_checkpoint_path(dst.string()));
+  float la[2], lb[2];
+  fa.read_f32("red.mappo.type0.log_std", {2}, la);
+  fb.read_f32("red.mappo.type0.log_std", {2}, lb);
+  EXPECT_EQ(la[0], lb[0]);
+  EXPECT_EQ(la[1], lb[1]);
+  EXPECT_NE(lb[0], -0.5f);  // not the initial log-std
+}
+
+// A refused init_from names the key and the file, and leaves no run folder.
+TEST(Mappo, InitFromRefusesWhatItCannotRead) {
+  const sim::Scenario s = load("7v7_rectangle.json");
+  fs::path dst = fresh_dir("init_refused");
+  fs::remove_all(dst);
+  TrainConfig c = tiny_mappo();
+  c.init_from = (dst.parent_path() / "no_such_run.safetensors").string();
+  try {
+    Trainer(s, c, dst).run(false);
+    FAIL() << "a missing init_from accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("'init_from'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("no_such_run.safetensors"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dst));
+  // Per-agent (paper) networks have nothing to give entity networks.
+  fs::path paper = fresh_dir("init_paper");
+  TrainConfig p;
+  p.variant = Variant::Maddpg;
+  p.episodes = 1;
+  p.max_steps = 20;
+  p.warmup_steps = 1000000;
+  p.buffer_size = 64;
+  p.batch_size = 16;
+  Trainer(load("5v5_rectangle.json"), p, paper).run(false);
+  c.init_from = paper.string();
+  try {
+    Trainer(s, c, dst).run(false);
+    FAIL() << "a paper checkpoint accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("entity networks"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Mappo, PpoKeysHaveNoEffectUnderMaddpg) {
