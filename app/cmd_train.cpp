@@ -30,10 +30,10 @@ constexpr ConfigFlag kKeyFlags[] = {
     {"--blue", "blue", "P",
      "Blue side: idle | random | rule | maddpg (learning alongside) | self (snapshots of red, docs/training.md) | "
      "CHECKPOINT (default rule)"},
-    {"--episodes", "episodes", "N", "Episodes (default recipe: 20000 at 5v5, 1500 elsewhere; paper Table 2: 100)"},
+    {"--episodes", "episodes", "N", "Episodes (default recipe: 20000 at 5v5, 6000 at 7v7, 1500 elsewhere; paper Table 2: 100)"},
     {"--max-steps", "max_steps", "T", "Steps per episode (default recipe: 1000; paper Table 2: 13000)"},
-    {"--seed", "seed", "S", "Seed of the run (default recipe: 41 at 5v5, 12 elsewhere; otherwise 1)"},
-    {"--threads", "threads", "N", "Worker threads (default recipe: 2 at 5v5, 1 elsewhere; otherwise 2)"},
+    {"--seed", "seed", "S", "Seed of the run (default recipe: 41 at 5v5 and 7v7, 12 elsewhere; otherwise 1)"},
+    {"--threads", "threads", "N", "Worker threads (default recipe: 2 at 5v5 and 7v7, 1 elsewhere; otherwise 2)"},
     {"--max-memory", "max_memory_gb", "GB",
      "Refuse to start when the run's estimated memory (printed at start) exceeds this many GB "
      "(config key max_memory_gb; default: 80 % of the memory available; ulimit -v, ulimit -d and the cgroup's "
@@ -69,17 +69,21 @@ std::string format_eta(double s) {
   return buf;
 }
 
-// Red team sizes at which the from-scratch recipe's run beats the rule expert
-// (docs/training.md "From scratch"; assets/policies/README.md).
-constexpr int kScratchDefaultSizes[] = {5};
+// The from-scratch recipe of each red team size at which its run beats the rule
+// expert (docs/training.md "From scratch"; assets/policies/README.md).
+struct ScratchDefault {
+  int size;
+  const char* recipe;
+};
+constexpr ScratchDefault kScratchDefaults[] = {{5, "scratch-mappo"}, {7, "scratch-mappo-7v7"}};
 
 // The recipe `train` runs when given neither --recipe nor --config
-// (docs/training.md "The default recipe"): scratch-mappo at the sizes above,
-// else residual-capture-NvN when one is shipped for the scenario's red team
+// (docs/training.md "The default recipe"): the from-scratch recipe at the sizes
+// above, else residual-capture-NvN when one is shipped for the scenario's red team
 // size N, residual-capture otherwise.
 std::string default_recipe_name(const sim::Scenario& scenario) {
-  for (int size : kScratchDefaultSizes)
-    if (scenario.red.size == size && scenario.blue.size == size) return "scratch-mappo";
+  for (const ScratchDefault& d : kScratchDefaults)
+    if (scenario.red.size == d.size && scenario.blue.size == d.size) return d.recipe;
   const std::string n = std::to_string(scenario.red.size);
   const std::string sized = "residual-capture-" + n + "v" + n;
   for (const rl::Recipe& r : rl::shipped_recipes())
@@ -170,7 +174,7 @@ rl::TrainConfig resolve_config(const TrainArgs& a, const sim::Scenario& scenario
     if (a.recipe.empty() && a.config_file.empty() && !a.resume) {
       const std::string name = default_recipe_name(scenario);
       throw rl::ConfigError(std::string(e.what()) + " (the default recipe " + name +
-                            (name == "scratch-mappo" ? " sets algo=mappo on entity networks" : " sets residual actors") +
+                            (name.rfind("scratch-mappo", 0) == 0 ? " sets algo=mappo on entity networks" : " sets residual actors") +
                             "; --recipe paper-table2 starts from the paper's Table 2 instead)");
     }
     throw;
@@ -264,9 +268,10 @@ std::string train_footer() {
   }
   f += "Without --recipe or --config, train runs the default recipe, which beats the rule expert: at 5v5\n"
        "scratch-mappo, learned from scratch (MAPPO in a league, 20000 episodes, the best checkpoint by validation in\n"
-       "RUN_DIR/checkpoints/best.safetensors; docs/training.md \"From scratch\"); residual-capture-7v7 at 7v7 and\n"
-       "residual-capture at other team sizes (docs/training.md \"The default recipe\"): variant rainbow, blue rule,\n"
-       "1500 episodes x <= 1000 steps, gamma 0.999 (0.99 at 7v7), seed 12, 1 thread, a checkpoint every 125\n"
+       "RUN_DIR/checkpoints/best.safetensors; docs/training.md \"From scratch\"); at 7v7 scratch-mappo-7v7, the same\n"
+       "from the shipped 5v5 from-scratch policy (6000 episodes; run from the repository's root); residual-capture\n"
+       "at other team sizes (docs/training.md \"The default recipe\"): variant rainbow, blue rule,\n"
+       "1500 episodes x <= 1000 steps, gamma 0.999, seed 12, 1 thread, a checkpoint every 125\n"
        "episodes (the replay buffer in the latest only). Under the recipes, the keys'\n"
        "defaults are the paper's Table 2 (--recipe paper-table2: rainbow, blue rule, 100 episodes x <= 13000 steps,\n"
        "gamma 0.95, seed 1, 2 threads), whose agents hide and lose to the expert. The start of a run prints the config,\n"

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <filesystem>
 
 #include "rl/checkpoint.h"
 #include "rl/network_config.h"
@@ -364,9 +365,17 @@ void MappoLearner::warm_start(const WarmStartSetup&, const MessageCallback& msg)
   if (cfg_.init_from.empty()) return;
   const std::string side = sim::team_name(team());
   auto fail = [&](const std::string& why) { throw ConfigError("config key 'init_from': " + why); };
+  // A relative path not found from the working directory is looked up in the
+  // source tree skyisle was built from, so the shipped recipes that start from a
+  // shipped policy (assets/policies/) run from any directory, as --recipe does.
+  std::string path = cfg_.init_from;
+  std::error_code ec;
+  if (std::filesystem::path(path).is_relative() && !std::filesystem::exists(path, ec) &&
+      std::filesystem::exists(std::filesystem::path(SKYISLE_SOURCE_DIR) / path, ec))
+    path = (std::filesystem::path(SKYISLE_SOURCE_DIR) / path).string();
   LoadedPolicy lp;
   try {
-    lp = load_policy(cfg_.init_from, "red", 1);
+    lp = load_policy(path, "red", 1);
   } catch (const CheckpointError& e) {
     fail(e.what());
   }

@@ -75,8 +75,12 @@ case $case in
     run 2 "$bin" train "$S5" --out bad5 --episodes 2 --max-steps 20 --set residual=rule
     grep -q "(the default recipe scratch-mappo sets algo=mappo on entity networks; --recipe paper-table2" err.txt ||
       fail "a refusal under the default does not name it: $(cat err.txt)"
-    run 0 "$bin" train "$src/scenarios/7v7_rectangle.json" --out d7 $tiny
-    grep -q "^train: config residual-capture-7v7 (the default); gamma 0.99 " err.txt || fail "7v7: $(cat err.txt)"
+    # At 7 v 7 it starts from the shipped 5 v 5 from-scratch policy, found from any directory.
+    run 0 "$bin" train "$src/scenarios/7v7_rectangle.json" --out d7 --episodes 2 --max-steps 20
+    grep -q "^train: config scratch-mappo-7v7 (the default); gamma 0.995 " err.txt || fail "7v7: $(cat err.txt)"
+    grep -q "^train: init_from: red's networks start from .*assets/policies/5v5_rectangle_scratch.safetensors (episode 6200, 5 units; actors only" \
+      err.txt || fail "7v7 default does not start from the 5v5 policy: $(cat err.txt)"
+    grep -q '"init_from": "assets/policies/5v5_rectangle_scratch.safetensors",' d7/config.json || fail "7v7 init_from not recorded"
     run 0 "$bin" train "$src/scenarios/6v6_rectangle.json" --out d6 $tiny
     grep -q "^train: config residual-capture (the default)" err.txt || fail "6v6: $(cat err.txt)"
     # The paper's setup stays one recipe away, and says that its horizon cannot see a capture.

@@ -316,7 +316,7 @@ TEST(TrainRecipe, ShippedRecipesAreValidAndDescribed) {
     EXPECT_TRUE(ineffective_settings(c, given).empty()) << r.name << ": " << ineffective_settings(c, given)[0];
   }
   for (const char* n : {"entity-50v50", "paper-table2", "residual-capture", "residual-capture-5v5", "residual-capture-7v7",
-                        "scratch-mappo"})
+                        "scratch-mappo", "scratch-mappo-7v7"})
     EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
   try {
     find_recipe("paper-table");
