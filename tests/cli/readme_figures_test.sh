@@ -32,6 +32,6 @@ while IFS='|' read -r _ name seed wins caps expert _; do
   [ "$got_expert" = "$expert" ] || fail "$file seed $seed: README quotes the expert at $expert, simulate gives $got_expert"
   checked=$((checked + 1))
 done < <(grep -E '^\| (`[0-9]+v[0-9]+_rectangle[a-z_]*\.safetensors`)? *\| [0-9]+ \|' "$readme")
-[ "$checked" -ge 12 ] || fail "only $checked rows of $readme read (expected the rows at 999, 4242, 7 of each file)"
+[ "$checked" -ge 18 ] || fail "only $checked rows of $readme read (expected the rows at 999, 4242, 7 of each file)"
 [ "$failures" -eq 0 ] || exit 1
 echo "ok: $checked quoted rows of $readme reproduce"
