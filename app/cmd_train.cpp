@@ -269,7 +269,7 @@ std::string train_footer() {
   f += "Without --recipe or --config, train runs the default recipe, which beats the rule expert: at 5v5\n"
        "scratch-mappo, learned from scratch (MAPPO in a league, 20000 episodes, the best checkpoint by validation in\n"
        "RUN_DIR/checkpoints/best.safetensors; docs/training.md \"From scratch\"); at 7v7 scratch-mappo-7v7, the same\n"
-       "from the shipped 5v5 from-scratch policy (6000 episodes; run from the repository's root); residual-capture\n"
+       "from the shipped 5v5 from-scratch policy (init_from, 6000 episodes); residual-capture\n"
        "at other team sizes (docs/training.md \"The default recipe\"): variant rainbow, blue rule,\n"
        "1500 episodes x <= 1000 steps, gamma 0.999, seed 12, 1 thread, a checkpoint every 125\n"
        "episodes (the replay buffer in the latest only). Under the recipes, the keys'\n"

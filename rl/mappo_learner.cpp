@@ -365,12 +365,13 @@ void MappoLearner::warm_start(const WarmStartSetup&, const MessageCallback& msg)
   if (cfg_.init_from.empty()) return;
   const std::string side = sim::team_name(team());
   auto fail = [&](const std::string& why) { throw ConfigError("config key 'init_from': " + why); };
-  // A relative path not found from the working directory is looked up in the
-  // source tree skyisle was built from, so the shipped recipes that start from a
-  // shipped policy (assets/policies/) run from any directory, as --recipe does.
+  // A shipped policy (a relative path under assets/) not found from the working
+  // directory is looked up in the source tree skyisle was built from, so the
+  // recipes that start from one run from any directory, as --recipe does. Other
+  // paths are the user's own and are read as given.
   std::string path = cfg_.init_from;
   std::error_code ec;
-  if (std::filesystem::path(path).is_relative() && !std::filesystem::exists(path, ec) &&
+  if (path.rfind("assets/", 0) == 0 && !std::filesystem::exists(path, ec) &&
       std::filesystem::exists(std::filesystem::path(SKYISLE_SOURCE_DIR) / path, ec))
     path = (std::filesystem::path(SKYISLE_SOURCE_DIR) / path).string();
   LoadedPolicy lp;

@@ -103,6 +103,14 @@ FIXTURES = [
                 "--max-steps 40 --seed 1 --threads 1 --set warmup_steps=16 --set batch_size=8 "
                 "--set checkpoint_every=1 --set bc_episodes=0 --out runs/r1", "a training run for policy/gui"),
     ("obs.csv", None, "one zero observation row of runs/r1's red/0 (its size from policy act's own message)"),
+    # The from-scratch chain (assets/policies/README.md, docs/training.md "Larger teams"): each stage
+    # starts from the previous one's run folder, which another shard's block may have made.
+    ("runs/scratch5", "skyisle train scenarios/5v5_rectangle.json --recipe scratch-mappo --episodes 1 --max-steps 20 "
+                      "--out runs/scratch5", "the 5v5 run the 7v7 stage starts from"),
+    ("runs/scratch7", "skyisle train scenarios/7v7_rectangle.json --recipe scratch-mappo --episodes 1 --max-steps 20 "
+                      "--out runs/scratch7", "the 7v7 run the 10v10 stage starts from"),
+    ("runs/scratch10", "skyisle train scenarios/10v10_rectangle.json --recipe scratch-mappo --episodes 1 "
+                       "--max-steps 20 --out runs/scratch10", "the 10v10 run the 20v20 stage starts from"),
 ]
 
 # Data folders copied into each scratch folder (commands may write into them, e.g.
@@ -409,6 +417,8 @@ class Scratch:
     def fixtures_for(self, text):
         """Makes the FIXTURES the command names that do not exist yet."""
         for path, make, _ in FIXTURES:
+            if re.search(r"--out\s+" + re.escape(path) + r"(?![\w.-])", text):
+                continue  # the command makes it
             if re.search(r"(?<![\w/.-])" + re.escape(path) + r"(?![\w.-])", text) and \
                     not os.path.exists(os.path.join(self.dir, path)):
                 if path == "obs.csv":
