@@ -81,6 +81,12 @@ constexpr ScratchDefault kScratchDefaults[] = {{5, "scratch-mappo"}, {7, "scratc
 // (docs/training.md "The default recipe"): the from-scratch recipe at the sizes
 // above, else residual-capture-NvN when one is shipped for the scenario's red team
 // size N, residual-capture otherwise.
+bool is_scratch_default(const std::string& recipe) {
+  for (const ScratchDefault& d : kScratchDefaults)
+    if (recipe == d.recipe) return true;
+  return false;
+}
+
 std::string default_recipe_name(const sim::Scenario& scenario) {
   for (const ScratchDefault& d : kScratchDefaults)
     if (scenario.red.size == d.size && scenario.blue.size == d.size) return d.recipe;
@@ -174,7 +180,7 @@ rl::TrainConfig resolve_config(const TrainArgs& a, const sim::Scenario& scenario
     if (a.recipe.empty() && a.config_file.empty() && !a.resume) {
       const std::string name = default_recipe_name(scenario);
       throw rl::ConfigError(std::string(e.what()) + " (the default recipe " + name +
-                            (name.rfind("scratch-mappo", 0) == 0 ? " sets algo=mappo on entity networks" : " sets residual actors") +
+                            (is_scratch_default(name) ? " sets algo=mappo on entity networks" : " sets residual actors") +
                             "; --recipe paper-table2 starts from the paper's Table 2 instead)");
     }
     throw;

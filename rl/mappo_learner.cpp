@@ -386,7 +386,10 @@ void MappoLearner::warm_start(const WarmStartSetup&, const MessageCallback& msg)
     fail(lp.path + ": its networks have hidden " + std::to_string(lp.config.hidden) + ", entity_width " +
          std::to_string(lp.config.entity_width) + "; this run's " + std::to_string(cfg_.hidden) + ", " +
          std::to_string(cfg_.entity_width));
-  const TeamSpec source = lp.spec;
+  const size_t source_units = lp.spec.agents.size();
+  // The unit type of each of the source's groups (its log-std tensors are named by group).
+  std::vector<sim::UavType> source_group_types;
+  for (const auto& group : lp.nets->network_groups()) source_group_types.push_back(lp.spec.types[size_t(group.front())]);
   try {
     fit_policy_to(lp, spec(), "this scenario (" + side + ")");
   } catch (const CheckpointError& e) {
@@ -398,11 +401,6 @@ void MappoLearner::warm_start(const WarmStartSetup&, const MessageCallback& msg)
   } catch (const SafetensorsError& e) {
     fail(e.what());
   }
-  // The source's group of each unit type: groups are numbered in the order their
-  // types first appear in the team (rl/maddpg.h network_groups()).
-  std::vector<sim::UavType> source_types;
-  for (sim::UavType t : source.types)
-    if (std::find(source_types.begin(), source_types.end(), t) == source_types.end()) source_types.push_back(t);
   bool log_std = false;
   for (size_t g = 0; g < types_.size(); ++g) {
     const int i = nets_->network_groups()[g].front();
@@ -415,8 +413,8 @@ void MappoLearner::warm_start(const WarmStartSetup&, const MessageCallback& msg)
       dst.target_critic->copy_params_from(*src.critic);
     }
     nets_->share_from(i);
-    const auto at = std::find(source_types.begin(), source_types.end(), spec().types[size_t(i)]);
-    const std::string name = "red.mappo.type" + std::to_string(at - source_types.begin()) + ".log_std";
+    const auto at = std::find(source_group_types.begin(), source_group_types.end(), spec().types[size_t(i)]);
+    const std::string name = "red.mappo.type" + std::to_string(at - source_group_types.begin()) + ".log_std";
     if (f.contains(name)) {
       f.read_f32(name, {K_}, types_[g].log_std.data());
       log_std = true;
@@ -429,7 +427,7 @@ void MappoLearner::warm_start(const WarmStartSetup&, const MessageCallback& msg)
   }
   if (msg)
     msg("init_from: red's networks start from " + lp.path + " (episode " + std::to_string(lp.episode) + ", " +
-        std::to_string(source.agents.size()) + " units; " +
+        std::to_string(source_units) + " units; " +
         (lp.actors_only ? std::string("actors only: value networks and log-std start afresh")
                         : std::string("actors, value networks") + (log_std ? ", log-std" : "") + " and value normaliser") +
         ")");
