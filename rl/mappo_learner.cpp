@@ -70,16 +70,29 @@ MappoLearner::MappoLearner(const TrainConfig& cfg, int team, uint64_t salt, cons
     ts.opt = Adam(size_t(K_), lc);
     const size_t B = size_t(max_b_);
     ts.obs.assign(B * size_t(a.obs_dim), 0.0f);
-    ts.rows.assign(B * size_t(D_), 0.0f);  // the action columns stay 0: V(s) reads no action
     ts.d_raw.assign(B * size_t(a.action_dim()), 0.0f);
-    ts.d_value.assign(B, 0.0f);
     ts.u.assign(B * size_t(K_), 0.0f);
     ts.choice.assign(B * kPpoDiscreteSlots, 0);
     ts.logp.assign(B, 0.0f);
     ts.adv.assign(B, 0.0f);
-    ts.vold.assign(B, 0.0f);
-    ts.target.assign(B, 0.0f);
   }
+  // The update's tasks, costliest first (see end_round): each type's policy part
+  // (one actor, every unit of the type), largest type first, then one value
+  // part per agent.
+  for (size_t g = 0; g < groups.size(); ++g) update_tasks_.push_back(-1 - int(g));
+  std::stable_sort(update_tasks_.begin(), update_tasks_.end(),
+                   [&](int a, int b) { return groups[size_t(-1 - a)].size() > groups[size_t(-1 - b)].size(); });
+  for (int i = 0; i < N_; ++i) update_tasks_.push_back(i);
+  value_scratch_.resize(size_t(pool ? pool->size() : 1));
+  for (ValueScratch& vs : value_scratch_) {
+    const size_t B = size_t(max_b_);
+    vs.rows.assign(B * size_t(D_), 0.0f);  // the action columns stay 0: V(s) reads no action
+    vs.d_value.assign(B, 0.0f);
+    vs.vold.assign(B, 0.0f);
+    vs.target.assign(B, 0.0f);
+  }
+  value_stats_.assign(size_t(N_), PpoLossStats{});
+  live_rows_.assign(groups.size(), 0);
   const size_t S = size_t(T_) * size_t(E_), SN = S * size_t(N_);
   rows_.assign(S * size_t(RO_), 0.0f);
   u_.assign(SN * size_t(K_), 0.0f);
@@ -176,7 +189,15 @@ void MappoLearner::add_transition(int env, const sim::Arena& arena) {
 
 // ---------- training ----------
 
-void MappoLearner::train_group(int g, const int32_t* steps, int count, PpoLossStats& st) {
+// One minibatch's update is split into tasks that write memory of their own, so
+// that the two cores share the work evenly (a type of five fighters beside one of
+// two recons would otherwise leave a core idle) and the result is the same for
+// any thread count and schedule: per type the policy part (its one actor and
+// log-std, every unit of the type in order) and per agent the value part (its own
+// value network object, whose gradient is summed into the type's afterwards, in
+// agent order). Each network sees the same rows in the same order as one pass
+// over the type would give it.
+void MappoLearner::train_policy(int g, const int32_t* steps, int count) {
   const std::vector<int>& grp = nets_->network_groups()[size_t(g)];
   TypeState& ts = types_[size_t(g)];
   const int rep = grp.front();
@@ -184,45 +205,69 @@ void MappoLearner::train_group(int g, const int32_t* steps, int count, PpoLossSt
   const int O = spec.agents[size_t(rep)].obs_dim;
   AgentNets& rn = nets_->nets(rep);
   rn.actor->zero_grad();
-  for (int i : grp) nets_->nets(i).critic->zero_grad();
   std::fill(ts.d_log_std.begin(), ts.d_log_std.end(), 0.0f);
-  // The mean over every live (agent of the type, step of the minibatch) row.
-  int live_rows = 0;
-  for (int i : grp)
-    for (int r = 0; r < count; ++r) live_rows += live(steps[r], i) ? 1 : 0;
-  if (live_rows == 0) return;
-  const float scale = 1.0f / float(live_rows);
+  ts.stats = PpoLossStats{};
+  if (live_rows_[size_t(g)] == 0) return;
+  const float scale = 1.0f / float(live_rows_[size_t(g)]);
   for (int i : grp) {
     const HeadLayout& h = spec.heads[size_t(i)];
     const int off = side_.obs_offsets()[size_t(i)];
-    Network& critic = *nets_->nets(i).critic;
     for (int c0 = 0; c0 < count;) {
       int b = 0;  // the next max_batch live rows of agent i
       for (; c0 < count && b < max_b_; ++c0) {
         if (!live(steps[c0], i)) continue;
         const int r = b++;
         const size_t s = size_t(steps[c0]), c = s * size_t(N_) + size_t(i);
-        const float* row = rows_.data() + s * size_t(RO_);
-        std::copy_n(row + off, O, ts.obs.data() + size_t(r) * O);
-        std::copy_n(row, RO_, ts.rows.data() + size_t(r) * D_);
+        std::copy_n(rows_.data() + s * size_t(RO_) + off, O, ts.obs.data() + size_t(r) * O);
         std::copy_n(u_.data() + c * size_t(K_), K_, ts.u.data() + size_t(r) * K_);
         std::copy_n(choice_.data() + c * kPpoDiscreteSlots, kPpoDiscreteSlots,
                     ts.choice.data() + size_t(r) * kPpoDiscreteSlots);
         ts.logp[size_t(r)] = logp_[c];
         ts.adv[size_t(r)] = adv_[c];
-        ts.vold[size_t(r)] = vpred_[c];
-        ts.target[size_t(r)] = target_[c];
       }
       if (b == 0) break;
       const float* raw = nets_->actor_forward(rep, ts.obs.data(), b);
-      const float* v = critic.forward(ts.rows.data(), b);
       PpoRows pr{b, raw, ts.log_std.data(), ts.u.data(), ts.choice.data(), ts.logp.data(), ts.adv.data(),
-                 v, ts.vold.data(), ts.target.data()};
-      ppo_loss(h, loss_, pr, adv_stats_, scale, ts.d_raw.data(), ts.d_log_std.data(), ts.d_value.data(), &st);
+                 nullptr, nullptr, nullptr};
+      ppo_loss(h, loss_, pr, adv_stats_, scale, ts.d_raw.data(), ts.d_log_std.data(), nullptr, &ts.stats);
       rn.actor->backward(ts.d_raw.data(), b, true, false);
-      critic.backward(ts.d_value.data(), b, true, false);
     }
   }
+}
+
+void MappoLearner::train_value(int i, const int32_t* steps, int count, ValueScratch& vs) {
+  Network& critic = *nets_->nets(i).critic;
+  critic.zero_grad();
+  value_stats_[size_t(i)] = PpoLossStats{};
+  const int live_rows = live_rows_[size_t(group_of_[size_t(i)])];
+  if (live_rows == 0) return;
+  const float scale = 1.0f / float(live_rows);
+  for (int c0 = 0; c0 < count;) {
+    int b = 0;
+    for (; c0 < count && b < max_b_; ++c0) {
+      if (!live(steps[c0], i)) continue;
+      const int r = b++;
+      const size_t s = size_t(steps[c0]), c = s * size_t(N_) + size_t(i);
+      std::copy_n(rows_.data() + s * size_t(RO_), RO_, vs.rows.data() + size_t(r) * D_);
+      vs.vold[size_t(r)] = vpred_[c];
+      vs.target[size_t(r)] = target_[c];
+    }
+    if (b == 0) break;
+    const float* v = critic.forward(vs.rows.data(), b);
+    ppo_value_loss(loss_, b, v, vs.vold.data(), vs.target.data(), scale, vs.d_value.data(),
+                   &value_stats_[size_t(i)]);
+    critic.backward(vs.d_value.data(), b, true, false);
+  }
+}
+
+// The type's Adam steps on the mean gradient over its units' live rows.
+void MappoLearner::step_type(int g) {
+  const std::vector<int>& grp = nets_->network_groups()[size_t(g)];
+  TypeState& ts = types_[size_t(g)];
+  for (int i : grp) ts.stats.value += value_stats_[size_t(i)].value;
+  if (live_rows_[size_t(g)] == 0) return;
+  const int rep = grp.front();
+  AgentNets& rn = nets_->nets(rep);
   // The type's value gradient: every agent's critic object holds its part.
   const size_t P = rn.critic->num_params();
   float* cg = rn.critic->grads();
@@ -261,25 +306,20 @@ void MappoLearner::end_round() {
   // V_i(s_t) of every stored step, batched over the round (the value networks do
   // not change during a rollout, so this is the value act() would have seen).
   const int G = int(types_.size());
-  auto value_task = [&](int g) {
-    TypeState& ts = types_[size_t(g)];
-    for (int i : nets_->network_groups()[size_t(g)])
-      for (int s0 = 0; s0 < S; s0 += max_b_) {
-        const int b = std::min(max_b_, S - s0);
-        for (int r = 0; r < b; ++r)
-          std::copy_n(rows_.data() + size_t(order_[size_t(s0 + r)]) * size_t(RO_), RO_, ts.rows.data() + size_t(r) * D_);
-        const float* v = values(i, ts.rows.data(), b);
-        for (int r = 0; r < b; ++r) {
-          const size_t c = size_t(order_[size_t(s0 + r)]) * size_t(N_) + size_t(i);
-          vpred_[c] = v[r];
-          vden_[c] = float(vnorm_.denormalise(v[r]));
-        }
+  run_tasks_on_workers(pool_, N_, [&](int i, int w) {
+    ValueScratch& vs = value_scratch_[size_t(w)];
+    for (int s0 = 0; s0 < S; s0 += max_b_) {
+      const int b = std::min(max_b_, S - s0);
+      for (int r = 0; r < b; ++r)
+        std::copy_n(rows_.data() + size_t(order_[size_t(s0 + r)]) * size_t(RO_), RO_, vs.rows.data() + size_t(r) * D_);
+      const float* v = values(i, vs.rows.data(), b);
+      for (int r = 0; r < b; ++r) {
+        const size_t c = size_t(order_[size_t(s0 + r)]) * size_t(N_) + size_t(i);
+        vpred_[c] = v[r];
+        vden_[c] = float(vnorm_.denormalise(v[r]));
       }
-  };
-  if (pool_ && G > 1)
-    pool_->parallel_for(G, value_task);
-  else
-    for (int g = 0; g < G; ++g) value_task(g);
+    }
+  });
   GaeInput in;
   in.T = T_;
   in.C = E_ * N_;
@@ -316,12 +356,23 @@ void MappoLearner::end_round() {
     for (int s = S - 1; s > 0; --s) std::swap(order_[size_t(s)], order_[size_t(sample_rng_.below(uint32_t(s + 1)))]);
     for (int m = 0; m < M; ++m) {
       const int b0 = int(int64_t(S) * m / M), b1 = int(int64_t(S) * (m + 1) / M);
-      for (TypeState& ts : types_) ts.stats = PpoLossStats{};
-      auto task = [&](int g) { train_group(g, order_.data() + b0, b1 - b0, types_[size_t(g)].stats); };
-      if (pool_ && G > 1)
-        pool_->parallel_for(G, task);
-      else
-        for (int g = 0; g < G; ++g) task(g);
+      const int32_t* steps = order_.data() + b0;
+      const int count = b1 - b0;
+      const auto& groups = nets_->network_groups();
+      for (int g = 0; g < G; ++g) {
+        int n = 0;  // the mean is over every live (agent of the type, step of the minibatch) row
+        for (int i : groups[size_t(g)])
+          for (int r = 0; r < count; ++r) n += live(steps[r], i) ? 1 : 0;
+        live_rows_[size_t(g)] = n;
+      }
+      run_tasks_on_workers(pool_, int(update_tasks_.size()), [&](int t, int w) {
+        const int task = update_tasks_[size_t(t)];
+        if (task < 0)
+          train_policy(-1 - task, steps, count);
+        else
+          train_value(task, steps, count, value_scratch_[size_t(w)]);
+      });
+      run_tasks(pool_, G, [&](int g) { step_type(g); });
       for (const TypeState& ts : types_) {
         ploss_ += ts.stats.policy / G;
         vloss_ += ts.stats.value / G;

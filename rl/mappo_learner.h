@@ -27,7 +27,8 @@
 // normalised over the round, then ppo_epochs passes of ppo_minibatches shuffled
 // minibatches of steps; per type, one Adam step of the actor, the value network
 // and the log-std on the mean gradient over every agent of the type at those
-// steps (tasks per type; deterministic for any thread count).
+// steps (tasks: per type the policy part, per agent the value part;
+// deterministic for any thread count).
 // Own RNGs: per agent the action sampler (mix_seed(seed, salt * 1000 + i)), and
 // the minibatch shuffle (mix_seed(seed, salt + 7)). Checkpoints are taken between
 // rounds, when the storage is empty, so no buffer is saved (buffer_bytes() = 0)
@@ -108,7 +109,15 @@ class MappoLearner final : public Learner {
   }
   // The values V_i (normalised) of the B critic rows at `rows` [B][D] for agent i.
   const float* values(int i, const float* rows, int B);
-  void train_group(int g, const int32_t* steps, int count, PpoLossStats& st);
+  // The update of one minibatch (end_round): per type the policy part, per agent
+  // the value part (its worker's scratch), then per type the Adam steps.
+  struct ValueScratch {
+    std::vector<float> rows;                   // [max_b][D]
+    std::vector<float> vold, target, d_value;  // [max_b]
+  };
+  void train_policy(int g, const int32_t* steps, int count);
+  void train_value(int i, const int32_t* steps, int count, ValueScratch& vs);
+  void step_type(int g);
 
   TrainConfig cfg_;
   WorkerPool* pool_ = nullptr;
@@ -120,16 +129,18 @@ class MappoLearner final : public Learner {
   struct TypeState {
     std::vector<float> log_std, d_log_std;
     Adam opt;
-    // Work buffers of this type's tasks (sized once).
+    // Work buffers of this type's acting and policy update (sized once).
     std::vector<float> obs;        // [max_b][O]
-    std::vector<float> rows;       // [max_b][D]
     std::vector<float> d_raw;      // [max_b][A]
-    std::vector<float> d_value;    // [max_b]
-    std::vector<float> u, logp, adv, vold, target;  // [max_b][K], [max_b] ...
+    std::vector<float> u, logp, adv;  // [max_b][K], [max_b] ...
     std::vector<int32_t> choice;   // [max_b][3]
-    PpoLossStats stats;
+    PpoLossStats stats;            // of the last minibatch: policy and entropy, the value summed in step_type
   };
   std::vector<TypeState> types_;
+  std::vector<int> update_tasks_;            // -1 - g: type g's policy part; i >= 0: agent i's value part
+  std::vector<ValueScratch> value_scratch_;  // one per worker
+  std::vector<PpoLossStats> value_stats_;    // [N] of the last minibatch
+  std::vector<int> live_rows_;               // [G] of the last minibatch
   std::vector<int> group_of_;
   // Round storage [T][E] steps (x N agents where per agent), sized once.
   std::vector<float> rows_;        // [T][E][RO] the team's observations (a critic row without its zero actions)

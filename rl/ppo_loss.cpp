@@ -100,6 +100,40 @@ void hybrid_action_vector(const HeadLayout& h, const float* u, const int32_t* ch
   for (int d = 0; d < h.num_discrete; ++d) av[h.discrete[size_t(d)].offset + choice[d]] = 1.0f;
 }
 
+namespace {
+
+// L_v of one row and dL_v / dv (rl/ppo_loss.h); v, vo, R normalised.
+double value_loss_row(const PpoLossConfig& cfg, double v, double vo, double R, double* g_v) {
+  if (cfg.value_clip > 0) {
+    const double vc = vo + std::clamp(v - vo, -double(cfg.value_clip), double(cfg.value_clip));
+    const double e1 = (v - R) * (v - R), e2 = (vc - R) * (vc - R);
+    if (e1 >= e2) {
+      *g_v = v - R;
+      return 0.5 * e1;
+    }
+    const bool inside = std::abs(v - vo) < double(cfg.value_clip);
+    *g_v = inside ? vc - R : 0.0;
+    return 0.5 * e2;
+  }
+  *g_v = v - R;
+  return 0.5 * (v - R) * (v - R);
+}
+
+}  // namespace
+
+double ppo_value_loss(const PpoLossConfig& cfg, int B, const float* value, const float* old_value,
+                      const float* target, float scale, float* d_value, PpoLossStats* stats) {
+  double total = 0;
+  for (int b = 0; b < B; ++b) {
+    double g_v = 0;
+    const double l_v = value_loss_row(cfg, value[b], old_value[b], target[b], &g_v);
+    d_value[b] = float(scale * cfg.value_coef * g_v);
+    total += scale * cfg.value_coef * l_v;
+    if (stats) stats->value += scale * l_v;
+  }
+  return total;
+}
+
 double ppo_loss(const HeadLayout& h, const PpoLossConfig& cfg, const PpoRows& r, AdvantageStats adv, float scale,
                 float* d_raw, float* d_log_std, float* d_value, PpoLossStats* stats) {
   const int A = h.size, K = h.continuous;
@@ -142,25 +176,13 @@ double ppo_loss(const HeadLayout& h, const PpoLossConfig& cfg, const PpoRows& r,
         dx[hb.offset + j] = float(scale * (g_lp * dlp - cfg.entropy_coef * dH));
       }
     }
-    // The value loss on normalised values.
-    const double v = r.value[b], R = r.target[b], vo = r.old_value[b];
-    double l_v, g_v;
-    if (cfg.value_clip > 0) {
-      const double vc = vo + std::clamp(v - vo, -double(cfg.value_clip), double(cfg.value_clip));
-      const double e1 = (v - R) * (v - R), e2 = (vc - R) * (vc - R);
-      if (e1 >= e2) {
-        l_v = 0.5 * e1;
-        g_v = v - R;
-      } else {
-        l_v = 0.5 * e2;
-        const bool inside = std::abs(v - vo) < double(cfg.value_clip);
-        g_v = inside ? vc - R : 0.0;
-      }
-    } else {
-      l_v = 0.5 * (v - R) * (v - R);
-      g_v = v - R;
+    // The value loss on normalised values (none in the policy part alone).
+    double l_v = 0;
+    if (r.value) {
+      double g_v = 0;
+      l_v = value_loss_row(cfg, r.value[b], r.old_value[b], r.target[b], &g_v);
+      d_value[b] = float(scale * cfg.value_coef * g_v);
     }
-    d_value[b] = float(scale * cfg.value_coef * g_v);
     total += scale * (l_pi + cfg.value_coef * l_v - cfg.entropy_coef * ent);
     if (stats) {
       stats->policy += scale * l_pi;

@@ -75,8 +75,17 @@ struct PpoLossStats {
 
 // Forward and backward of L: writes d_raw [B][A] and d_value [B], adds
 // d_log_std [K]; returns L (its part of the minibatch) and adds to *stats.
+// rows.value == nullptr: the policy part alone (L without value_coef L_v; the
+// value rows and d_value are not read or written), for a learner that trains
+// the value network as a task of its own (ppo_value_loss below); the two parts
+// give the same gradients as one call.
 double ppo_loss(const HeadLayout& h, const PpoLossConfig& cfg, const PpoRows& rows, AdvantageStats adv,
                 float scale, float* d_raw, float* d_log_std, float* d_value, PpoLossStats* stats);
+
+// The value part alone: writes d_value [B] = scale value_coef dL_v/dv, returns
+// scale value_coef sum L_v and adds scale sum L_v to stats->value.
+double ppo_value_loss(const PpoLossConfig& cfg, int B, const float* value, const float* old_value,
+                      const float* target, float scale, float* d_value, PpoLossStats* stats);
 
 // log pi of one row's sample (u [K], choice [D]) under raw [A] and log_std [K].
 double hybrid_log_prob(const HeadLayout& h, const float* raw, const float* log_std, const float* u,

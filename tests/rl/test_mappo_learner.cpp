@@ -1,7 +1,7 @@
 // tests/rl/test_mappo_learner.cpp — MAPPO behind the Learner interface
 // (rl/mappo_learner.h) in tiny training runs on the 5v5 scenario: it trains
-// (updates, moving actors and log-std), the same seed gives the same run for 1
-// and 2 threads, a resume is bit-exact, the checkpoint flies through
+// (updates, moving actors and log-std), the same seed gives the same run for 1,
+// 2 and 3 threads, a resume is bit-exact, the checkpoint flies through
 // load_policy, the config refuses what MAPPO cannot do, and init_from starts a
 // 7v7 run from a 5v5 run's networks.
 #include <gtest/gtest.h>
@@ -80,16 +80,20 @@ TEST(Mappo, TrainsAndFliesThroughLoadPolicy) {
 
 TEST(Mappo, SameSeedSameRunForOneAndTwoThreads) {
   const sim::Scenario s = load("5v5_rectangle.json");
-  fs::path a = fresh_dir("det_a"), b = fresh_dir("det_b"), c = fresh_dir("det_c");
-  TrainConfig one = tiny_mappo();
+  fs::path a = fresh_dir("det_a"), b = fresh_dir("det_b"), c = fresh_dir("det_c"), d = fresh_dir("det_d");
+  TrainConfig one = tiny_mappo(), three = tiny_mappo();
   one.threads = 1;
+  three.threads = 3;  // more workers than unit types: the update's tasks dealt another way
   Trainer(s, tiny_mappo(), a).run(false);
   Trainer(s, tiny_mappo(), b).run(false);
   Trainer(s, one, c).run(false);
+  Trainer(s, three, d).run(false);
   EXPECT_EQ(metrics_without_wall(a), metrics_without_wall(b));
   EXPECT_EQ(metrics_without_wall(a), metrics_without_wall(c));
+  EXPECT_EQ(metrics_without_wall(a), metrics_without_wall(d));
   EXPECT_TRUE(same_actors(a, b));
   EXPECT_TRUE(same_actors(a, c));
+  EXPECT_TRUE(same_actors(a, d));
 }
 
 TEST(Mappo, ResumeIsBitExact) {

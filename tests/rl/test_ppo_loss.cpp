@@ -184,5 +184,35 @@ TEST(PpoLoss, SampledLogProbAndActionVector) {
   }
 }
 
+// The learner trains each value network as a task of its own: the policy part
+// (rows.value null) and ppo_value_loss together give one call's gradients and
+// losses, bit for bit, for both value-loss forms.
+TEST(PpoLoss, PolicyAndValuePartsAddUpToTheWholeLoss) {
+  for (const float value_clip : {0.2f, 0.0f}) {
+    PpoLossConfig cfg;
+    cfg.value_clip = value_clip;
+    cfg.value_coef = 0.7f;
+    Batch b;
+    const AdvantageStats st = advantage_stats(b.adv.data(), b.B);
+    const size_t R = size_t(b.B * b.h.size);
+    std::vector<float> dr(R), dls(2, 0.0f), dv(size_t(b.B)), dr2(R), dls2(2, 0.0f), dv2(size_t(b.B), -9.0f);
+    PpoLossStats whole, pol, val;
+    const double l = ppo_loss(b.h, cfg, b.rows(), st, 0.25f, dr.data(), dls.data(), dv.data(), &whole);
+    PpoRows pr = b.rows();
+    pr.value = pr.old_value = pr.target = nullptr;
+    const double lp = ppo_loss(b.h, cfg, pr, st, 0.25f, dr2.data(), dls2.data(), nullptr, &pol);
+    const double lv = ppo_value_loss(cfg, b.B, b.v.data(), b.vold.data(), b.target.data(), 0.25f, dv2.data(), &val);
+    EXPECT_NEAR(lp + lv, l, 1e-12);
+    EXPECT_EQ(dr2, dr);
+    EXPECT_EQ(dls2, dls);
+    EXPECT_EQ(dv2, dv);
+    EXPECT_EQ(pol.value, 0.0);
+    EXPECT_EQ(pol.policy, whole.policy);
+    EXPECT_EQ(pol.entropy, whole.entropy);
+    EXPECT_NEAR(val.value, whole.value, 1e-12);
+    EXPECT_GT(val.value, 0.0);
+  }
+}
+
 }  // namespace
 }  // namespace skyisle::rl
