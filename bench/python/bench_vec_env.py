@@ -11,11 +11,14 @@ with its defaults otherwise (batch 64: one hand-off per 64 steps); Python calls
 ``VecEnv.step(actions)`` once per step (the Gymnasium API: 5-tuple, infos built
 when an episode ends), ``step_many(64, policy)`` (one call per 64 steps, the
 policy a Python callback) and ``send`` / ``recv_ids`` (asynchronous: each env sent
-again as soon as it comes back, so nobody waits for the slowest env). Repeats alternate C++ and Python; medians
-are reported with their ratios, and the load average before and after.
+again as soon as it comes back, so nobody waits for the slowest env). Each repeat runs C++ and then the
+three Python paths back to back; the rates are medians over the repeats and each ratio is the median of the
+repeats' own ratios (Python / the C++ of the same repeat), because a shared machine's speed drifts by tens of
+percent between repeats and a ratio taken within one repeat cancels that drift. The spread of the step()
+ratios and the load average before and after are printed beside them.
 
   PYTHONPATH=build/python /usr/bin/python3 bench/python/bench_vec_env.py \\
-      --skyisle build/skyisle [--pairs 1/1,2/2,8/2 --steps 5000 --repeat 5]
+      --skyisle build/skyisle [--pairs 1/1,2/2,8/2 --steps 5000 --repeat 9]
 """
 import argparse
 import os
@@ -135,7 +138,7 @@ def main():
     p.add_argument("--scenario", default=os.path.join(SOURCE_DIR, "scenarios", "10v10_rectangle.json"))
     p.add_argument("--pairs", default="1/1,2/2,8/2", help="envs/threads pairs, comma-separated")
     p.add_argument("--steps", type=int, default=5000, help="steps per env per repeat")
-    p.add_argument("--repeat", type=int, default=5)
+    p.add_argument("--repeat", type=int, default=9)
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--spin-us", type=int, default=None, help="VecEnv(spin_us=...): idle workers' spin (default 2000)")
     p.add_argument("--policy-us", type=float, default=0.0,
@@ -172,20 +175,24 @@ def main():
             r, e = python_async_rate(env, frames, args.steps, policy)
             asy.append(r)
             asy_eps += e
-        rows.append((envs, env.threads, statistics.median(cpp), statistics.median(py), statistics.median(many),
-                     statistics.median(asy), cpp_eps, py_eps, asy_eps))
+        med = statistics.median
+        ratio = lambda xs: med(x / c for x, c in zip(xs, cpp))  # noqa: E731 — per-repeat ratios, then the median
+        rows.append((envs, env.threads, med(cpp), med(py), ratio(py), med(many), ratio(many), med(asy), ratio(asy),
+                     min(x / c for x, c in zip(py, cpp)), max(x / c for x, c in zip(py, cpp)),
+                     cpp_eps, py_eps, asy_eps))
         env.close()
     load1 = load()
 
     s = skyisle.load_scenario(args.scenario)
     print(f"scenario  {args.scenario} ({s.team_size(0)} v {s.team_size(1)}), {args.steps} steps per env x "
-          f"{args.repeat} repeats (alternating C++ / Python), medians; load average {load0:.2f} -> {load1:.2f}")
-    print(f"{'envs':>4} {'threads':>7} {'C++ bench sim':>14} {'Python step':>12} {'ratio':>6} "
+          f"{args.repeat} repeats (C++ then Python in each), load average {load0:.2f} -> {load1:.2f}")
+    print(f"{'envs':>4} {'threads':>7} {'C++ bench sim':>14} {'Python step':>12} {'ratio':>6} {'(min-max)':>11} "
           f"{'step_many':>10} {'ratio':>6} {'send/recv':>10} {'ratio':>6} {'episodes C++/step/async':>24}")
-    for envs, threads, c, q, m, a, ce, pe, ae in rows:
-        print(f"{envs:>4} {threads:>7} {c:>14.0f} {q:>12.0f} {q / c:>6.2f} {m:>10.0f} {m / c:>6.2f} "
-              f"{a:>10.0f} {a / c:>6.2f} {f'{ce}/{pe}/{ae}':>24}")
-    print("env steps/s; ratio = Python / C++ (target >= 0.90)" +
+    for envs, threads, c, q, qr, m, mr, a, ar, lo, hi, ce, pe, ae in rows:
+        print(f"{envs:>4} {threads:>7} {c:>14.0f} {q:>12.0f} {qr:>6.2f} {f'({lo:.2f}-{hi:.2f})':>11} {m:>10.0f} "
+              f"{mr:>6.2f} {a:>10.0f} {ar:>6.2f} {f'{ce}/{pe}/{ae}':>24}")
+    print("env steps/s (medians); ratio = median over the repeats of Python / C++ of the same repeat "
+          "(target >= 0.90)" +
           (f"; Python's policy costs {args.policy_us:g} us per {envs} envs' rows, C++'s nothing"
            if args.policy_us > 0 else ""))
 
