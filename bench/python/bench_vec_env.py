@@ -18,7 +18,7 @@ percent between repeats and a ratio taken within one repeat cancels that drift. 
 ratios and the load average before and after are printed beside them.
 
   PYTHONPATH=build/python /usr/bin/python3 bench/python/bench_vec_env.py \\
-      --skyisle build/skyisle [--pairs 1/1,2/2,8/2 --steps 5000 --repeat 9]
+      --skyisle build/skyisle [--pairs 1/1,2/2,8/2 --steps 5000 --repeat 25]
 """
 import argparse
 import os
@@ -138,7 +138,7 @@ def main():
     p.add_argument("--scenario", default=os.path.join(SOURCE_DIR, "scenarios", "10v10_rectangle.json"))
     p.add_argument("--pairs", default="1/1,2/2,8/2", help="envs/threads pairs, comma-separated")
     p.add_argument("--steps", type=int, default=5000, help="steps per env per repeat")
-    p.add_argument("--repeat", type=int, default=9)
+    p.add_argument("--repeat", type=int, default=25)
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--spin-us", type=int, default=None, help="VecEnv(spin_us=...): idle workers' spin (default 2000)")
     p.add_argument("--policy-us", type=float, default=0.0,
