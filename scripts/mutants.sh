@@ -27,11 +27,17 @@ jobs=${MUTANT_JOBS:-2}
 # Fresh copy of the tracked files; tar keeps their mtimes, so ninja rebuilds only what changed.
 mkdir -p "$scratch"
 git ls-files -z | tar --null -T - -cf - | tar -xf - -C "$scratch"
+# ccache when the machine has it (scripts/install-deps.sh does not install it).
+launcher=()
+command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
 if [ ! -f "$scratch/build/build.ninja" ]; then
   cmake -S "$scratch" -B "$scratch/build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DSKYISLE_PYTHON=ON \
-    -DSKYISLE_BUILD_BENCH=OFF -DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache >/dev/null ||
+    -DSKYISLE_BUILD_BENCH=OFF "${launcher[@]}" >/dev/null ||
     { echo "mutants: cmake failed in $scratch/build" >&2; exit 2; }
 fi
+# The unmutated copy must build: otherwise every mutant would count as stillborn (killed).
+ninja -C "$scratch/build" -j"$jobs" >"$scratch/build/baseline.log" 2>&1 ||
+  { echo "mutants: the unmutated copy does not build (see $scratch/build/baseline.log)" >&2; exit 2; }
 
 killed=0 survived=0 stillborn=0 unexpected=0 stale=0
 log=$scratch/build/mutants.log

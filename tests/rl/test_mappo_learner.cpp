@@ -17,6 +17,7 @@
 #include "rl/checkpoint.h"
 #include "rl/mappo_learner.h"
 #include "rl/opponents.h"
+#include "rl/ppo_loss.h"
 #include "rl/rollout.h"
 #include "rl/safetensors.h"
 #include "rl/trainer.h"
@@ -176,6 +177,88 @@ TEST(Mappo, ValueTargetsWireToTheirOwnSteps) {
         EXPECT_NEAR(l.nets().nets(i).critic->forward(row.data(), 1)[0], l.stored_value(t, k, i), 1e-5)
             << "env " << k << " agent " << i << " step " << t;
     }
+}
+
+// A type's value network takes its Adam step on the sum of its agents'
+// gradients (each agent's value network object holds its part, and they are
+// computed as tasks of their own). With one epoch of one minibatch, Adam's first
+// step moves each parameter by about lr against the sign of that sum, so the
+// step's signs are checked against the gradients recomputed here from the
+// stored rows, agent by agent, at the parameters before the round. Fails if the
+// step took the first agent's part alone, or another agent's rows or targets.
+TEST(Mappo, TypeValueNetworkStepsOnTheSumOfItsAgentsGradients) {
+  sim::Scenario s = load("5v5_rectangle.json");
+  TrainConfig c = tiny_mappo();
+  c.ppo_epochs = 1;
+  c.ppo_minibatches = 1;
+  s.max_steps = c.max_steps;
+  WorkerPool pool(2);
+  sim::VecEnv envs(s, c.envs, c.seed, pool, sim::VecEnvOptions{sim::Episodes::ByCaller, 1});
+  MappoLearner l(c, 0, 101, envs.arena(0), &pool);
+  const std::vector<int> grp = l.nets().network_groups()[0];
+  ASSERT_GT(grp.size(), 1u);
+  const int rep = grp.front();
+  const size_t P = l.nets().nets(rep).critic->num_params();
+  const float* p0 = l.nets().nets(rep).critic->params();
+  const std::vector<float> before(p0, p0 + P);
+  Rollout ro(envs, RolloutTasks{&pool, false});
+  Learner* ls[] = {&l};
+  ScriptedOpponent blue("rule", "", c.envs);
+  RunCounters counters;
+  l.begin_round(0);
+  ro.run_round(c.envs, 0, c.seed, ls, &blue, counters);
+  ASSERT_EQ(l.updates(), 1);
+  const float* p1 = l.nets().nets(rep).critic->params();
+  const std::vector<float> after(p1, p1 + P);
+
+  PpoLossConfig lc;
+  lc.value_clip = float(c.ppo_value_clip);
+  lc.value_coef = float(c.ppo_value_coef);
+  const int D = l.nets().critic_input(), RO = l.nets().total_obs();
+  std::vector<double> sum(P, 0.0), first(P, 0.0);
+  for (int i : grp) {
+    Network& net = *l.nets().nets(i).critic;
+    std::copy(before.begin(), before.end(), net.params());
+    net.zero_grad();
+    std::vector<float> rows, vold, target;
+    for (int k = 0; k < c.envs; ++k)
+      for (int t = 0; t < l.stream_steps(k, i); ++t) {
+        rows.insert(rows.end(), l.stored_obs(t, k), l.stored_obs(t, k) + RO);
+        rows.resize(rows.size() + size_t(D - RO), 0.0f);  // V(s) reads no action
+        vold.push_back(l.stored_value(t, k, i));
+        target.push_back(l.value_normaliser().normalise(l.stored_target(t, k, i)));
+      }
+    const int n = int(vold.size());
+    ASSERT_GT(n, 0);
+    std::vector<float> dv(size_t(net.max_batch()));
+    for (int r0 = 0; r0 < n; r0 += net.max_batch()) {
+      const int b = std::min(net.max_batch(), n - r0);
+      const float* v = net.forward(rows.data() + size_t(r0) * size_t(D), b);
+      ppo_value_loss(lc, b, v, vold.data() + r0, target.data() + r0, 1.0f, dv.data(), nullptr);
+      net.backward(dv.data(), b, true, false);
+    }
+    for (size_t p = 0; p < P; ++p) {
+      sum[p] += net.grads()[p];
+      if (i == rep) first[p] = net.grads()[p];
+    }
+  }
+  double big = 0;
+  for (double g : sum) big = std::max(big, std::abs(g));
+  ASSERT_GT(big, 0.0);
+  const double lr = c.ppo_lr;
+  int decisive = 0, agree = 0, first_differs = 0;
+  for (size_t p = 0; p < P; ++p) {
+    // Gradients well above Adam's eps and float rounding: the step is lr x sign.
+    if (std::abs(sum[p]) < 1e-3 * big) continue;
+    ++decisive;
+    const double step = double(before[p]) - double(after[p]);
+    agree += step * sum[p] > 0 && std::abs(step) > 0.5 * lr;
+    first_differs += first[p] * sum[p] < 0 && std::abs(first[p]) > 1e-3 * big;
+  }
+  EXPECT_GT(decisive, 100);
+  EXPECT_EQ(agree, decisive);
+  // The check tells the sum from the first agent's part alone.
+  EXPECT_GT(first_differs, 0);
 }
 
 TEST(Mappo, ConfigRefusesWhatMappoCannotDo) {
