@@ -176,7 +176,10 @@ def main():
             asy.append(r)
             asy_eps += e
         med = statistics.median
-        ratio = lambda xs: med(x / c for x, c in zip(xs, cpp))  # noqa: E731 — per-repeat ratios, then the median
+
+        def ratio(xs):  # each repeat's Python / C++, then the median
+            return med(x / c for x, c in zip(xs, cpp))
+
         rows.append((envs, env.threads, med(cpp), med(py), ratio(py), med(many), ratio(many), med(asy), ratio(asy),
                      min(x / c for x, c in zip(py, cpp)), max(x / c for x, c in zip(py, cpp)),
                      cpp_eps, py_eps, asy_eps))

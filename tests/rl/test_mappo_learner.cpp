@@ -59,6 +59,17 @@ bool same_actors(const fs::path& a, const fs::path& b) {
   return true;
 }
 
+// One training round of the learner against the rule expert: every env flies
+// one episode, then end_round's update.
+void play_one_round(sim::VecEnv& envs, WorkerPool& pool, MappoLearner& l, const TrainConfig& c) {
+  Rollout ro(envs, RolloutTasks{&pool, false});
+  Learner* ls[] = {&l};
+  ScriptedOpponent blue("rule", "", c.envs);
+  RunCounters counters;
+  l.begin_round(0);
+  ro.run_round(c.envs, 0, c.seed, ls, &blue, counters);
+}
+
 TEST(Mappo, TrainsAndFliesThroughLoadPolicy) {
   const sim::Scenario s = load("5v5_rectangle.json");
   fs::path d = fresh_dir("trains");
@@ -130,12 +141,7 @@ TEST(Mappo, ValueTargetsWireToTheirOwnSteps) {
   WorkerPool pool(1);
   sim::VecEnv envs(s, c.envs, c.seed, pool, sim::VecEnvOptions{sim::Episodes::ByCaller, 1});
   MappoLearner l(c, 0, 101, envs.arena(0), &pool);
-  Rollout ro(envs, RolloutTasks{&pool, false});
-  Learner* ls[] = {&l};
-  ScriptedOpponent blue("rule", "", c.envs);
-  RunCounters counters;
-  l.begin_round(0);
-  ro.run_round(c.envs, 0, c.seed, ls, &blue, counters);
+  play_one_round(envs, pool, l, c);
   EXPECT_GT(l.updates(), 0);
   int checked = 0, nonzero = 0;
   int shorter = 0;
@@ -201,12 +207,7 @@ TEST(Mappo, TypeValueNetworkStepsOnTheSumOfItsAgentsGradients) {
   const size_t P = l.nets().nets(rep).critic->num_params();
   const float* p0 = l.nets().nets(rep).critic->params();
   const std::vector<float> before(p0, p0 + P);
-  Rollout ro(envs, RolloutTasks{&pool, false});
-  Learner* ls[] = {&l};
-  ScriptedOpponent blue("rule", "", c.envs);
-  RunCounters counters;
-  l.begin_round(0);
-  ro.run_round(c.envs, 0, c.seed, ls, &blue, counters);
+  play_one_round(envs, pool, l, c);
   ASSERT_EQ(l.updates(), 1);
   const float* p1 = l.nets().nets(rep).critic->params();
   const std::vector<float> after(p1, p1 + P);
